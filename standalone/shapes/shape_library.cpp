@@ -1,0 +1,165 @@
+#include "shapes/shape_library.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "shapes/shape_metrics.hpp"
+
+namespace clump2d {
+
+double series_rounding_fraction(const std::string& series) {
+  if (series == "high") return 0.0;
+  if (series == "medium") return 0.10;
+  if (series == "round") return 0.22;
+  throw std::invalid_argument("unknown series '" + series + "' (high, medium, round)");
+}
+
+Rng::Rng(std::uint64_t seed) {
+  // Standard mt19937_64 seeding (state_[i] = f * (s[i-1] ^ (s[i-1] >> 62)) + i).
+  state_[0] = seed;
+  for (int i = 1; i < 312; ++i)
+    state_[i] = 6364136223846793005ULL * (state_[i - 1] ^ (state_[i - 1] >> 62)) + static_cast<std::uint64_t>(i);
+  index_ = 312;
+}
+
+std::uint64_t Rng::next() {
+  if (index_ >= 312) {
+    for (int i = 0; i < 312; ++i) {
+      std::uint64_t x = (state_[i] & 0xFFFFFFFF80000000ULL) | (state_[(i + 1) % 312] & 0x7FFFFFFFULL);
+      std::uint64_t xa = x >> 1;
+      if (x & 1ULL) xa ^= 0xB5026F5AA96619E9ULL;
+      state_[i] = state_[(i + 156) % 312] ^ xa;
+    }
+    index_ = 0;
+  }
+  std::uint64_t y = state_[index_++];
+  y ^= (y >> 29) & 0x5555555555555555ULL;
+  y ^= (y << 17) & 0x71D67FFFEDA60000ULL;
+  y ^= (y << 37) & 0xFFF7EEE000000000ULL;
+  y ^= y >> 43;
+  return y;
+}
+
+double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Rng::uniform(double a, double b) { return a + (b - a) * uniform(); }
+
+std::string library_name(int index) {
+  std::string digits = std::to_string(index + 1);
+  return "g" + std::string(digits.size() < 2 ? 2 - digits.size() : 0, '0') + digits;
+}
+
+std::string library_file(int index, const std::string& series) { return library_name(index) + "_" + series + ".csv"; }
+
+Outline make_high_angular(std::uint64_t seed, int index, double max_elongation) {
+  Rng rng(seed * 1000003ULL + static_cast<std::uint64_t>(index));
+  const double pi = std::numbers::pi;
+  const double eq_radius = 5e-3 * std::pow(4.0, index / 15.0);
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    int n = 5 + static_cast<int>(rng.uniform() * 5);  // 5..9 vertices
+    double phase = rng.uniform(0, 2 * pi);
+    std::vector<Point> v;
+    for (int i = 0; i < n; ++i) {
+      double a = phase + (i + rng.uniform(-0.35, 0.35)) * 2 * pi / n;
+      double r = rng.uniform(0.6, 1.0);
+      v.push_back({r * std::cos(a), r * std::sin(a)});
+          }
+    double area = signed_area(v);
+    if (area <= 0) continue;
+    double deq = equivalent_diameter(area);
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i) {
+      const Point& a = v[(i + n - 1) % n];
+      const Point& b = v[i];
+      const Point& c = v[(i + 1) % n];
+      if (std::hypot(c.x - b.x, c.y - b.y) < 0.10 * deq) ok = false;
+      double turn = std::atan2((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x),
+                               (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y));
+      double interior = pi - turn;  // < pi at a convex vertex
+      if (interior < 70.0 * pi / 180.0) ok = false;
+    }
+    if (!ok) continue;
+    Outline out{v};
+    try {
+      validate_outline(out, "generated");
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (feret_elongation(out.vertices) > max_elongation) continue;
+    Point c = centroid(out.vertices);
+    double s = eq_radius / (0.5 * deq);
+    out.vertices = transformed(out.vertices, s, 0.0, {-c.x * s, -c.y * s});
+    // Like the paper's selection, keep only outlines whose rounded versions keep the elongation.
+    bool keeps = true;
+    double e0 = feret_elongation(out.vertices);
+    for (const std::string& series : {std::string("medium"), std::string("round")}) {
+      try {
+        if (std::abs(feret_elongation(make_series(out, series).vertices) - e0) > 0.03) keeps = false;
+      } catch (const std::exception&) {
+        keeps = false;  // Boost's buffer occasionally returns a self-touching ring; skip that outline
+      }
+    }
+    if (!keeps) continue;
+    return out;
+  }
+  throw std::runtime_error("make_high_angular: no acceptable outline found");
+}
+
+Outline make_series(const Outline& high, const std::string& series) {
+  double f = series_rounding_fraction(series);
+  if (f == 0.0) return high;
+  double area = signed_area(high.vertices);
+  double deq = equivalent_diameter(area);
+  std::vector<Point> r = round_corners(high.vertices, f * deq);
+  if (r.size() < 3) throw std::runtime_error("make_series: rounding removed the outline");
+  // Rescale to the original area about the new centroid, then centre on the origin.
+  double s = std::sqrt(area / signed_area(r));
+  Point c = centroid(r);
+  Outline out{transformed(r, s, 0.0, {-c.x * s, -c.y * s})};
+  validate_outline(out, "generated " + series);
+  return out;
+}
+
+int write_library(const std::filesystem::path& dir, std::uint64_t seed) {
+  std::filesystem::create_directories(dir);
+  std::ostringstream table;
+  table.precision(6);
+  table << "shape,series,file,vertices,area_mm2,equivalent_diameter_mm,elongation,convexity,roundness,corners,"
+           "angularity,inscribed_radius_mm,rect_elongation\n";
+  int files = 0;
+  for (int i = 0; i < kLibraryTypes; ++i) {
+    Outline high = make_high_angular(seed, i);
+    for (const std::string& series : kSeries) {
+      Outline o = make_series(high, series);
+      std::ostringstream comment;
+      comment << library_name(i) << " " << series << "-angular grain outline, mm, counter-clockwise, centred on its area centroid.\n"
+              << "Generated by `clump2d shapes generate --seed " << seed << "` (standalone/shapes/shape_library.cpp);"
+              << " rounding radius " << series_rounding_fraction(series) << " x d_eq.";
+      write_outline_csv(o, dir / library_file(i, series), comment.str());
+      ++files;
+      ShapeMetrics m = measure_shape(o.vertices);
+      table << library_name(i) << "," << series << "," << library_file(i, series) << "," << o.vertices.size() << ","
+            << m.area * 1e6 << "," << m.equivalent_diameter * 1e3 << "," << m.elongation << "," << m.convexity << ","
+            << m.roundness << "," << m.corners << "," << m.angularity << "," << m.inscribed_radius * 1e3 << "," << m.rect_elongation << "\n";
+    }
+  }
+  write_file_atomic(dir / "metrics.csv", table.str());
+  std::ostringstream readme;
+  readme << "# Grain outline library\n\n"
+         << "16 high-angular outlines (`gNN_high.csv`) and their medium-angular (`gNN_medium.csv`) and round\n"
+         << "(`gNN_round.csv`) versions, in millimetres, counter-clockwise, centred on the area centroid.\n"
+         << "Equivalent radius 5 mm x 4^(k/15), k = 0..15 (5-20 mm); elongation (minimum-area bounding\n"
+         << "diameter ratio) <= 1.12, changing by <= 0.03 across the series; convex corners >= 70 degrees.\n\n"
+         << "Medium and round versions: morphological opening then closing of the high-angular outline with a\n"
+         << "disc of radius 0.10 x d_eq (medium) and 0.22 x d_eq (round), rescaled to the high-angular area.\n\n"
+         << "`metrics.csv` lists area, equivalent diameter, elongation, convexity, Wadell roundness, corners\n"
+         << "and angularity of every outline.\n\n"
+         << "Regenerate (byte-identical for the same seed):\n\n"
+         << "    clump2d shapes generate --seed " << seed << " --out cases/shapes\n";
+  write_file_atomic(dir / "README.md", readme.str());
+  return files;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,236 @@
+#include "shapes/shape_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace clump2d {
+
+double min_rect_elongation(const std::vector<Point>& ring) {
+  std::vector<Point> hull = convex_hull(ring);
+  double best_area = std::numeric_limits<double>::infinity(), best_e = 1.0;
+  for (std::size_t i = 0, n = hull.size(); i < n; ++i) {
+    const Point& a = hull[i];
+    const Point& b = hull[(i + 1) % n];
+    double len = std::hypot(b.x - a.x, b.y - a.y);
+    if (len == 0) continue;
+    double ux = (b.x - a.x) / len, uy = (b.y - a.y) / len;
+    double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+    for (const Point& p : hull) {
+      double u = p.x * ux + p.y * uy, v = -p.x * uy + p.y * ux;
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, v);
+      vmax = std::max(vmax, v);
+    }
+    double w = umax - umin, h = vmax - vmin;
+    if (w * h < best_area) {
+      best_area = w * h;
+      best_e = std::max(w, h) / std::min(w, h);
+    }
+  }
+  return best_e;
+}
+
+double feret_elongation(const std::vector<Point>& ring) {
+  std::vector<Point> hull = convex_hull(ring);
+  double dmax = 0.0, wmin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i)
+    for (std::size_t j = i + 1; j < hull.size(); ++j)
+      dmax = std::max(dmax, std::hypot(hull[j].x - hull[i].x, hull[j].y - hull[i].y));
+  // The minimum caliper width is attained with one caliper flush with a hull edge.
+  for (std::size_t i = 0, n = hull.size(); i < n; ++i) {
+    const Point& a = hull[i];
+    const Point& b = hull[(i + 1) % n];
+    double len = std::hypot(b.x - a.x, b.y - a.y);
+    if (len == 0) continue;
+    double w = 0.0;
+    for (const Point& p : hull) w = std::max(w, std::abs((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) / len);
+    wmin = std::min(wmin, w);
+  }
+  return wmin > 0 ? dmax / wmin : 1.0;
+}
+
+double max_inscribed_radius(const std::vector<Point>& ring, Point* centre) {
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const Point& p : ring) {
+    xmin = std::min(xmin, p.x);
+    xmax = std::max(xmax, p.x);
+    ymin = std::min(ymin, p.y);
+    ymax = std::max(ymax, p.y);
+  }
+  const int n = 40;
+  double hx = (xmax - xmin) / n, hy = (ymax - ymin) / n;
+  Point best{};
+  double best_d = -1;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      Point p{xmin + i * hx, ymin + j * hy};
+      if (!point_in_ring(ring, p)) continue;
+      double d = distance_to_ring(ring, p);
+      if (d > best_d) {
+        best_d = d;
+        best = p;
+      }
+    }
+  // Pattern search: the distance function is concave-ish near its maximum for compact grains.
+  double step = std::max(hx, hy);
+  while (step > 1e-6 * (xmax - xmin)) {
+    bool moved = false;
+    for (int k = 0; k < 8; ++k) {
+      double a = k * std::numbers::pi / 4;
+      Point p{best.x + step * std::cos(a), best.y + step * std::sin(a)};
+      if (!point_in_ring(ring, p)) continue;
+      double d = distance_to_ring(ring, p);
+      if (d > best_d) {
+        best_d = d;
+        best = p;
+        moved = true;
+      }
+    }
+    if (!moved) step *= 0.5;
+  }
+  if (centre) *centre = best;
+  return std::max(best_d, 0.0);
+}
+
+namespace {
+
+constexpr double kMinCornerTurn = 20.0 * std::numbers::pi / 180.0;  // radians
+
+// Signed radius of curvature of the circle through a, b, c (positive when turning left, i.e.
+// convex on a counter-clockwise ring); infinity for collinear points.
+double three_point_radius(Point a, Point b, Point c) {
+  double ab = std::hypot(b.x - a.x, b.y - a.y), bc = std::hypot(c.x - b.x, c.y - b.y),
+         ca = std::hypot(a.x - c.x, a.y - c.y);
+  double cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  if (std::abs(cross) < 1e-15 * ab * bc) return std::numeric_limits<double>::infinity();
+  return ab * bc * ca / (2.0 * cross);
+}
+
+// Algebraic (Kasa) least-squares circle fit; returns the radius.
+double kasa_radius(const std::vector<Point>& pts) {
+  double mx = 0, my = 0;
+  for (const Point& p : pts) {
+    mx += p.x;
+    my += p.y;
+  }
+  mx /= pts.size();
+  my /= pts.size();
+  double suu = 0, svv = 0, suv = 0, suuu = 0, svvv = 0, suvv = 0, svuu = 0;
+  for (const Point& p : pts) {
+    double u = p.x - mx, v = p.y - my;
+    suu += u * u;
+    svv += v * v;
+    suv += u * v;
+    suuu += u * u * u;
+    svvv += v * v * v;
+    suvv += u * v * v;
+    svuu += v * u * u;
+  }
+  double det = suu * svv - suv * suv;
+  if (std::abs(det) < 1e-30) return std::numeric_limits<double>::infinity();
+  double b1 = 0.5 * (suuu + suvv), b2 = 0.5 * (svvv + svuu);
+  double uc = (b1 * svv - b2 * suv) / det, vc = (suu * b2 - suv * b1) / det;
+  return std::sqrt(uc * uc + vc * vc + (suu + svv) / pts.size());
+}
+
+}  // namespace
+
+ShapeMetrics measure_shape(const std::vector<Point>& ring_in, double window_fraction) {
+  ShapeMetrics m;
+  std::vector<Point> ring = ring_in;
+  if (signed_area(ring) < 0) std::reverse(ring.begin(), ring.end());
+  m.area = signed_area(ring);
+  m.equivalent_diameter = equivalent_diameter(m.area);
+  m.perimeter = perimeter(ring);
+  m.elongation = feret_elongation(ring);
+  m.rect_elongation = min_rect_elongation(ring);
+  double hull_area = signed_area(convex_hull(ring));
+  m.convexity = hull_area > 0 ? m.area / hull_area : 1.0;
+  m.inscribed_radius = max_inscribed_radius(ring);
+
+  // Corner detection after Zheng & Hryciw (2015): a corner is a convex stretch of boundary whose
+  // radius of curvature, seen through a fixed smoothing window, is smaller than the largest
+  // inscribed circle; each corner's radius is a circle fitted to that stretch (capped at the
+  // inscribed radius), and roundness is their mean over the inscribed radius.
+  const int n = 600;
+  std::vector<Point> raw = resample_ring(ring, n);
+  const int k = std::max(1, static_cast<int>(std::lround(window_fraction * n)));
+  // Moving-average smoothing over half the window (the LOESS step of Zheng & Hryciw): removes the
+  // cusps between a clump's circles and the pixel-scale noise of digitised outlines, so that
+  // only features larger than the window count as corners.
+  const int ks = std::max(1, k / 2);
+  std::vector<Point> p(n);
+  for (int i = 0; i < n; ++i) {
+    double sx = 0, sy = 0;
+    for (int t = -ks; t <= ks; ++t) {
+      sx += raw[(i + t + n) % n].x;
+      sy += raw[(i + t + n) % n].y;
+    }
+    p[i] = {sx / (2 * ks + 1), sy / (2 * ks + 1)};
+  }
+  std::vector<double> rho(n), turn(n);
+  double energy = 0.0;
+  const double ds = m.perimeter / n;
+  for (int i = 0; i < n; ++i) {
+    rho[i] = three_point_radius(p[(i - k + n) % n], p[i], p[(i + k) % n]);
+    double kappa = std::isfinite(rho[i]) ? 1.0 / rho[i] : 0.0;
+    energy += kappa * kappa * ds;
+    const Point& a = p[(i + n - 1) % n];
+    const Point& b = p[i];
+    const Point& c = p[(i + 1) % n];
+    turn[i] = std::atan2((b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x),
+                         (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y));
+  }
+  m.angularity = m.perimeter * energy / (4.0 * std::numbers::pi * std::numbers::pi);
+
+  const double rins = m.inscribed_radius;
+  std::vector<char> corner(n);
+  for (int i = 0; i < n; ++i) corner[i] = rho[i] > 0 && rho[i] < rins;
+  int first_gap = -1;
+  for (int i = 0; i < n; ++i)
+    if (!corner[i]) {
+      first_gap = i;
+      break;
+    }
+  if (first_gap < 0) {  // the whole boundary is tighter than the inscribed circle: a disc
+    m.roundness = 1.0;
+    m.corners = 0;
+    return m;
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (int s = 1; s <= n; ++s) {
+    int i = (first_gap + s) % n;
+    if (!corner[i]) continue;
+    std::vector<Point> run;
+    int j = i;
+    int len = 0;
+    double turning = 0.0;
+    while (corner[j] && len < n) {
+      run.push_back(p[j]);
+      turning += turn[j];
+      j = (j + 1) % n;
+      ++len;
+    }
+    s += len;
+    // A convex stretch that turns the boundary by less than min_turn is a bump on a side (for a
+    // clump: an exposed arc of a large circle between two cusps), not a corner.
+    if (turning < kMinCornerTurn) continue;
+    // A stretch shorter than the window is one sharp vertex: the fit sees the window around it.
+    if (run.size() < 3) {
+      run.clear();
+      for (int t = -k; t <= k; ++t) run.push_back(p[(i + t + n) % n]);
+    }
+    double r = std::min(kasa_radius(run), rins);
+    sum += r;
+    ++count;
+  }
+  m.corners = count;
+  m.roundness = count > 0 ? sum / (count * rins) : 1.0;
+  return m;
+}
+
+}  // namespace clump2d

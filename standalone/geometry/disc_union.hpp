@@ -1,8 +1,9 @@
 // Exact geometry of a union of overlapping discs (a clump's 2-D footprint).
 //
 // Why exact: a clump's mass, centroid and polar inertia must count overlaps once. Summing member
-// discs double-counts the lens areas (YADE's default does this for spheres: +38 % mass on a trimer),
-// and grids or Monte Carlo leave a resolution-dependent error in the inertia that shifts the
+// discs double-counts the lens areas (YADE's default does this for spheres)
+// (for the trimer of unit discs at (0,0),(1,0),(0.5,0.8): +49 % area as discs, +38 % mass as
+// spheres), and grids or Monte Carlo leave a resolution-dependent error in the inertia that shifts the
 // rotational critical timestep. Green's theorem over the circular arcs that bound the union gives
 // area, first and second moments in closed form.
 #pragma once

@@ -1,0 +1,59 @@
+#include "plugin/contact_dashpot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/scene.hpp"
+#include "plugin/contact_kinematics.hpp"
+
+namespace clump2d {
+
+ContactDashpot::ContactDashpot(ParamValues p)
+    : Engine(std::move(p)),
+      zeta_n_(params_.number("zeta_n")),
+      zeta_t_(params_.number("zeta_t")),
+      no_tension_(params_.boolean("no_tension")) {}
+
+std::vector<ParamSpec> ContactDashpot::param_specs() {
+  return {number("zeta_n", "-", 0.0, 0.0, 1.0, "normal damping ratio (fraction of critical)"),
+          number("zeta_t", "-", 0.0, 0.0, 1.0, "tangential damping ratio (fraction of critical)"),
+          boolean("no_tension", true, "limit the normal dashpot so the total normal force stays >= 0")};
+}
+
+void ContactDashpot::step(Scene& scene) {
+  const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
+  const auto& g = scene.grains;
+  const double dt = scene.dt;
+  double work = 0.0;
+  for (const ElementPair& p : scene.pairs) {
+    if (!p.touching) continue;
+    Vec2 image;
+    const Vec2 sep = pair_separation(scene, p, image);
+    const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
+    const double inv_sum = g.inv_mass[f.grain_a] + g.inv_mass[f.grain_b];
+    if (inv_sum <= 0.0) continue;
+    const double m_eff = 1.0 / inv_sum;
+    const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
+    double dn = -2.0 * zeta_n_ * std::sqrt(m_eff * kn) * vn;
+    if (no_tension_) dn = std::max(dn, -p.normal_force);
+    const double dtf = -2.0 * zeta_t_ * std::sqrt(m_eff * ks) * vt;
+    work -= (dn * vn + dtf * vt) * dt;
+    apply_pair_force(scene, f, dn * f.n + dtf * f.t);
+  }
+  for (const WallPair& p : scene.wall_pairs) {
+    if (!p.touching) continue;
+    const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));
+    const double inv_m = g.inv_mass[f.grain];
+    if (inv_m <= 0.0) continue;
+    const double m_eff = 1.0 / inv_m;
+    const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
+    double dn = -2.0 * zeta_n_ * std::sqrt(m_eff * kn) * vn;
+    if (no_tension_) dn = std::max(dn, -p.normal_force);
+    const double dtf = -2.0 * zeta_t_ * std::sqrt(m_eff * ks) * vt;
+    work -= (dn * vn + dtf * vt) * dt;
+    apply_wall_force(scene, f, p.wall, dn * f.n + dtf * f.t);
+  }
+  scene.energy.dashpot_dissipation += work;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,103 @@
+#include "plugin/critical_timestep.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "core/scene.hpp"
+#include "plugin/contact_kinematics.hpp"
+
+namespace clump2d {
+
+CriticalTimestep::CriticalTimestep(ParamValues p)
+    : Engine(std::move(p)),
+      safety_(params_.number("safety")),
+      assume_(params_.number("contacts_per_element")),
+      interval_(params_.integer("interval")) {}
+
+std::vector<ParamSpec> CriticalTimestep::param_specs() {
+  return {number("safety", "-", 0.5, 0.0, 10.0, "dt = safety * dt_crit (values > 1 are for stability tests)", true),
+          integer("interval", 0, 0, 1e12, "recompute every this many steps from the actual contacts (0 = only at start)"),
+          number("contacts_per_element", "-", 2.0, 0.0, 100.0,
+                 "contacts assumed per element for grains with none yet (worst direction)")};
+}
+
+double critical_timestep(const Scene& scene, double assume_contacts) {
+  const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
+  if (!(kn > 0.0)) throw std::runtime_error("critical_timestep needs a contact law listed before it");
+  const auto& g = scene.grains;
+  const std::size_t n = g.size();
+  // Gershgorin on the symmetric, mass-normalised matrix M^-1/2 K M^-1/2, whose eigenvalues are the
+  // squared angular frequencies. Scaling each DOF by 1/sqrt(its mass or inertia) makes the bound
+  // unit-consistent (translation and rotation rows compare in 1/s^2). Blocked DOFs have infinite
+  // mass and drop out. Row sums per grain DOF (x, y, theta), 1/s^2.
+  std::vector<double> row(3 * n, 0.0);
+  std::vector<int> count(n, 0);
+  auto scale = [&](int gi, int q) -> double {
+    if (gi < 0 || (g.blocked[gi] & (1u << q))) return 0.0;
+    return std::sqrt(q < 2 ? g.inv_mass[gi] : g.inv_inertia[gi]);
+  };
+  auto add = [&](int ga, int gb, Vec2 arm_a, Vec2 arm_b, Vec2 d, double k) {
+    const double ja[3] = {std::fabs(d.x) * scale(ga, 0), std::fabs(d.y) * scale(ga, 1),
+                          std::fabs(cross(arm_a, d)) * scale(ga, 2)};
+    const double jb[3] = {std::fabs(d.x) * scale(gb, 0), std::fabs(d.y) * scale(gb, 1),
+                          gb >= 0 ? std::fabs(cross(arm_b, d)) * scale(gb, 2) : 0.0};
+    const double l1 = ja[0] + ja[1] + ja[2] + jb[0] + jb[1] + jb[2];
+    for (int q = 0; q < 3; ++q) {
+      row[3 * ga + q] += k * ja[q] * l1;
+      if (gb >= 0) row[3 * gb + q] += k * jb[q] * l1;
+    }
+  };
+  for (const ElementPair& p : scene.pairs) {
+    if (!p.touching) continue;
+    Vec2 image;
+    const Vec2 sep = pair_separation(scene, p, image);
+    const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
+    add(f.grain_a, f.grain_b, f.arm_a, f.arm_b, f.n, kn);
+    add(f.grain_a, f.grain_b, f.arm_a, f.arm_b, f.t, ks);
+    ++count[f.grain_a];
+    ++count[f.grain_b];
+  }
+  for (const WallPair& p : scene.wall_pairs) {
+    if (!p.touching) continue;
+    const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));
+    add(f.grain, -1, f.arm, {}, f.n, kn);
+    add(f.grain, -1, f.arm, {}, f.t, ks);
+    ++count[f.grain];
+  }
+  // Grains without contacts: each element gets `assume_contacts` normal and tangential contacts
+  // with an identical grain, with every |J| entry at its bound (|d_x|, |d_y| <= 1,
+  // |arm x d| <= |offset| + r) at once: a bound, not a configuration.
+  const auto& el = scene.elements;
+  for (std::size_t i = 0; i < n && assume_contacts > 0.0; ++i) {
+    if (count[i] > 0) continue;
+    const int gi = static_cast<int>(i);
+    const int e0 = g.first_element[i], e1 = e0 + g.element_count[i];
+    for (int e = e0; e < e1; ++e) {
+      const double arm = std::hypot(el.ox[e], el.oy[e]) + el.radius[e];
+      const double ja[3] = {scale(gi, 0), scale(gi, 1), arm * scale(gi, 2)};
+      const double l1 = 2.0 * (ja[0] + ja[1] + ja[2]);
+      for (int q = 0; q < 3; ++q) row[3 * i + q] += assume_contacts * (kn + ks) * ja[q] * l1;
+    }
+  }
+  double omega2 = 0.0;
+  for (double r : row) omega2 = std::max(omega2, r);
+  if (omega2 <= 0.0) return std::numeric_limits<double>::infinity();
+  return 2.0 / std::sqrt(omega2);
+}
+
+void CriticalTimestep::setup(Scene& scene) {
+  const double crit = critical_timestep(scene, assume_);
+  if (!std::isfinite(crit)) throw std::runtime_error("critical_timestep: no grain can move, dt undefined");
+  scene.dt = safety_ * crit;
+}
+
+void CriticalTimestep::step(Scene& scene) {
+  if (interval_ <= 0 || scene.step == 0 || scene.step % interval_ != 0) return;
+  const double crit = critical_timestep(scene, assume_);
+  if (std::isfinite(crit)) scene.dt = safety_ * crit;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,40 @@
+// critical_timestep: sets dt = safety * dt_crit, with dt_crit from a rigorous bound on the highest
+// frequency of the linearised contact network, counting translation AND clump rotation.
+//
+// For each contact and direction d (n with kn, t with ks) the relative displacement is J u with
+// J = [-d, -(arm_a x d) | d, (arm_b x d)] over the two grains' (x, y, theta). The stiffness matrix is
+// K = sum k J^T J. The squared frequencies are the eigenvalues of M^-1/2 K M^-1/2, each below the
+// largest absolute row sum (Gershgorin). With J scaled by 1/sqrt(m) (translation) or 1/sqrt(I)
+// (rotation), the row of grain i, DOF q gets k |J_iq| (|J_a|_1 + |J_b|_1) from each contact; the
+// lever arms of elements far from the centroid enter through |arm x d|, which is what makes
+// elongated clumps rotation-limited. Exact for one disc on a wall (kn/m) and two equal discs (2kn/m). Central differences are stable for
+// dt < 2 / omega_max, so dt_crit = 2 / sqrt(max row sum).
+// Before contacts exist, each element is assumed to carry `contacts_per_element` contacts in the
+// worst direction for every DOF.
+// YADE: GlobalStiffnessTimeStepper (which ignores clump lever arms); LIGGGHTS: none (fix check/timestep/gran warns only).
+#pragma once
+
+#include "core/engine.hpp"
+
+namespace clump2d {
+
+struct Scene;
+
+// dt_crit (s) for the scene's current contacts (or the assumed ones when `assume_contacts` > 0 and
+// a grain has none), with the listed laws' kn, ks.
+double critical_timestep(const Scene& scene, double assume_contacts);
+
+class CriticalTimestep final : public Engine {
+ public:
+  explicit CriticalTimestep(ParamValues p);
+  static std::vector<ParamSpec> param_specs();
+  const char* type() const override { return "critical_timestep"; }
+  void setup(Scene& scene) override;
+  void step(Scene& scene) override;
+
+ private:
+  double safety_, assume_;
+  long long interval_;
+};
+
+}  // namespace clump2d

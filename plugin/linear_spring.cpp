@@ -1,0 +1,117 @@
+#include "plugin/linear_spring.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/scene.hpp"
+#include "plugin/contact_kinematics.hpp"
+
+namespace clump2d {
+
+LinearSpring::LinearSpring(ParamValues p)
+    : Engine(std::move(p)),
+      kn_(params_.number("kn")),
+      ks_(params_.number("ks")),
+      mu_(params_.number("mu")),
+      wall_mu_(params_.given("wall_mu") ? params_.number("wall_mu") : params_.number("mu")),
+      cohesion_(params_.given("cohesion") ? params_.number("cohesion") : 0.0),
+      cohesive_(params_.given("cohesion")) {}
+
+std::vector<ParamSpec> LinearSpring::param_specs() {
+  return {
+      positive("kn", "N/m^2 (N/m per m of thickness)", std::nullopt, "normal contact stiffness"),
+      positive("ks", "N/m^2 (N/m per m of thickness)", std::nullopt, "tangential contact stiffness"),
+      number("mu", "-", std::nullopt, 0.0, 100.0, "inter-element friction coefficient"),
+      optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
+      optional_number("cohesion", "N/m (per m of thickness)", 0.0, 1e300,
+                      "tensile strength of a formed contact and cohesive part of the shear limit (absent = no cohesion)"),
+  };
+}
+
+void LinearSpring::setup(Scene& scene) {
+  scene.stiffness.kn = std::max(scene.stiffness.kn, kn_);
+  scene.stiffness.ks = std::max(scene.stiffness.ks, ks_);
+}
+
+void LinearSpring::step(Scene& scene) {
+  if (cohesive_) run<true>(scene);
+  else run<false>(scene);
+}
+
+template <bool Cohesive>
+void LinearSpring::run(Scene& scene) {
+  const double dt = scene.dt;
+  const auto& radius = scene.elements.radius;
+  double friction_work = 0.0, elastic = 0.0, max_overlap = scene.max_overlap_ratio;
+
+  for (ElementPair& p : scene.pairs) {
+    Vec2 image;
+    const Vec2 sep = pair_separation(scene, p, image);
+    const double reach = radius[p.a] + radius[p.b];
+    const double d2 = dot(sep, sep);
+    const bool overlapping = d2 < reach * reach;
+    if (!overlapping && !(Cohesive && p.touching)) {
+      p.touching = 0;
+      p.shear_x = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    const double distance = std::sqrt(d2);
+    const PairFrame f = pair_frame(scene, p, sep, image, distance);
+    double fn = kn_ * f.overlap;
+    if (Cohesive && fn < -cohesion_) {  // the bond breaks: no force from now until it re-forms
+      p.touching = 0;
+      p.shear_x = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
+    const double limit = mu_ * std::max(fn, 0.0) + cohesion_;
+    if (std::fabs(fs) > limit) {
+      friction_work += 0.5 * (fs * fs - limit * limit) / ks_;
+      fs = std::copysign(limit, fs);
+    }
+    p.touching = 1;
+    p.shear_x = fs;
+    p.normal_force = fn;
+    p.shear_force = fs;
+    elastic += 0.5 * fn * fn / kn_ + 0.5 * fs * fs / ks_;
+    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
+    apply_pair_force(scene, f, fn * f.n + fs * f.t);
+  }
+
+  for (WallPair& p : scene.wall_pairs) {
+    const double distance = wall_gap(scene, p);
+    const double r = radius[p.element];
+    if (distance >= r && !(Cohesive && p.touching)) {
+      p.touching = 0;
+      p.shear_x = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    const WallFrame f = wall_frame(scene, p, distance);
+    const double fn = kn_ * f.overlap;
+    if (Cohesive && fn < -cohesion_) {
+      p.touching = 0;
+      p.shear_x = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    // The wall is body "a": the element's material point moves by v_rel relative to it, and the
+    // tangential force on the element opposes that motion.
+    double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
+    const double limit = wall_mu_ * std::max(fn, 0.0) + cohesion_;
+    if (std::fabs(fs) > limit) {
+      friction_work += 0.5 * (fs * fs - limit * limit) / ks_;
+      fs = std::copysign(limit, fs);
+    }
+    p.touching = 1;
+    p.shear_x = fs;
+    p.normal_force = fn;
+    p.shear_force = fs;
+    elastic += 0.5 * fn * fn / kn_ + 0.5 * fs * fs / ks_;
+    max_overlap = std::max(max_overlap, f.overlap / r);
+    apply_wall_force(scene, f, p.wall, fn * f.n + fs * f.t);
+  }
+  scene.energy.friction_dissipation += friction_work;
+  scene.elastic_energy += elastic;
+  scene.max_overlap_ratio = max_overlap;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,52 @@
+// The registry: one row per effect a scene may list. To add an effect, write its file pair in
+// plugin/ and add its row here; nothing else needs editing.
+#include "core/registry.hpp"
+
+#include "plugin/contact_dashpot.hpp"
+#include "plugin/critical_timestep.hpp"
+#include "plugin/global_damping.hpp"
+#include "plugin/gravity.hpp"
+#include "plugin/leapfrog.hpp"
+#include "plugin/linear_spring.hpp"
+#include "plugin/local_damping.hpp"
+#include "plugin/verlet_collider.hpp"
+
+namespace clump2d {
+
+namespace {
+template <class T>
+std::unique_ptr<Engine> make(ParamValues p) {
+  return std::make_unique<T>(std::move(p));
+}
+}  // namespace
+
+const std::vector<EngineInfo>& engine_registry() {
+  static const std::vector<EngineInfo> rows = {
+      {"verlet_collider", "collider", "element-pair neighbour list: cell list + Verlet skin, periodic images",
+       "YADE InsertionSortCollider; LIGGGHTS neighbor bin", &VerletCollider::param_specs, &make<VerletCollider>},
+      {"linear_spring", "law", "linear normal/tangential springs, Coulomb friction, optional cohesion (native frame)",
+       "YADE Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS gran hooke/stiffness", &LinearSpring::param_specs,
+       &make<LinearSpring>},
+      {"contact_dashpot", "damping", "normal and tangential viscous dashpots, fraction of critical",
+       "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs, &make<ContactDashpot>},
+      {"global_damping", "damping", "mass-proportional viscous damping alpha (1/s), as in BALL/DISC",
+       "YADE none; LIGGGHTS fix viscous", &GlobalDamping::param_specs, &make<GlobalDamping>},
+      {"local_damping", "damping", "Cundall local non-viscous damping lambda",
+       "YADE NewtonIntegrator(damping); LIGGGHTS none", &LocalDamping::param_specs, &make<LocalDamping>},
+      {"gravity", "field", "uniform gravitational acceleration", "YADE GravityEngine; LIGGGHTS fix gravity",
+       &Gravity::param_specs, &make<Gravity>},
+      {"leapfrog", "integrator", "central-difference Newton-Euler for x, y, theta of each grain; cell and walls move",
+       "YADE NewtonIntegrator; LIGGGHTS fix nve/sphere, fix rigid", &Leapfrog::param_specs, &make<Leapfrog>},
+      {"critical_timestep", "timestep", "dt = safety * critical timestep of translation and clump rotation",
+       "YADE GlobalStiffnessTimeStepper; LIGGGHTS none", &CriticalTimestep::param_specs, &make<CriticalTimestep>},
+  };
+  return rows;
+}
+
+const EngineInfo* find_engine(std::string_view name) {
+  for (const EngineInfo& row : engine_registry())
+    if (name == row.name) return &row;
+  return nullptr;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,249 @@
+#include "plugin/verlet_collider.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace clump2d {
+
+VerletCollider::VerletCollider(ParamValues p) : Engine(std::move(p)) {}
+
+std::vector<ParamSpec> VerletCollider::param_specs() {
+  return {
+      number("skin", "m", 0.0, 0.0, 1e9,
+             "Verlet distance added to the contact range; 0 = skin_factor times the largest element radius"),
+      number("skin_factor", "-", 0.3, 0.0, 10.0,
+             "skin as a fraction of the largest element radius when skin = 0", true),
+  };
+}
+
+void VerletCollider::setup(Scene& scene) {
+  max_radius_ = 0.0;
+  for (double r : scene.elements.radius) max_radius_ = std::max(max_radius_, r);
+  skin_ = params_.number("skin");
+  if (skin_ <= 0.0) skin_ = params_.number("skin_factor") * max_radius_;
+  scene.pairs_valid = false;
+  rebuild(scene);
+}
+
+void VerletCollider::step(Scene& scene) {
+  if (!scene.pairs_valid || needs_rebuild(scene)) rebuild(scene);
+}
+
+// A pair outside the list at the last rebuild was farther apart than r_a + r_b + skin. Its gap can
+// shrink by the two elements' non-affine displacements plus the cell's affine stretch of the
+// separation, (F - I) sep with F = H H0^-1 and |sep| >= the range; a rebuild before their sum
+// reaches the skin keeps every contact in the list (the Verlet condition).
+bool VerletCollider::needs_rebuild(const Scene& scene) const {
+  const auto& el = scene.elements;
+  const std::size_t n = el.size();
+  const Mat2 f = scene.cell.periodic ? scene.cell.h * ref_h_inverse_ : Mat2::identity();
+  const Mat2 strain = f - Mat2::identity();
+  double max_d2 = 0.0;
+  for (std::size_t e = 0; e < n; ++e) {
+    const Vec2 mapped = f * Vec2{ref_x_[e], ref_y_[e]};
+    const double dx = el.wx[e] - mapped.x, dy = el.wy[e] - mapped.y;
+    max_d2 = std::max(max_d2, dx * dx + dy * dy);
+  }
+  const double max_d = std::sqrt(max_d2);
+  const double frob = std::sqrt(strain.xx * strain.xx + strain.xy * strain.xy + strain.yx * strain.yx +
+                                strain.yy * strain.yy);
+  if (2.0 * max_d + frob * (2.0 * max_radius_ + skin_) >= skin_) return true;
+  double max_wall = 0.0;
+  for (std::size_t w = 0; w < scene.walls.size(); ++w) {
+    const Wall& wall = scene.walls[w];
+    max_wall = std::max(max_wall, std::fabs(dot(wall.point - ref_wall_points_[w], wall.normal)));
+  }
+  return !scene.walls.empty() && max_d + max_wall >= skin_;
+}
+
+// Brings every grain back into the periodic cell (reduced coordinates in [0,1)). Fluctuation
+// velocities are unchanged: images move with the cell.
+void VerletCollider::wrap_grains(Scene& scene) {
+  if (!scene.cell.periodic) return;
+  const Mat2 hinv = scene.cell.h.inverse();
+  auto& gr = scene.grains;
+  for (std::size_t g = 0; g < gr.size(); ++g) {
+    const Vec2 s = hinv * Vec2{gr.x[g], gr.y[g]};
+    const double kx = std::floor(s.x), ky = std::floor(s.y);
+    if (kx != 0.0 || ky != 0.0) {
+      const Vec2 shift = scene.image_offset(static_cast<int>(kx), static_cast<int>(ky));
+      gr.x[g] -= shift.x;
+      gr.y[g] -= shift.y;
+      scene.update_element_positions(g);
+    }
+  }
+}
+
+void VerletCollider::rebuild(Scene& scene) {
+  ++rebuilds_;
+  wrap_grains(scene);
+  const auto& el = scene.elements;
+  const int n = static_cast<int>(el.size());
+  const double range = 2.0 * max_radius_ + skin_;  // largest centre distance that can make a pair
+
+  // Cell list. Periodic: cells tile the unit square of reduced coordinates, with at least 3 per
+  // direction so each neighbour cell is visited once and each pair has a unique image. Open
+  // domain: cells tile the bounding box of the elements.
+  int nx = 1, ny = 1;
+  Mat2 to_reduced = Mat2::identity();
+  Vec2 origin{0.0, 0.0};
+  const bool periodic = scene.cell.periodic;
+  if (periodic) {
+    const Mat2& h = scene.cell.h;
+    const double area = std::fabs(h.det());
+    const double width_x = area / std::hypot(h.xy, h.yy);  // distance between the edges along column 1
+    const double width_y = area / std::hypot(h.xx, h.yx);
+    nx = static_cast<int>(std::floor(width_x / range));
+    ny = static_cast<int>(std::floor(width_y / range));
+    if (nx < 3 || ny < 3)
+      throw std::runtime_error("periodic cell too small for the largest element: each cell width must exceed 3 x (2 r_max + skin) = " +
+                               std::to_string(3 * range) + " m");
+    to_reduced = h.inverse();
+  } else if (n > 0) {
+    double x0 = el.wx[0], x1 = x0, y0 = el.wy[0], y1 = y0;
+    for (int e = 0; e < n; ++e) {
+      x0 = std::min(x0, el.wx[e]);
+      x1 = std::max(x1, el.wx[e]);
+      y0 = std::min(y0, el.wy[e]);
+      y1 = std::max(y1, el.wy[e]);
+    }
+    origin = {x0, y0};
+    // Cap the grid at ~4 cells per element so a few far-flung elements cannot blow up memory.
+    const double cap = std::sqrt(4.0 * n + 16.0);
+    nx = std::clamp(static_cast<int>((x1 - x0) / range) + 1, 1, static_cast<int>(cap));
+    ny = std::clamp(static_cast<int>((y1 - y0) / range) + 1, 1, static_cast<int>(cap));
+    const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
+    to_reduced = {1.0 / (sx * nx) * (x1 > x0 ? 1.0 : 0.0), 0.0, 0.0, 1.0 / (sy * ny) * (y1 > y0 ? 1.0 : 0.0)};
+  }
+  const int ncells = nx * ny;
+  cell_start_.assign(static_cast<std::size_t>(ncells), -1);
+  cell_next_.resize(static_cast<std::size_t>(n));
+  cell_of_.resize(static_cast<std::size_t>(n));
+  for (int e = n - 1; e >= 0; --e) {
+    const Vec2 s = to_reduced * (Vec2{el.wx[e], el.wy[e]} - origin);
+    int cx = static_cast<int>(std::floor(s.x * nx)), cy = static_cast<int>(std::floor(s.y * ny));
+    if (periodic) {
+      cx = ((cx % nx) + nx) % nx;
+      cy = ((cy % ny) + ny) % ny;
+    } else {
+      cx = std::clamp(cx, 0, nx - 1);
+      cy = std::clamp(cy, 0, ny - 1);
+    }
+    const int c = cy * nx + cx;
+    cell_of_[e] = c;
+    cell_next_[e] = cell_start_[c];
+    cell_start_[c] = e;
+  }
+
+  // Candidate pairs: every element against the 3x3 neighbourhood, keeping a < b. In the open domain
+  // elements beyond the capped grid fall into edge cells, so distance is always checked exactly.
+  new_pairs_.clear();
+  const auto& grain_of = el.grain;
+  for (int a = 0; a < n; ++a) {
+    const int ca = cell_of_[a];
+    const int cx = ca % nx, cy = ca / nx;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        int bx = cx + dx, by = cy + dy, ix = 0, iy = 0;
+        if (periodic) {
+          if (bx < 0) { bx += nx; ix = -1; }
+          if (bx >= nx) { bx -= nx; ix = 1; }
+          if (by < 0) { by += ny; iy = -1; }
+          if (by >= ny) { by -= ny; iy = 1; }
+        } else if (bx < 0 || bx >= nx || by < 0 || by >= ny) {
+          continue;
+        }
+        for (int b = cell_start_[by * nx + bx]; b >= 0; b = cell_next_[b]) {
+          if (b <= a || grain_of[a] == grain_of[b]) continue;
+          // The cell of b holds b's wrapped position; the image that is near a is b + H*(ix, iy)
+          // only if a's own reduced position is inside the cell, which wrap_grains ensures for
+          // grain centroids. Elements may stick out of the cell, so test the nearest image.
+          Vec2 sep = Vec2{el.wx[b], el.wy[b]} - Vec2{el.wx[a], el.wy[a]};
+          int best_x = 0, best_y = 0;
+          if (periodic) {
+            const Vec2 s = to_reduced * sep;
+            best_x = -static_cast<int>(std::lround(s.x));
+            best_y = -static_cast<int>(std::lround(s.y));
+            (void)ix;
+            (void)iy;
+            sep = sep + scene.image_offset(best_x, best_y);
+          }
+          const double reach = el.radius[a] + el.radius[b] + skin_;
+          if (dot(sep, sep) >= reach * reach) continue;
+          ElementPair p;
+          p.a = a;
+          p.b = b;
+          p.image_x = static_cast<std::int16_t>(best_x);
+          p.image_y = static_cast<std::int16_t>(best_y);
+          new_pairs_.push_back(p);
+        }
+      }
+    }
+  }
+  // With fewer than 3 cells (open domain) a neighbour cell can be visited twice: drop duplicates.
+  auto by_ab = [](const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; };
+  std::sort(new_pairs_.begin(), new_pairs_.end(), by_ab);
+  new_pairs_.erase(std::unique(new_pairs_.begin(), new_pairs_.end(),
+                               [](const ElementPair& l, const ElementPair& r) { return l.a == r.a && l.b == r.b; }),
+                   new_pairs_.end());
+
+  // Carry tangential-spring history of persisting pairs (both lists sorted by (a, b)).
+  {
+    std::size_t i = 0;
+    const auto& old = scene.pairs;
+    for (ElementPair& p : new_pairs_) {
+      while (i < old.size() && by_ab(old[i], p)) ++i;
+      if (i < old.size() && old[i].a == p.a && old[i].b == p.b) {
+        p.touching = old[i].touching;
+        p.shear_x = old[i].shear_x;
+        p.shear_y = old[i].shear_y;
+        p.normal_force = old[i].normal_force;
+        p.shear_force = old[i].shear_force;
+      }
+    }
+  }
+  scene.pairs.swap(new_pairs_);
+
+  // Element-wall candidates.
+  new_wall_pairs_.clear();
+  for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
+    const Wall& wall = scene.walls[w];
+    for (int e = 0; e < n; ++e) {
+      const double gap = dot(Vec2{el.wx[e], el.wy[e]} - wall.point, wall.normal) - el.radius[e];
+      if (gap < skin_) {
+        WallPair p;
+        p.element = e;
+        p.wall = w;
+        new_wall_pairs_.push_back(p);
+      }
+    }
+  }
+  auto by_ew = [](const WallPair& l, const WallPair& r) { return l.wall != r.wall ? l.wall < r.wall : l.element < r.element; };
+  {
+    std::size_t i = 0;
+    const auto& old = scene.wall_pairs;
+    for (WallPair& p : new_wall_pairs_) {
+      while (i < old.size() && by_ew(old[i], p)) ++i;
+      if (i < old.size() && old[i].wall == p.wall && old[i].element == p.element) {
+        p.touching = old[i].touching;
+        p.shear_x = old[i].shear_x;
+        p.shear_y = old[i].shear_y;
+        p.normal_force = old[i].normal_force;
+        p.shear_force = old[i].shear_force;
+      }
+    }
+  }
+  scene.wall_pairs.swap(new_wall_pairs_);
+
+  // Reference state for the next Verlet test.
+  ref_x_.assign(el.wx.begin(), el.wx.end());
+  ref_y_.assign(el.wy.begin(), el.wy.end());
+  ref_wall_points_.clear();
+  for (const Wall& w : scene.walls) ref_wall_points_.push_back(w.point);
+  ref_h_inverse_ = periodic ? scene.cell.h.inverse() : Mat2::identity();
+  scene.pairs_valid = true;
+}
+
+}  // namespace clump2d

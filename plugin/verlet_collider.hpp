@@ -1,0 +1,48 @@
+// verlet_collider: finds element pairs of different grains (and element-wall pairs) within
+// interaction range plus a Verlet skin, with a cell list in the periodic cell's reduced coordinates
+// (O(N) per rebuild), and rebuilds only when some element may have crossed half the skin.
+// YADE: InsertionSortCollider(verletDist); LIGGGHTS: neighbor ... bin + neigh_modify delay 0.
+#pragma once
+
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/math2.hpp"
+#include "core/scene.hpp"
+
+namespace clump2d {
+
+class VerletCollider final : public Engine {
+ public:
+  explicit VerletCollider(ParamValues p);
+  static std::vector<ParamSpec> param_specs();
+  const char* type() const override { return "verlet_collider"; }
+  void setup(Scene& scene) override;
+  void step(Scene& scene) override;
+
+  // Forces a rebuild now (the scene changed outside the normal motion). Public for tests.
+  void rebuild(Scene& scene);
+  long long rebuild_count() const { return rebuilds_; }
+
+ private:
+  bool needs_rebuild(const Scene& scene) const;
+  void wrap_grains(Scene& scene);
+
+  double skin_ = 0.0;      // m
+  double skin_factor_ = 0.0;
+  double max_radius_ = 0.0;
+  long long rebuilds_ = 0;
+
+  // Reference state at the last rebuild.
+  std::vector<double> ref_x_, ref_y_;  // element world positions, m
+  std::vector<Vec2> ref_wall_points_;
+  Mat2 ref_h_inverse_ = Mat2::identity();
+
+  // Scratch kept between rebuilds so a rebuild allocates nothing in steady state.
+  std::vector<int> cell_start_, cell_next_;
+  std::vector<int> cell_of_;
+  std::vector<ElementPair> new_pairs_;
+  std::vector<WallPair> new_wall_pairs_;
+};
+
+}  // namespace clump2d

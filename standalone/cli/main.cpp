@@ -1,0 +1,96 @@
+// clump2d command line: run scenes, list and document engines, and the shape tools.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/input_error.hpp"
+#include "core/registry.hpp"
+#include "core/runner.hpp"
+#include "core/scene_reader.hpp"
+
+using namespace clump2d;
+
+namespace {
+
+int print_help(const std::string& engine) {
+  if (engine.empty()) {
+    std::cout << "Engines a scene may list ([[engine]] type = \"...\"), by category:\n";
+    for (const EngineInfo& e : engine_registry())
+      std::cout << "  " << e.name << " [" << e.category << "]  " << e.doc << "\n      counterpart: " << e.counterpart
+                << "\n";
+    std::cout << "\n`clump2d help ENGINE` prints an engine's parameters; `clump2d help scene` the scene sections.\n";
+    return 0;
+  }
+  if (engine == "scene") {
+    std::cout << "[scene]\n" << format_param_table(scene_section_specs()) << "\n[cell]\n"
+              << format_param_table(cell_section_specs()) << "\n[[wall]]\n" << format_param_table(wall_section_specs())
+              << "\n[[grain]]  (elements = [[x, y, r], ...] in metres, world frame; required)\n"
+              << format_param_table(grain_section_specs());
+    return 0;
+  }
+  const EngineInfo* e = find_engine(engine);
+  if (!e) {
+    std::cerr << "clump2d: unknown engine '" << engine << "'; valid engines:";
+    for (const EngineInfo& row : engine_registry()) std::cerr << " " << row.name;
+    std::cerr << "\n";
+    return 2;
+  }
+  std::cout << e->name << " [" << e->category << "]: " << e->doc << "\n  counterpart: " << e->counterpart
+            << "\nparameters:\n" << format_param_table(e->params());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"clump2d: 2-D DEM of grains as rigid clumps of overlapping circles"};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "run a scene file; writes series.csv, summary.json, snapshots into --out");
+  std::string scene_path, out_dir = "out", from_state;
+  bool dry_run = false, resume = false, quiet = false, no_bar = false;
+  run->add_option("scene", scene_path, "scene file (TOML)")->required();
+  run->add_option("--out", out_dir, "output directory");
+  run->add_flag("--dry-run", dry_run, "validate the scene and print the pipeline it builds; run nothing");
+  run->add_option("--from", from_state, "start from a saved state (grains, cell, walls, contacts)");
+  run->add_flag("--resume", resume, "continue from the checkpoint in --out");
+  run->add_flag("--quiet", quiet, "no progress output");
+  run->add_flag("--no-bar", no_bar, "plain progress lines even on a terminal");
+
+  auto* help = app.add_subcommand("help", "list engines, or print one engine's parameters");
+  std::string help_engine;
+  help->add_option("engine", help_engine, "engine name, or `scene`");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*help) return print_help(help_engine);
+    if (*run) {
+      LoadedScene loaded = read_scene_file(scene_path);
+      if (dry_run) {
+        std::cout << "scene " << scene_path << ": " << loaded.scene.grains.size() << " grains, "
+                  << loaded.scene.elements.size() << " elements, " << loaded.scene.walls.size() << " walls, "
+                  << (loaded.scene.cell.periodic ? "periodic cell" : "no periodic cell") << "\npipeline:\n";
+        for (std::size_t i = 0; i < loaded.pipeline.size(); ++i) std::cout << "  " << i + 1 << ". " << loaded.pipeline[i] << "\n";
+        return 0;
+      }
+      RunOptions opt;
+      opt.out_dir = out_dir;
+      if (!from_state.empty()) opt.from_state = from_state;
+      opt.resume = resume;
+      opt.quiet = quiet;
+      opt.progress = no_bar ? 0 : -1;
+      const RunResult r = run_scene(loaded, opt);
+      (r.exit_code == 0 ? std::cout : std::cerr) << (r.exit_code == 0 ? "" : "clump2d: ") << r.message << "\n";
+      return r.exit_code;
+    }
+  } catch (const InputError& e) {
+    std::cerr << "clump2d: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "clump2d: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

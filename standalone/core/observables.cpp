@@ -1,0 +1,107 @@
+#include "core/observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace clump2d {
+
+void principal(double sxx, double syy, double sxy, double& s1, double& s3) {
+  const double c = 0.5 * (sxx + syy);
+  const double r = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+  s1 = c + r;
+  s3 = c - r;
+}
+
+namespace {
+const Wall* find_wall(const Scene& s, const char* name) {
+  for (const Wall& w : s.walls)
+    if (w.name == name) return &w;
+  return nullptr;
+}
+}  // namespace
+
+bool domain_size(const Scene& s, double& width, double& height) {
+  if (s.cell.periodic) {
+    width = std::hypot(s.cell.h.xx, s.cell.h.yx);
+    height = std::hypot(s.cell.h.xy, s.cell.h.yy);
+    return true;
+  }
+  const Wall *l = find_wall(s, "left"), *r = find_wall(s, "right"), *b = find_wall(s, "bottom"), *t = find_wall(s, "top");
+  if (l && r && b && t) {
+    width = dot(r->point - l->point, l->normal);
+    height = dot(t->point - b->point, b->normal);
+    return true;
+  }
+  width = height = 0.0;
+  return false;
+}
+
+Observation observe(const Scene& s, std::vector<long long>& scratch) {
+  Observation o;
+  const bool has_domain = domain_size(s, o.width, o.height);
+  o.area = s.cell.periodic ? std::fabs(s.cell.h.det()) : o.width * o.height;
+  const Vec2 ref = s.strain_reference;
+  if (has_domain && ref.x > 0 && ref.y > 0) {
+    o.eps_xx = -std::log(o.width / ref.x);
+    o.eps_yy = -std::log(o.height / ref.y);
+    o.eps_a = o.eps_yy;
+    o.eps_v = (o.area - ref.x * ref.y) / (ref.x * ref.y);
+  }
+  if (o.area > 0.0) {
+    // Love-Weber: sigma = (1/A) sum f (x) l with grain-centroid branch vectors, symmetrised (the
+    // antisymmetric part is the unbalanced contact torque, zero at equilibrium).
+    const Mat2& v = s.contact_virial;
+    o.sxx = v.xx / o.area;
+    o.syy = v.yy / o.area;
+    o.sxy = 0.5 * (v.xy + v.yx) / o.area;
+    double s1, s3;
+    principal(o.sxx, o.syy, o.sxy, s1, s3);
+    o.p = 0.5 * (s1 + s3);
+    o.q = 0.5 * (s1 - s3);
+    o.sin_phi = o.p > 0.0 ? o.q / o.p : 0.0;
+    double total = 0.0;
+    for (double a : s.grains.area) total += a;
+    o.solid_fraction = total / o.area;
+  }
+  if (has_domain && !s.cell.periodic) {
+    const Wall *l = nullptr, *b = nullptr;
+    for (const Wall& w : s.walls) {
+      if (w.name == "left") l = &w;
+      if (w.name == "bottom") b = &w;
+    }
+    // Force of the grains on the left wall is along -normal (pushing it outwards).
+    if (l && o.height > 0) o.sxx_wall = -dot(l->force, l->normal) / o.height;
+    if (b && o.width > 0) o.syy_wall = -dot(b->force, b->normal) / o.width;
+  }
+
+  // Coordination: distinct touching grain pairs.
+  scratch.clear();
+  double sum_contact = 0.0;
+  long long n_contacts = 0;
+  const auto& eg = s.elements.grain;
+  const long long ng = static_cast<long long>(s.grains.size());
+  for (const ElementPair& p : s.pairs) {
+    if (!p.touching) continue;
+    const long long a = eg[p.a], b = eg[p.b];
+    scratch.push_back(std::min(a, b) * ng + std::max(a, b));
+    sum_contact += std::hypot(p.normal_force, p.shear_force);
+    ++n_contacts;
+  }
+  std::sort(scratch.begin(), scratch.end());
+  const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
+  for (const WallPair& p : s.wall_pairs) {
+    if (!p.touching) continue;
+    sum_contact += std::hypot(p.normal_force, p.shear_force);
+    ++n_contacts;
+  }
+  o.coordination = ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
+  double sum_net = 0.0;
+  for (std::size_t g = 0; g < s.grains.size(); ++g) sum_net += std::hypot(s.grains.fx[g], s.grains.fy[g]);
+  o.unbalanced = (n_contacts > 0 && sum_contact > 0.0)
+                     ? (sum_net / static_cast<double>(ng)) / (sum_contact / static_cast<double>(n_contacts))
+                     : 0.0;
+  o.kinetic = s.kinetic_energy();
+  return o;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,37 @@
+// Macroscopic measures of the current state: Love-Weber stress, strains, coordination, unbalanced
+// force, solid fraction; the columns of series.csv.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/scene.hpp"
+
+namespace clump2d {
+
+struct Observation {
+  double eps_xx = 0, eps_yy = 0;  // logarithmic strain from the reference size, compression positive
+  double eps_a = 0;               // axial strain = eps_yy (the y axis is axial)
+  double eps_v = 0;               // (A - A_ref) / A_ref, dilation positive
+  double sxx = 0, syy = 0, sxy = 0;  // Love-Weber stress, Pa, compression positive
+  double p = 0, q = 0, sin_phi = 0;  // (s1 + s3)/2, (s1 - s3)/2, q/p
+  double sxx_wall = 0, syy_wall = 0;  // wall force / wall length, Pa (wall box only)
+  double coordination = 0;         // grain-grain contacts per grain (distinct touching grain pairs x 2 / N)
+  double unbalanced = 0;           // mean |net force on grain| / mean |element contact force|
+  double kinetic = 0;              // J/m
+  double solid_fraction = 0;       // sum of grain areas / domain area
+  double area = 0;                 // domain area, m^2
+  double width = 0, height = 0;    // domain size, m
+};
+
+// The domain: the periodic cell, or the box of walls named left/right/bottom/top. Returns false
+// (size 0) when the scene has neither (particle-level tests).
+bool domain_size(const Scene& scene, double& width, double& height);
+
+// `scratch` is reused between calls (no allocation in steady state).
+Observation observe(const Scene& scene, std::vector<long long>& scratch);
+
+// Principal stresses of a 2x2 symmetric tensor: s1 >= s3.
+void principal(double sxx, double syy, double sxy, double& s1, double& s3);
+
+}  // namespace clump2d

@@ -1,0 +1,86 @@
+#include "core/scene.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/engine.hpp"
+#include "geometry/disc_union.hpp"
+
+namespace clump2d {
+
+Scene::Scene() = default;
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+int Scene::add_grain(const std::vector<Circle>& world_circles, double rho, int type_index) {
+  if (world_circles.empty()) throw std::invalid_argument("a grain needs at least one element");
+  if (!(rho > 0.0) || !std::isfinite(rho)) throw std::invalid_argument("grain density must be positive");
+  const UnionProperties u = disc_union_properties(world_circles);
+  const int g = static_cast<int>(grains.size());
+  grains.x.push_back(u.centroid_x);
+  grains.y.push_back(u.centroid_y);
+  grains.theta.push_back(0.0);
+  grains.vx.push_back(0.0);
+  grains.vy.push_back(0.0);
+  grains.omega.push_back(0.0);
+  grains.fx.push_back(0.0);
+  grains.fy.push_back(0.0);
+  grains.torque.push_back(0.0);
+  const double m = rho * u.area;          // kg/m
+  const double j = rho * u.polar_moment;  // kg m^2/m
+  grains.mass.push_back(m);
+  grains.inertia.push_back(j);
+  grains.inv_mass.push_back(1.0 / m);
+  grains.inv_inertia.push_back(1.0 / j);
+  grains.blocked.push_back(0);
+  grains.area.push_back(u.area);
+  grains.first_element.push_back(static_cast<int>(elements.size()));
+  grains.element_count.push_back(static_cast<int>(world_circles.size()));
+  grains.type.push_back(type_index);
+  for (const Circle& c : world_circles) {
+    elements.grain.push_back(g);
+    elements.ox.push_back(c.x - u.centroid_x);
+    elements.oy.push_back(c.y - u.centroid_y);
+    elements.radius.push_back(c.r);
+    elements.wx.push_back(c.x);
+    elements.wy.push_back(c.y);
+  }
+  return g;
+}
+
+void Scene::update_element_positions(std::size_t g) {
+  const double c = std::cos(grains.theta[g]), s = std::sin(grains.theta[g]);
+  const int e0 = grains.first_element[g], e1 = e0 + grains.element_count[g];
+  for (int e = e0; e < e1; ++e) {
+    elements.wx[e] = grains.x[g] + c * elements.ox[e] - s * elements.oy[e];
+    elements.wy[e] = grains.y[g] + s * elements.ox[e] + c * elements.oy[e];
+  }
+}
+
+void Scene::update_all_element_positions() {
+  for (std::size_t g = 0; g < grains.size(); ++g) update_element_positions(g);
+}
+
+void Scene::reset_forces() {
+  std::fill(grains.fx.begin(), grains.fx.end(), 0.0);
+  std::fill(grains.fy.begin(), grains.fy.end(), 0.0);
+  std::fill(grains.torque.begin(), grains.torque.end(), 0.0);
+  for (Wall& w : walls) w.force = {};
+  contact_virial = Mat2::zero();
+  elastic_energy = 0.0;
+  max_overlap_ratio = 0.0;
+}
+
+double Scene::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t g = 0; g < grains.size(); ++g) {
+    const double m = (grains.blocked[g] & 3) ? 0.0 : grains.mass[g];
+    const double j = (grains.blocked[g] & 4) ? 0.0 : grains.inertia[g];
+    e += 0.5 * m * (grains.vx[g] * grains.vx[g] + grains.vy[g] * grains.vy[g]) +
+         0.5 * j * grains.omega[g] * grains.omega[g];
+  }
+  return e;
+}
+
+}  // namespace clump2d

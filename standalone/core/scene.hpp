@@ -1,0 +1,190 @@
+// The Scene: every piece of simulation state, reachable from the Scene& each engine is given.
+//
+// Layout follows the hot/cold split of Box2D v3: per-grain and per-element state in structure-of-
+// arrays form (contiguous doubles the kernels stream through), contacts as one contiguous vector of
+// small structs that the contact law reads and writes in one pass. Nothing here is allocated per
+// step: vectors are sized when the scene is built or the collider rebuilds, and keep their capacity.
+//
+// Units and the 2-D convention: SI throughout, and every extensive quantity is per unit thickness
+// of the 2-D slab (the scene's `thickness` t only converts to totals for reports and for 3-D codes):
+// mass kg/m, polar inertia kg m^2/m = kg m, force N/m, torque N m/m = N, stiffness (N/m)/m = N/m^2,
+// energy J/m. With t = 1 m (the default and the seed paper's convention) the per-unit-thickness and
+// the total values are the same numbers, so the paper's kn = 2.45e9 N/m is entered as is.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/math2.hpp"
+
+namespace clump2d {
+
+class Engine;
+
+// Per-grain state (a grain is one rigid clump of circular elements; index = grain id).
+struct GrainArrays {
+  std::vector<double> x, y;           // centroid of the disc union, m
+  std::vector<double> theta;          // orientation, rad
+  std::vector<double> vx, vy;         // centroid velocity, m/s (fluctuation part in a periodic cell)
+  std::vector<double> omega;          // spin, rad/s
+  std::vector<double> fx, fy;         // force, N/m (reset each step)
+  std::vector<double> torque;         // torque about the centroid, N m/m (reset each step)
+  std::vector<double> mass;           // kg/m  (rho * union area)
+  std::vector<double> inertia;        // kg m^2/m (rho * polar moment of the union about its centroid)
+  std::vector<double> inv_mass;       // 1/(kg/m); 0 where translation is blocked
+  std::vector<double> inv_inertia;    // 1/(kg m); 0 where rotation is blocked
+  std::vector<double> area;           // m^2, exact area of the disc union (cold: solid fraction)
+  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation
+  std::vector<int> first_element;     // elements of grain g are [first_element[g], first_element[g]+element_count[g])
+  std::vector<int> element_count;
+  std::vector<int> type;              // index into Scene::grain_type_names, -1 for a grain given element by element
+
+  std::size_t size() const { return x.size(); }
+};
+
+// Per-element state (a circular element belongs to exactly one grain).
+struct ElementArrays {
+  std::vector<int> grain;       // owning grain
+  std::vector<double> ox, oy;   // centre offset in the grain's body frame (origin at centroid), m
+  std::vector<double> radius;   // m
+  std::vector<double> wx, wy;   // world centre, m; derived from the grain after every position update
+
+  std::size_t size() const { return grain.size(); }
+};
+
+// An infinite straight wall: the half-plane behind `point` opposite to `normal` is solid.
+// Walls are bodies of infinite mass whose velocity is prescribed or set by a servo each step.
+struct Wall {
+  std::string name;
+  Vec2 point;           // a point on the wall line, m
+  Vec2 normal;          // unit normal pointing into the granular domain
+  Vec2 velocity;        // m/s
+  Vec2 force;           // force the grains exert on the wall this step, N/m
+  double friction = 0;  // unused by the core; laws read their own wall friction
+};
+
+// An element pair the collider found within interaction range (+ skin). Contiguous, 48 bytes:
+// the contact law streams through these once per step.
+struct ElementPair {
+  int a = 0, b = 0;                 // element indices, a < b, different grains
+  std::int16_t image_x = 0;         // periodic image of b: separation = x_b + H*(image) - x_a
+  std::int16_t image_y = 0;
+  std::uint32_t touching = 0;       // 1 while the elements overlap
+  double shear_x = 0.0;             // tangential spring history (law-defined meaning), N/m
+  double shear_y = 0.0;
+  double normal_force = 0.0;        // last normal force magnitude, N/m (for output/stress)
+  double shear_force = 0.0;         // last tangential force along t = perp(n), N/m
+};
+
+// An element near a wall.
+struct WallPair {
+  int element = 0;
+  int wall = 0;
+  std::uint32_t touching = 0;
+  std::uint32_t pad = 0;
+  double shear_x = 0.0, shear_y = 0.0;  // tangential history, N/m
+  double normal_force = 0.0, shear_force = 0.0;
+};
+
+// The periodic cell: columns of h are the edge vectors (m). The mean velocity gradient L (1/s)
+// moves every grain affinely (x_dot = L x + v_fluctuation) and deforms the cell: h_dot = L h.
+struct Cell {
+  bool periodic = false;
+  Mat2 h = Mat2::zero();
+  Mat2 h_initial = Mat2::zero();
+  Mat2 velocity_gradient = Mat2::zero();
+  double area() const { return h.det(); }
+};
+
+// Energy bookkeeping, J/m (per unit thickness), cumulative since the start of the run. Each engine
+// adds what it does; the balance boundary_work + gravity_work = elastic + kinetic + dissipations
+// holds to the integrator's accuracy and is checked by tests.
+struct EnergyLedger {
+  double boundary_work = 0.0;        // work of walls and of the cell deformation on the grains
+  double gravity_work = 0.0;
+  double friction_dissipation = 0.0; // Coulomb slip
+  double viscous_dissipation = 0.0;  // global mass-proportional damping
+  double local_damping_dissipation = 0.0;
+  double dashpot_dissipation = 0.0;
+};
+
+// Stiffness of the listed contact laws, for the critical timestep (N/m^2 per unit thickness).
+struct StiffnessHint {
+  double kn = 0.0;
+  double ks = 0.0;
+};
+
+struct Scene {
+  // Provenance.
+  std::string scene_file;
+  std::string scene_hash;  // SHA-256 of the scene file bytes
+  std::uint64_t seed = 0;
+
+  // Global settings.
+  double thickness = 1.0;  // m, for totals and 3-D mappings only
+  double density = 0.0;    // kg/m^3, default for grains
+  double dt = 0.0;         // s
+  double time = 0.0;       // s
+  std::int64_t step = 0;
+  std::int64_t max_steps = 0;
+
+  GrainArrays grains;
+  ElementArrays elements;
+  std::vector<Wall> walls;
+  Cell cell;
+
+  std::vector<ElementPair> pairs;
+  std::vector<WallPair> wall_pairs;
+  bool pairs_valid = false;  // false forces the collider to rebuild (after a restart, a wrap, ...)
+
+  // The sum over touching element pairs of f (on b) (x) l (branch from grain a's centroid to grain
+  // b's image centroid), N m/m, accumulated by the contact law each step for the Love stress and
+  // the cell's work; reset with the forces.
+  Mat2 contact_virial = Mat2::zero();
+  StiffnessHint stiffness;
+  Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
+  EnergyLedger energy;
+  double elastic_energy = 0.0;  // J/m stored in the contact springs now, summed by the laws each step
+
+  // Reference for the strain columns: domain size (m) at the start of the run, reset by a protocol
+  // at the start of shearing so that eps_a and eps_v count from there.
+  Vec2 strain_reference{0.0, 0.0};
+
+  // Stage bookkeeping for multi-stage protocols (biaxial test).
+  std::string stage = "run";
+  int stage_index = 0;
+  bool stop_requested = false;
+  std::string stop_reason;
+  double max_overlap_ratio = 0.0;  // largest overlap / smaller radius seen this step (set by laws)
+
+  // Grain type names (shape + fidelity) for the provenance of generated assemblies.
+  std::vector<std::string> grain_type_names;
+
+  std::vector<std::unique_ptr<Engine>> engines;
+
+  Scene();
+  ~Scene();
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+
+  // Appends one grain made of `world_circles` (centres in world coordinates at angle 0). The grain
+  // frame is put at the exact disc-union centroid; mass and inertia from the union (overlaps counted
+  // once) times `density` (kg/m^3). Returns the grain index.
+  int add_grain(const std::vector<struct Circle>& world_circles, double density, int type = -1);
+
+  // Recomputes element world positions of grain g (or all grains) from the grain state.
+  void update_element_positions(std::size_t g);
+  void update_all_element_positions();
+
+  // Image vector H*(ix, iy) of a periodic image, m (zero when not periodic).
+  Vec2 image_offset(int ix, int iy) const {
+    return {cell.h.xx * ix + cell.h.xy * iy, cell.h.yx * ix + cell.h.yy * iy};
+  }
+  void reset_forces();
+
+  double kinetic_energy() const;  // J/m, fluctuation translational + rotational
+};
+
+}  // namespace clump2d

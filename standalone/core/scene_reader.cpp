@@ -1,0 +1,341 @@
+#include "core/scene_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "core/input_error.hpp"
+#include "core/registry.hpp"
+#include "core/sha256.hpp"
+#include "geometry/disc_union.hpp"
+#if __has_include("shapes/assembly.hpp")
+#include "shapes/assembly.hpp"
+#define CLUMP2D_HAVE_ASSEMBLY 1
+#endif
+
+namespace clump2d {
+
+std::vector<ParamSpec> scene_section_specs() {
+  return {
+      choice("name", "scene", {}, "name of the case, copied to summary.json"),
+      integer("seed", 1, 0, 9.2e18, "seed of every random choice the scene makes (assembly generation)"),
+      positive("thickness", "m", 1.0, "slab thickness t: totals = per-unit-thickness values * t (3-D mappings)"),
+      positive("density", "kg/m^3", 2000.0, "grain density rho (mass per unit thickness = rho * area)"),
+      optional_number("dt", "s", 1e-300, 1e300, "fixed timestep; absent = set by a critical_timestep engine"),
+      integer("steps", std::nullopt, 1, 9.2e18, "maximum number of steps (a protocol may stop earlier)"),
+      integer("output_interval", 100, 1, 9.2e18, "steps between rows of series.csv"),
+      integer("checkpoint_interval", 0, 0, 9.2e18, "steps between checkpoints in the output directory (0 = none)"),
+      integer("progress_interval", 0, 0, 9.2e18, "steps between plain progress lines off a terminal (0 = every 10 %)"),
+      boolean("snapshots", true, "write VTK + state snapshots at the end of each stage"),
+      boolean("allow_initial_overlap", false, "accept grains that overlap at step 0 (else an error)"),
+  };
+}
+
+std::vector<ParamSpec> cell_section_specs() {
+  return {
+      boolean("periodic", true, "periodic boundary in x and y"),
+      vector2("size", "m", std::nullopt, "cell edge lengths [Lx, Ly] (absent: from the assembly)"),
+  };
+}
+
+std::vector<ParamSpec> wall_section_specs() {
+  return {
+      choice("name", "", {}, "wall name (left/right/bottom/top are the biaxial box walls)"),
+      vector2("point", "m", std::nullopt, "a point on the wall line"),
+      vector2("normal", "-", std::nullopt, "normal pointing into the grains (normalised on reading)"),
+      vector2("velocity", "m/s", Vec2{0.0, 0.0}, "prescribed wall velocity (a servo may change it)"),
+  };
+}
+
+std::vector<ParamSpec> grain_section_specs() {
+  return {
+      vector2("velocity", "m/s", Vec2{0.0, 0.0}, "initial centroid velocity"),
+      number("spin", "rad/s", 0.0, -1e300, 1e300, "initial angular velocity"),
+      optional_number("density", "kg/m^3", 1e-300, 1e300, "grain density (absent: [scene] density)"),
+      choice("blocked", "", {"", "x", "y", "r", "xy", "xr", "yr", "xyr"},
+             "blocked degrees of freedom: x, y translation, r rotation (velocity kept as given)"),
+      number("angle", "rad", 0.0, -1e300, 1e300, "initial rotation of the grain about its centroid"),
+  };
+}
+
+namespace {
+
+const toml::table* sub_table(const toml::table& root, const char* key, const std::string& file) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  const toml::table* t = n->as_table();
+  if (!t) throw InputError(file, key, "expected a table [" + std::string(key) + "]");
+  return t;
+}
+
+const toml::array* sub_array(const toml::table& root, const char* key, const std::string& file) {
+  const toml::node* n = root.get(key);
+  if (!n) return nullptr;
+  const toml::array* a = n->as_array();
+  if (!a || !a->is_array_of_tables()) throw InputError(file, key, "expected an array of tables [[" + std::string(key) + "]]");
+  return a;
+}
+
+std::vector<Circle> read_elements(const toml::node& node, const std::string& file, const std::string& key) {
+  const toml::array* arr = node.as_array();
+  if (!arr || arr->empty()) throw InputError(file, key, "expected a non-empty array of [x, y, r] triples (m)");
+  std::vector<Circle> out;
+  for (std::size_t i = 0; i < arr->size(); ++i) {
+    const toml::array* t = arr->get(i)->as_array();
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (!t || t->size() != 3) throw InputError(file, k, "expected [x, y, r] in metres");
+    double v[3];
+    for (int j = 0; j < 3; ++j) {
+      const toml::node* e = t->get(static_cast<std::size_t>(j));
+      if (auto d = e->value_exact<double>()) v[j] = *d;
+      else if (auto n = e->value_exact<int64_t>()) v[j] = static_cast<double>(*n);
+      else throw InputError(file, k, "expected numbers [x, y, r]");
+      if (!std::isfinite(v[j])) throw InputError(file, k, "value is not finite");
+    }
+    if (!(v[2] > 0.0)) throw InputError(file, k, "element radius must be positive, got " + std::to_string(v[2]));
+    out.push_back({v[0], v[1], v[2]});
+  }
+  return out;
+}
+
+// Largest overlap between elements of different grains, relative to the smaller radius; O(N) with
+// a uniform grid of the largest diameter.
+double initial_overlap(const Scene& s, int& ga, int& gb) {
+  const auto& el = s.elements;
+  const std::size_t n = el.size();
+  if (n < 2) return 0.0;
+  double rmax = 0.0, x0 = el.wx[0], x1 = x0, y0 = el.wy[0], y1 = y0;
+  for (std::size_t e = 0; e < n; ++e) {
+    rmax = std::max(rmax, el.radius[e]);
+    x0 = std::min(x0, el.wx[e]);
+    x1 = std::max(x1, el.wx[e]);
+    y0 = std::min(y0, el.wy[e]);
+    y1 = std::max(y1, el.wy[e]);
+  }
+  const double cs = 2.0 * rmax;
+  const long long cap = static_cast<long long>(std::sqrt(4.0 * n)) + 1;
+  const long long nx = std::clamp(static_cast<long long>((x1 - x0) / cs) + 1, 1LL, cap);
+  const long long ny = std::clamp(static_cast<long long>((y1 - y0) / cs) + 1, 1LL, cap);
+  const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
+  std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx * ny));
+  auto cell_of = [&](std::size_t e, long long& cx, long long& cy) {
+    cx = std::clamp(static_cast<long long>((el.wx[e] - x0) / sx), 0LL, nx - 1);
+    cy = std::clamp(static_cast<long long>((el.wy[e] - y0) / sy), 0LL, ny - 1);
+  };
+  for (std::size_t e = 0; e < n; ++e) {
+    long long cx, cy;
+    cell_of(e, cx, cy);
+    cells[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<int>(e));
+  }
+  double worst = 0.0;
+  const bool periodic = s.cell.periodic;
+  const Mat2 hinv = periodic ? s.cell.h.inverse() : Mat2::identity();
+  for (std::size_t e = 0; e < n; ++e) {
+    long long cx, cy;
+    cell_of(e, cx, cy);
+    // The periodic images are checked by a brute-force fallback when the grid is coarse; cells are
+    // sized for the open domain and wrap by nearest image.
+    for (long long dy = -1; dy <= 1; ++dy)
+      for (long long dx = -1; dx <= 1; ++dx) {
+        const long long bx = cx + dx, by = cy + dy;
+        if (bx < 0 || bx >= nx || by < 0 || by >= ny) continue;
+        for (int f : cells[static_cast<std::size_t>(by * nx + bx)]) {
+          if (static_cast<std::size_t>(f) <= e || el.grain[f] == el.grain[e]) continue;
+          Vec2 d{el.wx[f] - el.wx[e], el.wy[f] - el.wy[e]};
+          if (periodic) {
+            const Vec2 r = hinv * d;
+            d = d - s.image_offset(static_cast<int>(std::lround(r.x)), static_cast<int>(std::lround(r.y)));
+          }
+          const double ov = el.radius[e] + el.radius[f] - norm(d);
+          const double rel = ov / std::min(el.radius[e], el.radius[f]);
+          if (rel > worst) {
+            worst = rel;
+            ga = el.grain[e];
+            gb = el.grain[f];
+          }
+        }
+      }
+  }
+  return worst;
+}
+
+}  // namespace
+
+LoadedScene read_scene_text(const std::string& text, const std::string& origin,
+                            const std::filesystem::path& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& err) {
+    std::ostringstream o;
+    o << "TOML syntax error at line " << err.source().begin.line << ", column " << err.source().begin.column << ": "
+      << err.description();
+    throw InputError(origin, "", o.str());
+  }
+  const std::string& file = origin;
+  for (const auto& [k, v] : root) {
+    const std::string key(k.str());
+    static const char* known[] = {"scene", "cell", "wall", "grain", "assembly", "engine"};
+    if (std::none_of(std::begin(known), std::end(known), [&](const char* s) { return key == s; }))
+      throw InputError(file, key, "unknown section; valid: [scene], [cell], [[wall]], [[grain]], [assembly], [[engine]]");
+    (void)v;
+  }
+
+  LoadedScene out;
+  Scene& s = out.scene;
+  s.scene_file = origin;
+  s.scene_hash = sha256_hex(text);
+
+  const toml::table* scene_t = sub_table(root, "scene", file);
+  if (!scene_t) throw InputError(file, "scene", "missing [scene] section (needs at least `steps`)");
+  const ParamValues sp = parse_params(*scene_t, scene_section_specs(), file, "scene.");
+  out.settings.name = sp.string("name");
+  s.seed = static_cast<std::uint64_t>(sp.integer("seed"));
+  s.thickness = sp.number("thickness");
+  s.density = sp.number("density");
+  if (sp.given("dt")) s.dt = sp.number("dt");
+  s.max_steps = sp.integer("steps");
+  out.settings.output_interval = sp.integer("output_interval");
+  out.settings.checkpoint_interval = sp.integer("checkpoint_interval");
+  out.settings.progress_interval = sp.integer("progress_interval");
+  out.settings.snapshots = sp.boolean("snapshots");
+
+  // Grains given element by element.
+  if (const toml::array* grains = sub_array(root, "grain", file)) {
+    for (std::size_t i = 0; i < grains->size(); ++i) {
+      const toml::table& gt = *grains->get(i)->as_table();
+      const std::string prefix = "grain[" + std::to_string(i) + "].";
+      const toml::node* elements = gt.get("elements");
+      if (!elements) throw InputError(file, prefix + "elements", "required key is missing ([[x, y, r], ...] in metres)");
+      const std::vector<Circle> circles = read_elements(*elements, file, prefix + "elements");
+      const ParamValues gp = parse_params(gt, grain_section_specs(), file, prefix, {"elements"});
+      const double rho = gp.given("density") ? gp.number("density") : s.density;
+      const int g = s.add_grain(circles, rho);
+      const Vec2 v = gp.vector2("velocity");
+      s.grains.vx[g] = v.x;
+      s.grains.vy[g] = v.y;
+      s.grains.omega[g] = gp.number("spin");
+      s.grains.theta[g] = gp.number("angle");
+      const std::string& b = gp.string("blocked");
+      std::uint8_t mask = 0;
+      if (b.find('x') != std::string::npos) mask |= 1;
+      if (b.find('y') != std::string::npos) mask |= 2;
+      if (b.find('r') != std::string::npos) mask |= 4;
+      s.grains.blocked[g] = mask;
+      s.update_element_positions(static_cast<std::size_t>(g));
+    }
+  }
+
+  // Generated or saved assembly of shaped grains.
+  Vec2 assembly_cell{0.0, 0.0};
+#ifdef CLUMP2D_HAVE_ASSEMBLY
+  if (const toml::table* at = sub_table(root, "assembly", file)) {
+    const Assembly a = build_assembly(*at, base_dir, file);
+    std::vector<int> type_base;
+    for (const GrainType& t : a.types) s.grain_type_names.push_back(t.name);
+    for (const PlacedGrain& pg : a.grains) {
+      const GrainType& t = a.types[static_cast<std::size_t>(pg.type)];
+      std::vector<Circle> world;
+      world.reserve(t.circles.size());
+      const double c = std::cos(pg.angle), sn = std::sin(pg.angle);
+      for (const Circle& e : t.circles) world.push_back({pg.x + c * e.x - sn * e.y, pg.y + sn * e.x + c * e.y, e.r});
+      s.add_grain(world, s.density, pg.type);
+    }
+    assembly_cell = {a.cell_x, a.cell_y};
+  }
+#endif
+  if (s.grains.size() == 0) throw InputError(file, "grain", "the scene has no grains: give [[grain]] entries or an [assembly]");
+
+  // Periodic cell.
+  if (const toml::table* ct = sub_table(root, "cell", file)) {
+    const ParamValues cp = parse_params(*ct, cell_section_specs(), file, "cell.");
+    s.cell.periodic = cp.boolean("periodic");
+    Vec2 size = cp.has("size") ? cp.vector2("size") : assembly_cell;
+    if (!(size.x > 0.0) || !(size.y > 0.0))
+      throw InputError(file, "cell.size", "cell size must be positive (give [Lx, Ly] in metres, or an [assembly] that sets it)");
+    s.cell.h = {size.x, 0.0, 0.0, size.y};
+    s.cell.h_initial = s.cell.h;
+  }
+
+  // Walls.
+  if (const toml::array* walls = sub_array(root, "wall", file)) {
+    for (std::size_t i = 0; i < walls->size(); ++i) {
+      const std::string prefix = "wall[" + std::to_string(i) + "].";
+      const ParamValues wp = parse_params(*walls->get(i)->as_table(), wall_section_specs(), file, prefix);
+      Wall w;
+      w.name = wp.string("name").empty() ? "wall" + std::to_string(i) : wp.string("name");
+      w.point = wp.vector2("point");
+      const Vec2 n = wp.vector2("normal");
+      const double len = norm(n);
+      if (!(len > 0.0)) throw InputError(file, prefix + "normal", "wall normal must be non-zero");
+      w.normal = (1.0 / len) * n;
+      w.velocity = wp.vector2("velocity");
+      s.walls.push_back(w);
+    }
+  }
+
+  s.update_all_element_positions();
+  if (!sp.boolean("allow_initial_overlap")) {
+    int ga = -1, gb = -1;
+    const double ov = initial_overlap(s, ga, gb);
+    if (ov > 1e-9) {
+      std::ostringstream o;
+      o << "grains " << ga << " and " << gb << " overlap at the start by " << ov
+        << " of the smaller element radius (set scene.allow_initial_overlap = true to accept)";
+      throw InputError(file, "grain", o.str());
+    }
+  }
+
+  // Engines, in the listed order.
+  const toml::array* engines = sub_array(root, "engine", file);
+  if (!engines || engines->empty())
+    throw InputError(file, "engine", "the scene lists no engines: add [[engine]] tables (`clump2d help` lists them)");
+  for (std::size_t i = 0; i < engines->size(); ++i) {
+    const toml::table& et = *engines->get(i)->as_table();
+    const std::string prefix = "engine[" + std::to_string(i) + "].";
+    const auto type = et["type"].value<std::string>();
+    if (!type) throw InputError(file, prefix + "type", "each [[engine]] needs a string `type`");
+    const EngineInfo* info = find_engine(*type);
+    if (!info) {
+      std::string valid;
+      for (const auto& row : engine_registry()) valid += (valid.empty() ? "" : ", ") + std::string(row.name);
+      throw InputError(file, prefix + "type", "unknown engine '" + *type + "'; valid engines: " + valid);
+    }
+    ParamValues pv = parse_params(et, info->params(), file, prefix + *type + ".", {"type"});
+    out.pipeline.push_back(std::string(info->name) + "(" + pv.describe() + ")");
+    try {
+      s.engines.push_back(info->create(std::move(pv)));
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& err) {
+      throw InputError(file, prefix + *type, err.what());
+    }
+  }
+  // Structural checks that make a scene meaningless rather than merely unusual.
+  int integrators = 0;
+  bool has_timestepper = false;
+  for (const auto& e : s.engines) {
+    const std::string t = e->type();
+    if (t == "leapfrog") ++integrators;
+    if (t == "critical_timestep") has_timestepper = true;
+  }
+  if (integrators != 1)
+    throw InputError(file, "engine", "exactly one integrator (type = \"leapfrog\") must be listed, found " + std::to_string(integrators));
+  if (!sp.given("dt") && !has_timestepper)
+    throw InputError(file, "scene.dt", "no timestep: give scene.dt (s) or list a critical_timestep engine");
+  if (sp.given("dt") && has_timestepper)
+    throw InputError(file, "scene.dt", "both scene.dt and a critical_timestep engine set the timestep: keep one");
+  return out;
+}
+
+LoadedScene read_scene_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "", "cannot open scene file (missing or unreadable)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return read_scene_text(ss.str(), path.string(), path.parent_path());
+}
+
+}  // namespace clump2d

@@ -201,6 +201,8 @@ void VerletCollider::rebuild(Scene& scene) {
         p.shear_y = old[i].shear_y;
         p.normal_force = old[i].normal_force;
         p.shear_force = old[i].shear_force;
+        p.normal_x = old[i].normal_x;
+        p.normal_y = old[i].normal_y;
       }
     }
   }

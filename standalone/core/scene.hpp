@@ -65,7 +65,7 @@ struct Wall {
   double friction = 0;  // unused by the core; laws read their own wall friction
 };
 
-// An element pair the collider found within interaction range (+ skin). Contiguous, 48 bytes:
+// An element pair the collider found within interaction range (+ skin). Contiguous, 64 bytes:
 // the contact law streams through these once per step.
 struct ElementPair {
   int a = 0, b = 0;                 // element indices, a < b, different grains
@@ -76,6 +76,8 @@ struct ElementPair {
   double shear_y = 0.0;
   double normal_force = 0.0;        // last normal force magnitude, N/m (for output/stress)
   double shear_force = 0.0;         // last tangential force along t = perp(n), N/m
+  double normal_x = 0.0;            // contact normal of the previous step (laws that rotate a
+  double normal_y = 0.0;            // shear vector with it, e.g. yade_cundall_strack), -
 };
 
 // An element near a wall.
@@ -158,6 +160,9 @@ struct Scene {
   bool stop_requested = false;
   std::string stop_reason;
   double max_overlap_ratio = 0.0;  // largest overlap / smaller radius seen this step (set by laws)
+  // Inter-element friction coefficient that replaces every law's own mu while >= 0 (a protocol
+  // stage that compacts with low friction sets it each step; -1 = the laws use their mu).
+  double friction_override = -1.0;
 
   // Grain type names (shape + fidelity) for the provenance of generated assemblies.
   std::vector<std::string> grain_type_names;

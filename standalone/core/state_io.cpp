@@ -14,7 +14,7 @@ namespace clump2d {
 
 namespace {
 constexpr char kMagic[8] = {'C', 'L', 'U', 'M', 'P', '2', 'D', 'S'};
-constexpr std::uint64_t kVersion = 1;
+constexpr std::uint64_t kVersion = 2;  // 2: ElementPair gained normal_x, normal_y
 
 std::uint64_t fnv1a(const char* p, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;

@@ -43,6 +43,7 @@ void LinearSpring::run(Scene& scene) {
   const double dt = scene.dt;
   const auto& radius = scene.elements.radius;
   double friction_work = 0.0, elastic = 0.0, max_overlap = scene.max_overlap_ratio;
+  const double mu = scene.friction_override >= 0.0 ? scene.friction_override : mu_;
 
   for (ElementPair& p : scene.pairs) {
     Vec2 image;
@@ -64,7 +65,7 @@ void LinearSpring::run(Scene& scene) {
       continue;
     }
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
-    const double limit = mu_ * std::max(fn, 0.0) + cohesion_;
+    const double limit = mu * std::max(fn, 0.0) + cohesion_;
     if (std::fabs(fs) > limit) {
       friction_work += 0.5 * (fs * fs - limit * limit) / ks_;
       fs = std::copysign(limit, fs);

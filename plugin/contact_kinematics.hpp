@@ -109,13 +109,20 @@ inline void apply_pair_force(Scene& s, const PairFrame& fr, Vec2 f) {
   v.yy += f.y * fr.branch.y;
 }
 
-// Applies force f (N/m) on the element's grain and -f on the wall.
+// Applies force f (N/m) on the element's grain and -f on the wall. Adds -f (x) arm to the contact
+// virial: the Love stress of a wall box, -(1/A) sum over grains and their contacts of
+// f (x) (x_c - x_g), counts the wall contacts too (for a grain pair the two terms make f (x) l).
 inline void apply_wall_force(Scene& s, const WallFrame& fr, int wall, Vec2 f) {
   auto& gr = s.grains;
   gr.fx[fr.grain] += f.x;
   gr.fy[fr.grain] += f.y;
   gr.torque[fr.grain] += cross(fr.arm, f);
   s.walls[wall].force = s.walls[wall].force - f;
+  Mat2& v = s.contact_virial;
+  v.xx -= f.x * fr.arm.x;
+  v.xy -= f.x * fr.arm.y;
+  v.yx -= f.y * fr.arm.x;
+  v.yy -= f.y * fr.arm.y;
 }
 
 }  // namespace clump2d

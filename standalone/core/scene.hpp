@@ -143,7 +143,8 @@ struct Scene {
 
   // The sum over touching element pairs of f (on b) (x) l (branch from grain a's centroid to grain
   // b's image centroid), N m/m, accumulated by the contact law each step for the Love stress and
-  // the cell's work; reset with the forces.
+  // the cell's work, plus -f (x) arm (arm = contact point - centroid) for element-wall contacts so
+  // that a wall box's Love stress is complete; reset with the forces.
   Mat2 contact_virial = Mat2::zero();
   StiffnessHint stiffness;
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger

@@ -7,6 +7,7 @@
 #include "plugin/global_damping.hpp"
 #include "plugin/gravity.hpp"
 #include "plugin/leapfrog.hpp"
+#include "plugin/liggghts_hooke_stiffness.hpp"
 #include "plugin/linear_spring.hpp"
 #include "plugin/local_damping.hpp"
 #include "plugin/verlet_collider.hpp"
@@ -27,6 +28,10 @@ const std::vector<EngineInfo>& engine_registry() {
       {"linear_spring", "law", "linear normal/tangential springs, Coulomb friction, optional cohesion (native frame)",
        "YADE Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS gran hooke/stiffness", &LinearSpring::param_specs,
        &make<LinearSpring>},
+      {"liggghts_hooke_stiffness", "law",
+       "LIGGGHTS' hooke/stiffness + tangential history term by term (m_eff dashpot, projected shear displacement)",
+       "YADE none; LIGGGHTS pair gran model hooke/stiffness tangential history limitForce on",
+       &LiggghtsHookeStiffness::param_specs, &make<LiggghtsHookeStiffness>},
       {"contact_dashpot", "damping", "normal and tangential viscous dashpots, fraction of critical",
        "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs, &make<ContactDashpot>},
       {"global_damping", "damping", "mass-proportional viscous damping alpha (1/s), as in BALL/DISC",

@@ -8,6 +8,8 @@
 #include "core/registry.hpp"
 #include "core/runner.hpp"
 #include "core/scene_reader.hpp"
+#include "export_command.hpp"
+#include "shapes_command.hpp"
 
 using namespace clump2d;
 
@@ -61,6 +63,10 @@ int main(int argc, char** argv) {
   auto* help = app.add_subcommand("help", "list engines, or print one engine's parameters");
   std::string help_engine;
   help->add_option("engine", help_engine, "engine name, or `scene`");
+
+  // Subcommands that live in their own files (each registers its options and callback).
+  register_shapes_command(app);
+  register_export_command(app);
 
   CLI11_PARSE(app, argc, argv);
 

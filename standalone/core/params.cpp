@@ -44,7 +44,7 @@ ParamSpec choice(std::string name, std::string def, std::vector<std::string> cho
   s.name = std::move(name);
   s.kind = ParamKind::String;
   s.unit = std::string(1, '-');  // (GCC 12 -Wrestrict false positive on = "-")
-  if (!def.empty()) s.default_string = std::move(def);
+  s.default_string = std::move(def);  // every string key has a default ("" allowed)
   s.choices = std::move(choices);
   s.doc = std::move(doc);
   return s;

@@ -67,7 +67,7 @@ void LinearSpring::run(Scene& scene) {
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = mu * std::max(fn, 0.0) + cohesion_;
     if (std::fabs(fs) > limit) {
-      friction_work += 0.5 * (fs * fs - limit * limit) / ks_;
+      friction_work += limit * (std::fabs(fs) - limit) / ks_;  // slip x force carried
       fs = std::copysign(limit, fs);
     }
     p.touching = 1;
@@ -99,7 +99,7 @@ void LinearSpring::run(Scene& scene) {
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = wall_mu_ * std::max(fn, 0.0) + cohesion_;
     if (std::fabs(fs) > limit) {
-      friction_work += 0.5 * (fs * fs - limit * limit) / ks_;
+      friction_work += limit * (std::fabs(fs) - limit) / ks_;  // slip x force carried
       fs = std::copysign(limit, fs);
     }
     p.touching = 1;

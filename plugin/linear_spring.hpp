@@ -11,8 +11,9 @@
 //               Fs <- Fs - ks * (v_rel . t) * dt, with v_rel the relative velocity of the two
 //               material points at the contact point c (grain spins about their centroids).
 //   Coulomb     |Fs| <= mu * Fn + cohesion; beyond it Fs is set to the limit with its sign. The
-//               spring energy released, (Fs_trial^2 - limit^2) / (2 ks), is counted as friction
-//               dissipation: with the elastic energy Fs^2/(2 ks) this closes the discrete ledger.
+//               friction dissipation is the force carried times the slip, limit * (|Fs_trial| -
+//               limit) / ks (YADE's plasticDissipation): zero when mu = 0, where no tangential
+//               force ever acts (the spring energy of a trial force that never acted is not work).
 //   lever arm   force applied at c, at r - delta/2 from each element centre along n; torque on the
 //               grain = (c - centroid) x F.
 //   cohesion    (only when the key is given) a contact once formed carries tension up to

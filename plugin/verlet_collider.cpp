@@ -112,8 +112,10 @@ void VerletCollider::rebuild(Scene& scene) {
     origin = {x0, y0};
     // Cap the grid at ~4 cells per element so a few far-flung elements cannot blow up memory.
     const double cap = std::sqrt(4.0 * n + 16.0);
-    nx = std::clamp(static_cast<int>((x1 - x0) / range) + 1, 1, static_cast<int>(cap));
-    ny = std::clamp(static_cast<int>((y1 - y0) / range) + 1, 1, static_cast<int>(cap));
+    // floor(span / range) cells, not one more: a cell must be at least `range` wide, else the 3x3
+    // neighbourhood misses pairs two cells apart that are still within range.
+    nx = std::clamp(static_cast<int>((x1 - x0) / range), 1, static_cast<int>(cap));
+    ny = std::clamp(static_cast<int>((y1 - y0) / range), 1, static_cast<int>(cap));
     const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
     to_reduced = {1.0 / (sx * nx) * (x1 > x0 ? 1.0 : 0.0), 0.0, 0.0, 1.0 / (sy * ny) * (y1 > y0 ? 1.0 : 0.0)};
   }

@@ -116,8 +116,9 @@ double initial_overlap(const Scene& s, int& ga, int& gb) {
   }
   const double cs = 2.0 * rmax;
   const long long cap = static_cast<long long>(std::sqrt(4.0 * n)) + 1;
-  const long long nx = std::clamp(static_cast<long long>((x1 - x0) / cs) + 1, 1LL, cap);
-  const long long ny = std::clamp(static_cast<long long>((y1 - y0) / cs) + 1, 1LL, cap);
+  // At least one cell width `cs` per cell (floor, not floor + 1), else overlaps two cells apart are missed.
+  const long long nx = std::clamp(static_cast<long long>((x1 - x0) / cs), 1LL, cap);
+  const long long ny = std::clamp(static_cast<long long>((y1 - y0) / cs), 1LL, cap);
   const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx * ny));
   auto cell_of = [&](std::size_t e, long long& cx, long long& cy) {

@@ -1,0 +1,135 @@
+#include "cli/export_command.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/engine.hpp"
+#include "core/input_error.hpp"
+#include "core/runner.hpp"
+#include "core/scene_reader.hpp"
+#include "core/state_io.hpp"
+
+namespace clump2d {
+
+namespace {
+
+struct ExportArgs {
+  std::string scene;
+  std::string from;
+  std::string out = "-";
+  bool no_setup = false;
+};
+
+nlohmann::ordered_json engine_json(const Engine& e) {
+  nlohmann::ordered_json j;
+  j["type"] = e.type();
+  nlohmann::ordered_json p = nlohmann::ordered_json::object();
+  const ParamValues& v = e.params();
+  for (const auto& [k, x] : v.numbers) p[k] = x;
+  for (const auto& [k, s] : v.strings) p[k] = s;
+  for (const auto& [k, x] : v.vectors) p[k] = {x.x, x.y};
+  j["params"] = p;
+  j["given"] = v.given_keys;
+  return j;
+}
+
+nlohmann::ordered_json scene_json(const LoadedScene& loaded) {
+  const Scene& s = loaded.scene;
+  nlohmann::ordered_json j;
+  j["format"] = "clump2d-export-1";
+  j["scene_file"] = s.scene_file;
+  j["case_sha256"] = s.scene_hash;
+  j["name"] = loaded.settings.name;
+  j["seed"] = s.seed;
+  j["units"] = "SI per unit thickness (mass kg/m, inertia kg m, force N/m, stiffness N/m^2)";
+  j["thickness"] = s.thickness;
+  j["density"] = s.density;
+  j["dt"] = s.dt;
+  j["step"] = s.step;
+  j["time"] = s.time;
+  j["steps"] = s.max_steps;
+  j["output_interval"] = loaded.settings.output_interval;
+  j["cell"] = {{"periodic", s.cell.periodic},
+               {"h", {{s.cell.h.xx, s.cell.h.xy}, {s.cell.h.yx, s.cell.h.yy}}},
+               {"velocity_gradient",
+                {{s.cell.velocity_gradient.xx, s.cell.velocity_gradient.xy},
+                 {s.cell.velocity_gradient.yx, s.cell.velocity_gradient.yy}}}};
+  j["strain_reference"] = {s.strain_reference.x, s.strain_reference.y};
+  nlohmann::ordered_json walls = nlohmann::ordered_json::array();
+  for (const Wall& w : s.walls)
+    walls.push_back({{"name", w.name},
+                     {"point", {w.point.x, w.point.y}},
+                     {"normal", {w.normal.x, w.normal.y}},
+                     {"velocity", {w.velocity.x, w.velocity.y}}});
+  j["walls"] = walls;
+  const GrainArrays& g = s.grains;
+  const ElementArrays& el = s.elements;
+  nlohmann::ordered_json grains = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    nlohmann::ordered_json e = nlohmann::ordered_json::array();
+    for (int k = g.first_element[i]; k < g.first_element[i] + g.element_count[i]; ++k)
+      e.push_back({el.wx[k], el.wy[k], el.radius[k], el.ox[k], el.oy[k]});
+    grains.push_back({{"x", g.x[i]},
+                      {"y", g.y[i]},
+                      {"theta", g.theta[i]},
+                      {"vx", g.vx[i]},
+                      {"vy", g.vy[i]},
+                      {"omega", g.omega[i]},
+                      {"mass", g.mass[i]},
+                      {"inertia", g.inertia[i]},
+                      {"area", g.area[i]},
+                      {"blocked", g.blocked[i]},
+                      {"type", g.type[i]},
+                      {"elements", e}});
+  }
+  j["grain_element_columns"] = {"wx", "wy", "r", "ox", "oy"};
+  j["grains"] = grains;
+  nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
+  for (const ElementPair& p : s.pairs)
+    if (p.touching) pairs.push_back({p.a, p.b, p.image_x, p.image_y, p.shear_x, p.shear_y});
+  j["pair_columns"] = {"a", "b", "image_x", "image_y", "shear_x", "shear_y"};
+  j["touching_pairs"] = pairs;
+  nlohmann::ordered_json engines = nlohmann::ordered_json::array();
+  for (const auto& e : s.engines) engines.push_back(engine_json(*e));
+  j["engines"] = engines;
+  j["pipeline"] = loaded.pipeline;
+  return j;
+}
+
+}  // namespace
+
+void register_export_command(CLI::App& app) {
+  auto args = std::make_shared<ExportArgs>();
+  CLI::App* ex = app.add_subcommand(
+      "export", "write the scene as built (grains, exact masses/inertias, elements, cell, walls, engines) as JSON");
+  ex->add_option("scene", args->scene, "scene file (TOML)")->required();
+  ex->add_option("--from", args->from, "start from a saved state (as `run --from`)");
+  ex->add_option("--out", args->out, "output JSON file (- = standard output)");
+  ex->add_flag("--no-setup", args->no_setup, "do not set up the engines (dt stays as the scene gives it)");
+  ex->callback([args] {
+    try {
+      LoadedScene loaded = read_scene_file(args->scene);
+      if (!args->from.empty()) load_state_file(loaded.scene, args->from, false);
+      if (!args->no_setup) setup_engines(loaded.scene);
+      const std::string text = scene_json(loaded).dump(1) + "\n";
+      if (args->out == "-") {
+        std::cout << text;
+      } else {
+        write_file_atomic(args->out, text);
+      }
+    } catch (const InputError& e) {
+      std::cerr << "clump2d: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(2);
+    } catch (const CLI::Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::cerr << "clump2d: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+}
+
+}  // namespace clump2d

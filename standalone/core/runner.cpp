@@ -41,7 +41,7 @@ const char* kUnits = R"JSON({
   "kinetic": "J/m (per unit thickness; fluctuation)", "solid_fraction": "-", "elastic": "J/m",
   "boundary_work": "J/m (cumulative)", "gravity_work": "J/m", "friction_dissipation": "J/m",
   "viscous_dissipation": "J/m", "local_damping_dissipation": "J/m", "dashpot_dissipation": "J/m",
-  "energy_error": "- ((work in - stored - dissipated) / max(work in, stored, dissipated))",
+  "energy_error": "- ((initial + work in - stored - dissipated) / max(initial + work in, stored + dissipated))",
   "dt": "s", "max_overlap_ratio": "- (largest overlap / smaller radius this step)"
 })JSON";
 
@@ -53,7 +53,7 @@ struct Row {
 
 double energy_error(const Scene& s, double kinetic) {
   const EnergyLedger& e = s.energy;
-  const double in = e.boundary_work + e.gravity_work;
+  const double in = e.initial + e.boundary_work + e.gravity_work;
   const double out = s.elastic_energy + kinetic + e.friction_dissipation + e.viscous_dissipation +
                      e.local_damping_dissipation + e.dashpot_dissipation;
   const double scale = std::max({std::fabs(in), std::fabs(out), 1e-300});
@@ -158,6 +158,7 @@ void write_snapshot(const Scene& s, const std::filesystem::path& dir, const std:
 void setup_engines(Scene& scene) {
   for (auto& e : scene.engines) e->setup(scene);
   if (!(scene.dt > 0.0) || !std::isfinite(scene.dt)) throw std::runtime_error("timestep is not positive after setup");
+  if (scene.step == 0) scene.energy.initial = scene.kinetic_energy() + scene.elastic_energy;
   double w, h;
   if (scene.strain_reference.x <= 0.0 && domain_size(scene, w, h)) scene.strain_reference = {w, h};
 }

@@ -110,6 +110,7 @@ struct EnergyLedger {
   double viscous_dissipation = 0.0;  // global mass-proportional damping
   double local_damping_dissipation = 0.0;
   double dashpot_dissipation = 0.0;
+  double initial = 0.0;  // kinetic + elastic energy at the start of the run (a closed system keeps it)
 };
 
 // Stiffness of the listed contact laws, for the critical timestep (N/m^2 per unit thickness).

@@ -91,6 +91,7 @@ std::vector<std::uint8_t> StateReader::u8s() {
 }
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());  // as the shapes callers expect
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -135,7 +136,7 @@ void save_state_file(const Scene& s, const std::filesystem::path& path) {
   w.f64(s.strain_reference.y);
   const EnergyLedger& e = s.energy;
   for (double v : {e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation,
-                   e.local_damping_dissipation, e.dashpot_dissipation})
+                   e.local_damping_dissipation, e.dashpot_dissipation, e.initial})
     w.f64(v);
   w.u64(s.cell.periodic ? 1 : 0);
   write_mat(w, s.cell.h);
@@ -211,6 +212,7 @@ void load_state_file(Scene& s, const std::filesystem::path& path, bool with_engi
   e.viscous_dissipation = r.f64();
   e.local_damping_dissipation = r.f64();
   e.dashpot_dissipation = r.f64();
+  e.initial = r.f64();
   Cell cell;
   cell.periodic = r.u64() != 0;
   cell.h = read_mat(r);

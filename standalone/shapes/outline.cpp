@@ -241,19 +241,7 @@ Outline read_outline(const std::filesystem::path& file) {
   return out;
 }
 
-void write_file_atomic(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  std::random_device rd;
-  std::filesystem::path tmp = file;
-  tmp += ".tmp" + std::to_string(rd() % 1000000);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, file);
-}
+// write_file_atomic (declared in outline.hpp) is defined once, in core/state_io.cpp.
 
 void write_outline_csv(const Outline& outline, const std::filesystem::path& file, const std::string& comment) {
   std::ostringstream out;

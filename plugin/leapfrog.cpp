@@ -24,9 +24,16 @@ void Leapfrog::step(Scene& scene) {
   }
   scene.energy.boundary_work += boundary;
 
-  double gravity_work = 0.0;
+  // Gravity work and kinetic energy refer to t_n, the time of this step's forces and elastic
+  // energy: the work of the previous drift x_{n-1} -> x_n (none before the first step), and the
+  // time-centred 1/2 m v(n-1/2) . v(n+1/2). Then initial + gravity_work = kinetic + elastic holds
+  // exactly in free fall and to O(dt^2) in contact (with m g . v(n+1/2) dt and 1/2 m v(n+1/2)^2 it
+  // was off by O(dt) every step).
+  double gravity_work = 0.0, kinetic = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t blocked = g.blocked[i];
+    const double vx0 = g.vx[i], vy0 = g.vy[i], w0 = g.omega[i];
+    if (scene.step > 0) gravity_work += g.mass[i] * (scene.gravity.x * vx0 + scene.gravity.y * vy0) * dt;
     if (!(blocked & 1)) g.vx[i] += g.fx[i] * g.inv_mass[i] * dt;
     if (!(blocked & 2)) g.vy[i] += g.fy[i] * g.inv_mass[i] * dt;
     if (!(blocked & 4)) g.omega[i] += g.torque[i] * g.inv_inertia[i] * dt;
@@ -38,10 +45,15 @@ void Leapfrog::step(Scene& scene) {
     g.x[i] += dx;
     g.y[i] += dy;
     g.theta[i] += g.omega[i] * dt;
-    gravity_work += g.mass[i] * (scene.gravity.x * g.vx[i] + scene.gravity.y * g.vy[i]) * dt;
+    const double m = (blocked & 3) ? 0.0 : g.mass[i], j = (blocked & 4) ? 0.0 : g.inertia[i];  // as kinetic_energy()
+    kinetic += 0.5 * (m * (vx0 * g.vx[i] + vy0 * g.vy[i]) + j * w0 * g.omega[i]);
     scene.update_element_positions(i);
   }
   scene.energy.gravity_work += gravity_work;
+  scene.kinetic_centred = kinetic;
+  // The conserved total is kinetic_centred + elastic at t_0, known only once the laws have run
+  // (initial overlaps store energy too).
+  if (scene.step == 0) scene.energy.initial = kinetic + scene.elastic_energy;
   for (Wall& w : scene.walls) w.point = w.point + dt * w.velocity;
   if (periodic) scene.cell.h = scene.cell.h + dt * (l * scene.cell.h);
 }

@@ -54,6 +54,8 @@ struct Row {
 double energy_error(const Scene& s, double kinetic) {
   const EnergyLedger& e = s.energy;
   const double in = e.initial + e.boundary_work + e.gravity_work;
+  // After a step, the integrator's time-centred kinetic energy (at the time of elastic_energy).
+  if (s.step > 0) kinetic = s.kinetic_centred;
   const double out = s.elastic_energy + kinetic + e.friction_dissipation + e.viscous_dissipation +
                      e.local_damping_dissipation + e.dashpot_dissipation;
   const double scale = std::max({std::fabs(in), std::fabs(out), 1e-300});

@@ -151,6 +151,11 @@ struct Scene {
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
   EnergyLedger energy;
   double elastic_energy = 0.0;  // J/m stored in the contact springs now, summed by the laws each step
+  // Kinetic energy at the time t_n of this step's forces, 1/2 m v(n-1/2) . v(n+1/2) (J/m), set by
+  // the integrator: the value the ledger balances with elastic_energy (which is at x_n). Leapfrog
+  // conserves it plus the spring energy exactly for linear springs; kinetic_energy() of the stored
+  // half-step velocities is off by O(omega dt) relative while contacts are loaded.
+  double kinetic_centred = 0.0;
 
   // Reference for the strain columns: domain size (m) at the start of the run, reset by a protocol
   // at the start of shearing so that eps_a and eps_v count from there.

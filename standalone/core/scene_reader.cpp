@@ -34,10 +34,10 @@ std::vector<ParamSpec> scene_section_specs() {
 }
 
 std::vector<ParamSpec> cell_section_specs() {
-  return {
-      boolean("periodic", true, "periodic boundary in x and y"),
-      vector2("size", "m", std::nullopt, "cell edge lengths [Lx, Ly] (absent: from the assembly)"),
-  };
+  // size may be absent (taken from the [assembly]), so it is optional with no default.
+  ParamSpec size = vector2("size", "m", std::nullopt, "cell edge lengths [Lx, Ly] (absent: from the assembly)");
+  size.optional_no_default = true;
+  return {boolean("periodic", true, "periodic boundary in x and y"), size};
 }
 
 std::vector<ParamSpec> wall_section_specs() {

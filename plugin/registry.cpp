@@ -2,6 +2,7 @@
 // plugin/ and add its row here; nothing else needs editing.
 #include "core/registry.hpp"
 
+#include "plugin/biaxial_protocol.hpp"
 #include "plugin/contact_dashpot.hpp"
 #include "plugin/critical_timestep.hpp"
 #include "plugin/global_damping.hpp"
@@ -44,6 +45,10 @@ const std::vector<EngineInfo>& engine_registry() {
        "YADE NewtonIntegrator; LIGGGHTS fix nve/sphere, fix rigid", &Leapfrog::param_specs, &make<Leapfrog>},
       {"critical_timestep", "timestep", "dt = safety * critical timestep of translation and clump rotation",
        "YADE GlobalStiffnessTimeStepper; LIGGGHTS none", &CriticalTimestep::param_specs, &make<CriticalTimestep>},
+      {"biaxial_protocol", "controller",
+       "four-stage biaxial test: compact, equilibrate, consolidate (servo to sigma0), shear at constant axial rate",
+       "YADE PeriTriaxController / TriaxialStressController; LIGGGHTS fix deform / fix wall/gran + servo",
+       &BiaxialProtocol::param_specs, &make<BiaxialProtocol>},
   };
   return rows;
 }

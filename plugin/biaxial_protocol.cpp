@@ -1,0 +1,370 @@
+#include "plugin/biaxial_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "core/scene.hpp"
+#include "core/state_io.hpp"
+
+namespace clump2d {
+
+namespace {
+int stage_of(const std::string& name) {
+  for (int i = 0; i < 4; ++i)
+    if (name == BiaxialProtocol::kStageNames[i]) return i;
+  return 0;
+}
+double optional_or(const ParamValues& p, const char* key, double fallback) {
+  return p.given(key) ? p.number(key) : fallback;
+}
+}  // namespace
+
+BiaxialProtocol::BiaxialProtocol(ParamValues p)
+    : Engine(std::move(p)),
+      periodic_(params_.string("boundary") == "periodic"),
+      start_stage_(stage_of(params_.string("start_stage"))),
+      check_interval_(params_.integer("check_interval")),
+      stiffness_interval_(params_.integer("stiffness_interval")),
+      compact_rate_(params_.number("compact_rate")),
+      compact_p_(optional_or(params_, "compact_p", -1.0)),
+      compact_sf_(optional_or(params_, "compact_solid_fraction", -1.0)),
+      compact_steps_(params_.integer("compact_steps")),
+      eq_unbalanced_(params_.number("equilibrate_unbalanced")),
+      eq_steps_(params_.integer("equilibrate_steps")),
+      sigma0_(params_.number("sigma0")),
+      cons_tol_(params_.number("consolidate_tolerance")),
+      cons_unbalanced_(params_.number("consolidate_unbalanced")),
+      cons_steps_(params_.integer("consolidate_steps")),
+      cons_hold_(params_.integer("consolidate_hold")),
+      shear_rate_(params_.number("shear_rate")),
+      shear_strain_(params_.number("shear_strain")),
+      kinetic_(params_.boolean("kinetic_stress")),
+      wall_control_(params_.string("wall_stress") == "wall_force") {
+  const char* mu_keys[4] = {"compact_mu", "equilibrate_mu", "consolidate_mu", "shear_mu"};
+  for (int i = 0; i < 4; ++i) mu_[i] = optional_or(params_, mu_keys[i], -1.0);
+  ServoSettings s;
+  s.gain = params_.number("servo_gain");
+  s.integral_gain = optional_or(params_, "servo_integral_gain", -1.0);
+  s.max_rate = params_.number("servo_max_rate");
+  servo_x_ = StressServo(s);
+  servo_y_ = StressServo(s);
+}
+
+std::vector<ParamSpec> BiaxialProtocol::param_specs() {
+  const double inf = 1e300;
+  return {
+      choice("boundary", "periodic", {"periodic", "walls"},
+             "periodic cell driven by its velocity gradient, or the box of walls left/right/bottom/top"),
+      choice("start_stage", "compact", {"compact", "equilibrate", "consolidate", "shear"},
+             "first stage to run (e.g. consolidate or shear when starting --from a saved state)"),
+      integer("check_interval", 100, 1, 1e12, "steps between checks of the unbalanced-force criteria (O(N) each)"),
+      integer("stiffness_interval", 10, 1, 1e12, "steps between updates of the servo's stiffness estimate (O(contacts))"),
+      positive("compact_rate", "1/s", 2.0, "stage 1: isotropic compression strain rate of both axes"),
+      integer("compact_steps", 200000, 0, 1e12, "stage 1: step cap"),
+      optional_number("compact_p", "Pa", 0.0, inf, "stage 1: stop when the mean Love stress reaches this"),
+      optional_number("compact_solid_fraction", "-", 0.0, 1.0, "stage 1: stop when the solid fraction reaches this"),
+      optional_number("compact_mu", "-", 0.0, 100.0, "stage 1: inter-element friction (absent = the law's mu)"),
+      number("equilibrate_unbalanced", "-", 0.01, 0.0, 1.0, "stage 2: unbalanced-force ratio to reach"),
+      integer("equilibrate_steps", 50000, 0, 1e12, "stage 2: step cap"),
+      optional_number("equilibrate_mu", "-", 0.0, 100.0, "stage 2: friction (absent = the law's mu)"),
+      positive("sigma0", "Pa", 1e6, "stages 3-4: isotropic confining stress (paper: 0.1-4 MPa)"),
+      positive("consolidate_tolerance", "-", 0.01, "stage 3: |sigma_ii / sigma0 - 1| to reach on both axes"),
+      number("consolidate_unbalanced", "-", 0.01, 0.0, 1.0, "stage 3: unbalanced-force ratio to reach as well"),
+      integer("consolidate_steps", 200000, 0, 1e12, "stage 3: step cap"),
+      integer("consolidate_hold", 3, 1, 1e9, "stage 3: consecutive checks that must meet the criteria"),
+      optional_number("consolidate_mu", "-", 0.0, 100.0, "stage 3: friction (absent = the law's mu)"),
+      positive("shear_rate", "1/s", 0.5,
+               "stage 4: axial compression strain rate; keep I = rate d sqrt(rho/sigma0) < 1e-3 (printed)"),
+      number("shear_strain", "-", 0.2, 0.0, 2.0, "stage 4: axial strain (log, from the start of shear) that ends the test",
+             true),
+      optional_number("shear_mu", "-", 0.0, 100.0, "stage 4: friction (absent = the law's mu)"),
+      number("servo_gain", "-", 0.05, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
+             true),
+      optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
+      positive("servo_max_rate", "1/s", 2.0, "servo: largest |strain rate| it may impose (rate limit)"),
+      boolean("kinetic_stress", false, "add the kinetic term (1/A) sum m v (x) v to the stress the servo reads"),
+      choice("wall_stress", "wall_force", {"wall_force", "love"},
+             "walls: the servo reads the wall force / length (default) or the Love stress of the box"),
+  };
+}
+
+Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) const {
+  if (!periodic_ && wall_control_) return wall_stress(scene, box_);
+  return love_stress(scene, area, kinetic_);
+}
+
+double BiaxialProtocol::solid_fraction(const Scene& scene, double area) const {
+  double total = 0.0;
+  for (double a : scene.grains.area) total += a;
+  return area > 0.0 ? total / area : 0.0;
+}
+
+void BiaxialProtocol::setup(Scene& scene) {
+  if (periodic_ && !scene.cell.periodic)
+    throw std::runtime_error("biaxial_protocol: boundary = \"periodic\" needs a periodic [cell]");
+  if (!periodic_ && scene.cell.periodic)
+    throw std::runtime_error("biaxial_protocol: boundary = \"walls\" cannot run in a periodic cell (set [cell] periodic = false or drop it)");
+  box_ = find_wall_box(scene);
+  if (!periodic_ && !box_.complete()) {
+    if (box_.left >= 0 || box_.right >= 0 || box_.bottom >= 0 || box_.top >= 0)
+      throw std::runtime_error("biaxial_protocol: walls named left, right, bottom and top are all needed (or none, to have them placed around the grains)");
+    // No box in the scene: close the grains' bounding box with four frictionless walls.
+    const auto& el = scene.elements;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (std::size_t e = 0; e < el.size(); ++e) {
+      x0 = std::min(x0, el.wx[e] - el.radius[e]);
+      x1 = std::max(x1, el.wx[e] + el.radius[e]);
+      y0 = std::min(y0, el.wy[e] - el.radius[e]);
+      y1 = std::max(y1, el.wy[e] + el.radius[e]);
+    }
+    auto add = [&](const char* name, Vec2 point, Vec2 normal) {
+      Wall w;
+      w.name = name;
+      w.point = point;
+      w.normal = normal;
+      scene.walls.push_back(w);
+    };
+    add("left", {x0, 0.0}, {1.0, 0.0});
+    add("right", {x1, 0.0}, {-1.0, 0.0});
+    add("bottom", {0.0, y0}, {0.0, 1.0});
+    add("top", {0.0, y1}, {0.0, -1.0});
+    box_ = find_wall_box(scene);
+    scene.pairs_valid = false;
+  }
+  if (!periodic_) {
+    auto expect = [&](int i, Vec2 n, const char* name) {
+      const Vec2 m = scene.walls[static_cast<std::size_t>(i)].normal;
+      if (std::fabs(m.x - n.x) > 1e-9 || std::fabs(m.y - n.y) > 1e-9)
+        throw std::runtime_error(std::string("biaxial_protocol: wall '") + name + "' must have normal (" +
+                                 std::to_string(n.x) + ", " + std::to_string(n.y) + ")");
+    };
+    expect(box_.left, {1, 0}, "left");
+    expect(box_.right, {-1, 0}, "right");
+    expect(box_.bottom, {0, 1}, "bottom");
+    expect(box_.top, {0, -1}, "top");
+  }
+
+  // Inertial number of the shear stage, I = rate d sqrt(rho / sigma0), with d the mean
+  // area-equivalent grain diameter and rho the grain density (MiDi 2004; quasi-static below 1e-3).
+  const auto& g = scene.grains;
+  double dsum = 0.0, mass = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    dsum += std::sqrt(4.0 * g.area[i] / M_PI);
+    mass += g.mass[i];
+    area += g.area[i];
+  }
+  mean_diameter_ = g.size() ? dsum / static_cast<double>(g.size()) : 0.0;
+  bulk_density_ = area > 0.0 ? mass / area : 0.0;
+  inertial_number_ = shear_rate_ * mean_diameter_ * std::sqrt(bulk_density_ / sigma0_);
+  std::fprintf(stderr, "biaxial_protocol: inertial number of the shear stage I = %.3g (rate %.3g 1/s, d %.3g m, rho %.4g kg/m^3, sigma0 %.3g Pa)\n",
+               inertial_number_, shear_rate_, mean_diameter_, bulk_density_, sigma0_);
+  if (inertial_number_ > 1e-3)
+    std::fprintf(stderr, "biaxial_protocol: WARNING: I = %.3g > 1e-3, the shear is not quasi-static; lower shear_rate\n",
+                 inertial_number_);
+
+  if (stage_ < 0) enter(scene, start_stage_, "");
+}
+
+void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_of_previous) {
+  if (stage_ >= 0) {
+    StageRecord& r = records_[stage_];
+    r.end_step = scene.step;
+    r.end_reason = reason_of_previous;
+  }
+  stage_ = stage;
+  stage_steps_ = 0;
+  hold_ = 0;
+  records_[stage].start_step = scene.step;
+  scene.stage = kStageNames[stage];
+  scene.stage_index = stage;
+  if (stage == Consolidate) {
+    servo_x_.reset();
+    servo_y_.reset();
+  }
+  if (stage == Shear) {
+    // Strains of the test count from here: eps_a and eps_v in series.csv and the summary.
+    const Vec2 size = biaxial_domain(scene, box_);
+    scene.strain_reference = size;
+    shear_start_solid_fraction_ = solid_fraction(scene, size.x * size.y);
+    servo_y_.reset();
+    err_max_ = err_max_settled_ = err_sum_ = err_sq_ = 0.0;
+    err_n_ = 0;
+  }
+}
+
+void BiaxialProtocol::apply_rates(Scene& scene) {
+  if (periodic_) {
+    // Compression positive rates shrink the cell: L = diag(-rate_x, -rate_y), no rotation/shear.
+    scene.cell.velocity_gradient = {-rate_x_, 0.0, 0.0, -rate_y_};
+    return;
+  }
+  const Vec2 size = biaxial_domain(scene, box_);
+  auto& w = scene.walls;
+  w[static_cast<std::size_t>(box_.left)].velocity = {0.5 * rate_x_ * size.x, 0.0};
+  w[static_cast<std::size_t>(box_.right)].velocity = {-0.5 * rate_x_ * size.x, 0.0};
+  w[static_cast<std::size_t>(box_.bottom)].velocity = {0.0, 0.5 * rate_y_ * size.y};
+  w[static_cast<std::size_t>(box_.top)].velocity = {0.0, -0.5 * rate_y_ * size.y};
+}
+
+void BiaxialProtocol::step(Scene& scene) {
+  const Vec2 size = biaxial_domain(scene, box_);
+  const double area = periodic_ ? std::fabs(scene.cell.h.det()) : size.x * size.y;
+  const Stress2 s = controlled_stress(scene, area);
+  const bool check = (stage_steps_ % check_interval_) == 0 && stage_steps_ > 0;
+  if (check) last_unbalanced_ = unbalanced_ratio(scene);
+  auto finish = [&](const char* reason) {
+    StageRecord& r = records_[stage_];
+    r.p_end = s.mean();
+    r.solid_fraction_end = solid_fraction(scene, area);
+    r.unbalanced_end = unbalanced_ratio(scene);
+    if (stage_ < Shear) enter(scene, stage_ + 1, reason);
+  };
+
+  // Stage transitions, on this step's forces.
+  switch (stage_) {
+    case Compact:
+      if (compact_p_ >= 0.0 && s.mean() >= compact_p_) finish("mean stress reached compact_p");
+      else if (compact_sf_ >= 0.0 && solid_fraction(scene, area) >= compact_sf_) finish("solid fraction reached");
+      else if (stage_steps_ >= compact_steps_) finish("compact_steps done");
+      break;
+    case Equilibrate:
+      if (check && last_unbalanced_ <= eq_unbalanced_) finish("unbalanced ratio below tolerance");
+      else if (stage_steps_ >= eq_steps_) finish("step cap (equilibrate_steps) reached");
+      break;
+    case Consolidate:
+      if (check) {
+        const bool ok = std::fabs(s.xx / sigma0_ - 1.0) <= cons_tol_ && std::fabs(s.yy / sigma0_ - 1.0) <= cons_tol_ &&
+                        last_unbalanced_ <= cons_unbalanced_;
+        hold_ = ok ? hold_ + 1 : 0;
+        if (hold_ >= cons_hold_) finish("sigma0 reached within tolerance");
+      }
+      if (stage_ == Consolidate && stage_steps_ >= cons_steps_) finish("step cap (consolidate_steps) reached");
+      break;
+    case Shear: {
+      const Vec2 ref = scene.strain_reference;
+      const double eps_a = ref.y > 0.0 ? -std::log(size.y / ref.y) : 0.0;
+      if (eps_a >= shear_strain_ && !scene.stop_requested) {
+        finish("axial strain reached shear_strain");
+        records_[Shear].end_step = scene.step;
+        records_[Shear].end_reason = "axial strain reached shear_strain";
+        scene.stop_requested = true;
+        scene.stop_reason = "biaxial_protocol: eps_a reached shear_strain";
+      }
+      // Servo error of the lateral stress (the quantity the servo holds), per step.
+      if (stage_steps_ > 0) {
+        const double err = std::fabs(s.xx / sigma0_ - 1.0);
+        err_max_ = std::max(err_max_, err);
+        if (eps_a >= 0.01) err_max_settled_ = std::max(err_max_settled_, err);
+        err_sum_ += err;
+        err_sq_ += err * err;
+        ++err_n_;
+      }
+      break;
+    }
+  }
+  scene.friction_override = mu_[stage_];
+
+  // Strain rates of this step for the (possibly new) stage.
+  if (stage_ >= Consolidate && (stage_steps_ % stiffness_interval_ == 0 || !(stiffness_.x > 0.0)))
+    stiffness_ = servo_stiffness(scene, box_, periodic_);
+  switch (stage_) {
+    case Compact:
+      rate_x_ = rate_y_ = compact_rate_;
+      break;
+    case Equilibrate:
+      rate_x_ = rate_y_ = 0.0;
+      break;
+    case Consolidate:
+      rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
+      rate_y_ = servo_y_.rate(sigma0_, s.yy, stiffness_.y, scene.dt);
+      break;
+    case Shear:
+      rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
+      rate_y_ = shear_rate_;
+      break;
+  }
+  if (scene.stop_requested) rate_x_ = rate_y_ = 0.0;
+  apply_rates(scene);
+  ++stage_steps_;
+}
+
+void BiaxialProtocol::save_state(StateWriter& w) const {
+  w.i64(stage_);
+  w.i64(stage_steps_);
+  w.i64(hold_);
+  servo_x_.save(w);
+  servo_y_.save(w);
+  for (double v : {stiffness_.x, stiffness_.y, rate_x_, rate_y_, err_max_, err_max_settled_, err_sum_, err_sq_,
+                   last_unbalanced_, shear_start_solid_fraction_})
+    w.f64(v);
+  w.i64(err_n_);
+  for (const StageRecord& r : records_) {
+    w.i64(r.start_step);
+    w.i64(r.end_step);
+    w.str(r.end_reason);
+    w.f64(r.p_end);
+    w.f64(r.solid_fraction_end);
+    w.f64(r.unbalanced_end);
+  }
+}
+
+void BiaxialProtocol::load_state(StateReader& r) {
+  stage_ = static_cast<int>(r.i64());
+  stage_steps_ = r.i64();
+  hold_ = r.i64();
+  servo_x_.load(r);
+  servo_y_.load(r);
+  for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_,
+                    &err_sq_, &last_unbalanced_, &shear_start_solid_fraction_})
+    *v = r.f64();
+  err_n_ = r.i64();
+  for (StageRecord& rec : records_) {
+    rec.start_step = r.i64();
+    rec.end_step = r.i64();
+    rec.end_reason = r.str();
+    rec.p_end = r.f64();
+    rec.solid_fraction_end = r.f64();
+    rec.unbalanced_end = r.f64();
+  }
+}
+
+std::string BiaxialProtocol::summary_json() const {
+  nlohmann::ordered_json j;
+  j["boundary"] = periodic_ ? "periodic" : "walls";
+  j["sigma0_Pa"] = sigma0_;
+  j["shear_rate_per_s"] = shear_rate_;
+  j["mean_grain_diameter_m"] = mean_diameter_;
+  j["inertial_number"] = inertial_number_;
+  j["inertial_number_ok"] = inertial_number_ <= 1e-3;
+  j["final_stage"] = kStageNames[stage_ < 0 ? 0 : stage_];
+  j["solid_fraction_at_shear_start"] = shear_start_solid_fraction_;
+  if (err_n_ > 0) {
+    j["servo_max_rel_error_shear"] = err_max_;
+    j["servo_max_rel_error_shear_after_1pct"] = err_max_settled_;
+    j["servo_mean_rel_error_shear"] = err_sum_ / static_cast<double>(err_n_);
+    j["servo_rms_rel_error_shear"] = std::sqrt(err_sq_ / static_cast<double>(err_n_));
+  }
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  for (int i = 0; i < 4; ++i) {
+    const StageRecord& r = records_[i];
+    if (r.start_step < 0) continue;
+    nlohmann::ordered_json s;
+    s["name"] = kStageNames[i];
+    s["start_step"] = r.start_step;
+    if (r.end_step >= 0) {
+      s["end_step"] = r.end_step;
+      s["end_reason"] = r.end_reason;
+      s["p_end_Pa"] = r.p_end;
+      s["solid_fraction_end"] = r.solid_fraction_end;
+      s["unbalanced_end"] = r.unbalanced_end;
+    }
+    stages.push_back(s);
+  }
+  j["stages"] = stages;
+  return j.dump();
+}
+
+}  // namespace clump2d

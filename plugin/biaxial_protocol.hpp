@@ -1,0 +1,94 @@
+// biaxial_protocol: the seed paper's four-stage biaxial test (section 5) as one controller engine:
+//   0 compact      isotropic strain-controlled compaction at compact_rate (1/s) until compact_steps
+//                  steps, a mean stress compact_p (Pa) or a solid fraction compact_solid_fraction;
+//   1 equilibrate  zero strain rate until the unbalanced-force ratio < equilibrate_unbalanced;
+//   2 consolidate  both axes servo-controlled to the isotropic stress sigma0 (Pa) within
+//                  consolidate_tolerance (and unbalanced < consolidate_unbalanced);
+//   3 shear        lateral (x) stress held at sigma0 by the servo, axial (y) compression at
+//                  shear_rate (1/s) until eps_a = shear_strain; strains count from the start of shear.
+// Boundary "periodic": the engine sets the cell's velocity gradient L = diag(-rate_x, -rate_y)
+// (grains follow affinely, the integrator works on fluctuations). Boundary "walls": the four
+// frictionless walls left/right/bottom/top move symmetrically at rate * size / 2 (created around
+// the grains when the scene gives none). Friction may differ per stage (<stage>_mu overrides every
+// law's mu through Scene::friction_override). List it after the contact law and before damping
+// and the integrator: it reads this step's contact forces and sets the motion of this step.
+// YADE: PeriTriaxController / TriaxialStressController + a Python stage script;
+// LIGGGHTS: fix deform (periodic) or fix wall/gran servo + run stages in the input script.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "biaxial/biaxial_measure.hpp"
+#include "biaxial/stress_servo.hpp"
+#include "core/engine.hpp"
+
+namespace clump2d {
+
+class BiaxialProtocol final : public Engine {
+ public:
+  enum Stage { Compact = 0, Equilibrate = 1, Consolidate = 2, Shear = 3 };
+  static constexpr const char* kStageNames[4] = {"compact", "equilibrate", "consolidate", "shear"};
+
+  explicit BiaxialProtocol(ParamValues p);
+  static std::vector<ParamSpec> param_specs();
+  const char* type() const override { return "biaxial_protocol"; }
+  void setup(Scene& scene) override;
+  void step(Scene& scene) override;
+  void save_state(StateWriter& w) const override;
+  void load_state(StateReader& r) override;
+  std::string summary_json() const override;
+
+  // For tests and the summary.
+  int stage() const { return stage_; }
+  double inertial_number() const { return inertial_number_; }
+  double servo_max_error() const { return err_max_; }           // max |sigma_lateral/sigma0 - 1| in shear
+  double servo_max_error_settled() const { return err_max_settled_; }  // same after the first 1 % of eps_a
+  double servo_mean_error() const { return err_n_ > 0 ? err_sum_ / err_n_ : 0.0; }
+  Vec2 strain_rates() const { return {rate_x_, rate_y_}; }  // 1/s, compression positive, this step
+
+ private:
+  struct StageRecord {
+    long long start_step = -1, end_step = -1;
+    std::string end_reason;
+    double p_end = 0, solid_fraction_end = 0, unbalanced_end = 0;
+  };
+  void enter(Scene& scene, int stage, const std::string& reason_of_previous);
+  void apply_rates(Scene& scene);
+  Stress2 controlled_stress(const Scene& scene, double area) const;
+  double solid_fraction(const Scene& scene, double area) const;
+
+  // Settings.
+  bool periodic_;
+  int start_stage_;
+  long long check_interval_, stiffness_interval_;
+  double compact_rate_, compact_p_, compact_sf_;
+  long long compact_steps_;
+  double eq_unbalanced_;
+  long long eq_steps_;
+  double sigma0_, cons_tol_, cons_unbalanced_;
+  long long cons_steps_, cons_hold_;
+  double shear_rate_, shear_strain_;
+  double mu_[4];  // per stage, < 0 = the law's own mu
+  bool kinetic_;
+  bool wall_control_;  // walls: servo on the wall stress (true) or on the Love stress
+
+  // State (checkpointed).
+  int stage_ = -1;
+  long long stage_steps_ = 0;
+  long long hold_ = 0;
+  StressServo servo_x_, servo_y_;
+  Vec2 stiffness_{0.0, 0.0};
+  double rate_x_ = 0.0, rate_y_ = 0.0;
+  double err_max_ = 0.0, err_max_settled_ = 0.0, err_sum_ = 0.0, err_sq_ = 0.0;
+  long long err_n_ = 0;
+  double last_unbalanced_ = 0.0;
+  StageRecord records_[4];
+  double shear_start_solid_fraction_ = 0.0;
+
+  // Derived at setup (not state).
+  WallBox box_;
+  double mean_diameter_ = 0.0, bulk_density_ = 0.0, inertial_number_ = 0.0;
+};
+
+}  // namespace clump2d

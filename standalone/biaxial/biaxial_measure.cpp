@@ -1,0 +1,122 @@
+#include "biaxial/biaxial_measure.hpp"
+
+#include <cmath>
+
+#include "plugin/contact_kinematics.hpp"
+
+namespace clump2d {
+
+WallBox find_wall_box(const Scene& scene) {
+  WallBox b;
+  for (int i = 0; i < static_cast<int>(scene.walls.size()); ++i) {
+    const std::string& n = scene.walls[static_cast<std::size_t>(i)].name;
+    if (n == "left") b.left = i;
+    else if (n == "right") b.right = i;
+    else if (n == "bottom") b.bottom = i;
+    else if (n == "top") b.top = i;
+  }
+  return b;
+}
+
+Vec2 biaxial_domain(const Scene& scene, const WallBox& box) {
+  if (scene.cell.periodic) {
+    const Mat2& h = scene.cell.h;
+    return {std::hypot(h.xx, h.yx), std::hypot(h.xy, h.yy)};
+  }
+  if (!box.complete()) return {0.0, 0.0};
+  const Wall& l = scene.walls[static_cast<std::size_t>(box.left)];
+  const Wall& r = scene.walls[static_cast<std::size_t>(box.right)];
+  const Wall& b = scene.walls[static_cast<std::size_t>(box.bottom)];
+  const Wall& t = scene.walls[static_cast<std::size_t>(box.top)];
+  return {dot(r.point - l.point, l.normal), dot(t.point - b.point, b.normal)};
+}
+
+Stress2 love_stress(const Scene& scene, double area, bool kinetic) {
+  Stress2 s;
+  if (!(area > 0.0)) return s;
+  const Mat2& v = scene.contact_virial;
+  double kxx = 0.0, kyy = 0.0, kxy = 0.0;
+  if (kinetic) {
+    const auto& g = scene.grains;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      kxx += g.mass[i] * g.vx[i] * g.vx[i];
+      kyy += g.mass[i] * g.vy[i] * g.vy[i];
+      kxy += g.mass[i] * g.vx[i] * g.vy[i];
+    }
+  }
+  s.xx = (v.xx + kxx) / area;
+  s.yy = (v.yy + kyy) / area;
+  s.xy = (0.5 * (v.xy + v.yx) + kxy) / area;
+  return s;
+}
+
+Stress2 wall_stress(const Scene& scene, const WallBox& box) {
+  Stress2 s;
+  if (!box.complete()) return s;
+  const Vec2 size = biaxial_domain(scene, box);
+  // The grains push each wall against its normal: the force on the wall is along -normal.
+  auto push = [&](int i) {
+    const Wall& w = scene.walls[static_cast<std::size_t>(i)];
+    return -dot(w.force, w.normal);
+  };
+  if (size.y > 0.0) s.xx = 0.5 * (push(box.left) + push(box.right)) / size.y;
+  if (size.x > 0.0) s.yy = 0.5 * (push(box.bottom) + push(box.top)) / size.x;
+  return s;
+}
+
+Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic) {
+  const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
+  if (periodic) {
+    const double area = std::fabs(scene.cell.h.det());
+    if (!(area > 0.0)) return {0.0, 0.0};
+    double exx = 0.0, eyy = 0.0;
+    const auto& gr = scene.grains;
+    const auto& el = scene.elements;
+    for (const ElementPair& p : scene.pairs) {
+      if (!p.touching) continue;
+      Vec2 image;
+      const Vec2 sep = pair_separation(scene, p, image);
+      const double d = norm(sep);
+      if (!(d > 0.0)) continue;
+      const double nx = sep.x / d, ny = sep.y / d;
+      const int ga = el.grain[p.a], gb = el.grain[p.b];
+      const double lx = gr.x[gb] + image.x - gr.x[ga], ly = gr.y[gb] + image.y - gr.y[ga];
+      exx += (kn * nx * nx + ks * ny * ny) * lx * lx;
+      eyy += (kn * ny * ny + ks * nx * nx) * ly * ly;
+    }
+    return {exx / area, eyy / area};
+  }
+  if (!box.complete()) return {0.0, 0.0};
+  int count[4] = {0, 0, 0, 0};
+  const int ids[4] = {box.left, box.right, box.bottom, box.top};
+  for (const WallPair& p : scene.wall_pairs) {
+    if (!p.touching) continue;
+    for (int k = 0; k < 4; ++k)
+      if (p.wall == ids[k]) ++count[k];
+  }
+  const Vec2 size = biaxial_domain(scene, box);
+  if (!(size.x > 0.0) || !(size.y > 0.0)) return {0.0, 0.0};
+  return {(count[0] + count[1]) * kn * size.x / (4.0 * size.y), (count[2] + count[3]) * kn * size.y / (4.0 * size.x)};
+}
+
+double unbalanced_ratio(const Scene& scene) {
+  double contact = 0.0;
+  long long n = 0;
+  for (const ElementPair& p : scene.pairs)
+    if (p.touching) {
+      contact += std::hypot(p.normal_force, p.shear_force);
+      ++n;
+    }
+  for (const WallPair& p : scene.wall_pairs)
+    if (p.touching) {
+      contact += std::hypot(p.normal_force, p.shear_force);
+      ++n;
+    }
+  const auto& g = scene.grains;
+  if (n == 0 || !(contact > 0.0) || g.size() == 0) return 0.0;
+  double net = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) net += std::hypot(g.fx[i], g.fy[i]);
+  return (net / static_cast<double>(g.size())) / (contact / static_cast<double>(n));
+}
+
+}  // namespace clump2d

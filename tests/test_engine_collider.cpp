@@ -1,0 +1,84 @@
+// The Verlet collider's pair list against brute force (every element pair of different grains
+// within r_a + r_b + skin must be listed, none other), and the scene reader's initial-overlap
+// check. Includes the configuration that exposed the cell-size bug (cells of span/(floor+1),
+// narrower than the range: a pair two cells apart was never found).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <string>
+#include <utility>
+
+#include "core/input_error.hpp"
+#include "engine_test_util.hpp"
+
+namespace clump2d {
+namespace {
+
+using test::num;
+
+std::string engines() {
+  return "[[engine]]\ntype = \"verlet_collider\"\n[[engine]]\ntype = \"linear_spring\"\nkn = 1e6\nks = 1e6\nmu = 0.0\n"
+         "[[engine]]\ntype = \"leapfrog\"\n";
+}
+
+std::string disc(double x, double y, double r) {
+  return "[[grain]]\nelements = [[" + num(x) + ", " + num(y) + ", " + num(r) + "]]\n";
+}
+
+TEST(EngineCollider, PairTwoCellsApartWithinRangeIsListed) {
+  // r = 1 cm, skin 0.3 r: range R = 2r + skin = 2.3 cm. Span 2.5 R along x (the two far discs at
+  // y = 1 m only set the span); the discs at 0.8 R and 1.7 R are 0.9 R apart: not touching
+  // (0.9 R = 2.07 cm > 2 r) but within range, so they must be a listed pair.
+  const double r = 0.01, range = 2.3 * r;
+  const std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\n" + disc(0.0, 1.0, r) + disc(0.8 * range, 0.0, r) +
+                           disc(1.7 * range, 0.0, r) + disc(2.5 * range, 1.0, r) + engines();
+  LoadedScene l = test::load(toml);
+  setup_engines(l.scene);
+  ASSERT_EQ(l.scene.pairs.size(), 1u);
+  EXPECT_EQ(l.scene.pairs[0].a, 1);
+  EXPECT_EQ(l.scene.pairs[0].b, 2);
+}
+
+TEST(EngineCollider, InitialOverlapTwoCellsApartIsReported) {
+  // Same layout with the cell size of the overlap check (2 r): discs 0.9 x 2r apart overlap.
+  const double r = 0.01, cs = 2.0 * r;
+  const std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\n" + disc(0.0, 1.0, r) + disc(0.8 * cs, 0.0, r) +
+                           disc(1.7 * cs, 0.0, r) + disc(2.5 * cs, 1.0, r) + engines();
+  try {
+    test::load(toml);
+    FAIL() << "overlapping grains 1 and 2 were not reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grains 1 and 2 overlap"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EngineCollider, RandomDiscsMatchBruteForce) {
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 40; ++trial) {
+    std::uniform_real_distribution<double> pos(0.0, 0.05 + 0.01 * trial), rad(0.002, 0.006);
+    std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\nallow_initial_overlap = true\n";
+    const int n = 30 + trial;
+    for (int i = 0; i < n; ++i) toml += disc(pos(rng), pos(rng), rad(rng));
+    toml += engines();
+    LoadedScene l = test::load(toml);
+    Scene& s = l.scene;
+    setup_engines(s);
+    double rmax = 0.0;
+    for (double r : s.elements.radius) rmax = std::max(rmax, r);
+    const double skin = 0.3 * rmax;  // the collider's default
+    std::set<std::pair<int, int>> expected, listed;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        const double d = std::hypot(s.elements.wx[b] - s.elements.wx[a], s.elements.wy[b] - s.elements.wy[a]);
+        if (d < s.elements.radius[a] + s.elements.radius[b] + skin) expected.insert({a, b});
+      }
+    for (const ElementPair& p : s.pairs) listed.insert({p.a, p.b});
+    EXPECT_EQ(listed, expected) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace clump2d

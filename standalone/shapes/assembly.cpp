@@ -738,7 +738,7 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
 
 void write_assembly_csv(const Assembly& a, const std::filesystem::path& file) {
   std::ostringstream g;
-  g.precision(12);
+  g.precision(17);
   g << "# clump2d assembly v1: one row per grain; world centroid (disc-union centroid) in m, angle in rad\n"
     << "# cell_x_m=" << a.cell_x << " cell_y_m=" << a.cell_y << " boundary=" << a.boundary << " series=" << a.series
     << " grains=" << a.grains.size() << " types=" << a.types.size() << "\n"
@@ -751,7 +751,7 @@ void write_assembly_csv(const Assembly& a, const std::filesystem::path& file) {
       << t.scale << "," << t.equivalent_diameter << "\n";
   }
   std::ostringstream t;
-  t.precision(12);
+  t.precision(17);
   t << "# clump2d grain types: one row per circle, body frame (origin at the disc-union centroid), m\n"
     << "type,name,shape,series,outline_file,fidelity,min_radius,max_circles,scale,circle,x_m,y_m,r_m\n";
   for (std::size_t k = 0; k < a.types.size(); ++k) {

@@ -200,12 +200,17 @@ void validate_outline(Outline& outline, const std::string& file) {
     std::reverse(v.begin(), v.end());
     area = -area;
   }
-  if (!(area > 0)) throw InputError(file, "", "outline has zero area");
+  bool collinear = true;
+  for (std::size_t k = 2; k < v.size() && collinear; ++k)
+    collinear = (v[1].x - v[0].x) * (v[k].y - v[0].y) - (v[1].y - v[0].y) * (v[k].x - v[0].x) == 0.0;
+  if (collinear) throw InputError(file, "", "outline has zero area (all vertices on one line)");
   BgPolygon poly = to_bg(v);
+  // Simplicity first: a figure-eight has zero signed area, and "crosses itself" is the useful reason.
+  if (bg::intersects(poly) || !bg::is_simple(poly)) throw InputError(file, "", "outline is not a simple polygon (it crosses or touches itself)");
+  if (!(area > 0)) throw InputError(file, "", "outline has zero area");
   std::string message;
   if (!bg::is_valid(poly, message))
     throw InputError(file, "", "outline is not a simple polygon (" + message + ")");
-  if (!bg::is_simple(poly)) throw InputError(file, "", "outline is not simple (it touches or crosses itself)");
 }
 
 Outline read_outline(const std::filesystem::path& file) {

@@ -47,8 +47,11 @@ double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 double Rng::uniform(double a, double b) { return a + (b - a) * uniform(); }
 
 std::string library_name(int index) {
-  std::string digits = std::to_string(index + 1);
-  return "g" + std::string(digits.size() < 2 ? 2 - digits.size() : 0, '0') + digits;
+  // Appending piecewise: GCC 12 gives a false -Wrestrict on "g" + std::string temporaries.
+  std::string out = "g";
+  if (index + 1 < 10) out += '0';
+  out += std::to_string(index + 1);
+  return out;
 }
 
 std::string library_file(int index, const std::string& series) { return library_name(index) + "_" + series + ".csv"; }

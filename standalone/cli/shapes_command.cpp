@@ -1,0 +1,244 @@
+#include "cli/shapes_command.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "core/input_error.hpp"
+#include "shapes/assembly.hpp"
+#include "shapes/decompose.hpp"
+#include "shapes/shape_library.hpp"
+#include "shapes/shape_metrics.hpp"
+#include "shapes/svg_picture.hpp"
+
+namespace clump2d {
+namespace {
+
+struct ShapesArgs {
+  std::uint64_t seed = kLibrarySeed;
+  std::string out_dir = "cases/shapes";
+  std::vector<std::string> outlines;
+  std::string library;
+  std::string series = "all";
+  DecompositionOptions decomposition;
+  std::string table;
+  std::string svg;
+  int columns = 3;
+  std::string scene;
+  std::string assembly_out;
+  std::string assembly_in;
+};
+
+// Runs a subcommand body; our errors become "clump2d: error: ..." and exit code 2 (input) or 1.
+template <class F>
+void guarded(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    std::cerr << "clump2d: error: " << e.what() << "\n";
+    throw CLI::RuntimeError(2);
+  } catch (const CLI::Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::cerr << "clump2d: error: " << e.what() << "\n";
+    throw CLI::RuntimeError(1);
+  }
+}
+
+std::vector<std::filesystem::path> outline_list(const ShapesArgs& a) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& f : a.outlines) files.emplace_back(f);
+  if (!a.library.empty()) {
+    std::vector<std::string> series = a.series == "all" ? kSeries : std::vector<std::string>{a.series};
+    for (int i = 0; i < kLibraryTypes; ++i)
+      for (const std::string& s : series) files.push_back(std::filesystem::path(a.library) / library_file(i, s));
+  }
+  if (files.empty()) throw InputError("", "--outline", "give --outline FILE... or --library DIR");
+  return files;
+}
+
+std::vector<Point> clump_ring(const std::vector<Circle>& circles, double deq) {
+  auto rings = disc_union_outline(circles, 1e-3 * deq);
+  std::vector<Point> best;
+  double best_area = 0;
+  for (const auto& r : rings) {
+    std::vector<Point> ring;
+    for (const auto& [x, y] : r) ring.push_back({x, y});
+    double ar = signed_area(ring);
+    if (ar > best_area) {
+      best_area = ar;
+      best = ring;
+    }
+  }
+  return best;
+}
+
+void metrics_columns(std::ostream& o, const ShapeMetrics& m) {
+  o << m.area * 1e6 << "," << m.equivalent_diameter * 1e3 << "," << m.elongation << "," << m.convexity << ","
+    << m.roundness << "," << m.corners << "," << m.angularity;
+}
+const char* kMetricsHeader = "area_mm2,d_eq_mm,elongation,convexity,roundness,corners,angularity";
+
+std::string prefixed(const std::string& prefix) {
+  std::string out, cur;
+  std::istringstream in(kMetricsHeader);
+  while (std::getline(in, cur, ',')) out += (out.empty() ? "" : ",") + prefix + cur;
+  return out;
+}
+
+void run_decompose(const ShapesArgs& a, bool decompose) {
+  std::ostringstream table;
+  table.precision(6);
+  table << "outline," << prefixed("outline_");
+  if (decompose)
+    table << ",fidelity,min_radius_knob,max_circles,circles,area_ratio,hausdorff_rel,min_radius_rel,max_radius_rel,"
+             "protrusion_rel,tolerance_met,"
+          << prefixed("clump_");
+  table << "\n";
+  std::vector<ShapePanel> panels;
+  for (const std::filesystem::path& f : outline_list(a)) {
+    Outline o = read_outline(f);
+    ShapeMetrics mo = measure_shape(o.vertices);
+    table << f.string() << ",";
+    metrics_columns(table, mo);
+    ShapePanel panel{o.vertices, {}, f.stem().string()};
+    if (decompose) {
+      Decomposition d = decompose_outline(o.vertices, a.decomposition);
+      const DecompositionReport& r = d.report;
+      ShapeMetrics mc = measure_shape(clump_ring(d.circles, mo.equivalent_diameter));
+      table << "," << a.decomposition.tolerance << "," << a.decomposition.min_radius << "," << a.decomposition.max_circles
+            << "," << r.circles << "," << r.area_ratio << "," << r.hausdorff << "," << r.min_radius << ","
+            << r.max_radius << "," << r.protrusion << "," << (r.tolerance_met ? 1 : 0) << ",";
+      metrics_columns(table, mc);
+      panel.circles = d.circles;
+      std::ostringstream cap;
+      cap.precision(3);
+      cap << f.stem().string() << ": " << r.circles << " circles, H " << r.hausdorff;
+      panel.caption = cap.str();
+    }
+    table << "\n";
+    panels.push_back(panel);
+  }
+  if (a.table.empty()) std::cout << table.str();
+  else write_file_atomic(a.table, table.str());
+  if (!a.svg.empty()) write_shapes_svg(panels, a.columns, a.svg);
+}
+
+toml::table assembly_table(const std::string& scene) {
+  toml::table root;
+  try {
+    root = toml::parse_file(scene);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << e.description() << " at line " << e.source().begin.line;
+    throw InputError(scene, "", msg.str());
+  }
+  const toml::table* t = root["assembly"].as_table();
+  if (!t) throw InputError(scene, "assembly", "the scene has no [assembly] table");
+  return *t;
+}
+
+void print_assembly(const Assembly& as) {
+  int circles = 0;
+  for (const PlacedGrain& g : as.grains) circles += static_cast<int>(as.types[g.type].circles.size());
+  std::cout << "assembly: " << as.grains.size() << " grains, " << as.types.size() << " types, " << circles
+            << " circles, cell " << as.cell_x << " x " << as.cell_y << " m (" << as.boundary << "), solid fraction "
+            << as.report.solid_fraction << ", " << as.report.seconds << " s\n";
+  if (!as.report.overlap_rule.empty())
+    std::cout << "swap: " << as.report.swap_overlapping_pairs << " overlapping pairs (largest "
+              << as.report.swap_max_overlap * 1e3 << " mm), rule " << as.report.overlap_rule << ", expansion "
+              << as.report.expansion << "\n";
+}
+
+}  // namespace
+
+void register_shapes_command(CLI::App& app) {
+  auto args = std::make_shared<ShapesArgs>();
+  CLI::App* shapes = app.add_subcommand("shapes", "grain outlines, circle decompositions, shape metrics, assemblies");
+  shapes->require_subcommand(1);
+
+  CLI::App* gen = shapes->add_subcommand("generate", "write the 16-grain outline library (3 series) and metrics.csv");
+  gen->add_option("--seed", args->seed, "library seed")->capture_default_str();
+  gen->add_option("--out", args->out_dir, "output directory")->capture_default_str();
+  gen->add_option("--svg", args->svg, "also draw all outlines (SVG)");
+  gen->callback([args] {
+    guarded([&] {
+      int n = write_library(args->out_dir, args->seed);
+      std::cout << "wrote " << n << " outlines, metrics.csv and README.md to " << args->out_dir << "\n";
+      if (!args->svg.empty()) {
+        std::vector<ShapePanel> panels;
+        for (int i = 0; i < kLibraryTypes; ++i)
+          for (const std::string& s : kSeries) {
+            Outline o = read_outline(std::filesystem::path(args->out_dir) / library_file(i, s));
+            panels.push_back({o.vertices, {}, library_name(i) + " " + s});
+          }
+        write_shapes_svg(panels, 6, args->svg);
+      }
+    });
+  });
+
+  auto add_inputs = [args](CLI::App* sub) {
+    sub->add_option("--outline", args->outlines, "outline files (.csv/.txt vertex lists, .svg paths)");
+    sub->add_option("--library", args->library, "outline library directory (all 16 grains)");
+    sub->add_option("--series", args->series, "with --library: high, medium, round or all")
+        ->check(CLI::IsMember({"high", "medium", "round", "all"}))
+        ->capture_default_str();
+    sub->add_option("--table", args->table, "CSV table to write (default: stdout)");
+    sub->add_option("--svg", args->svg, "SVG picture of the outlines (and circles)");
+    sub->add_option("--columns", args->columns, "panels per row in the picture")->capture_default_str();
+  };
+
+  CLI::App* dec = shapes->add_subcommand("decompose", "outline -> circles; report circles, area ratio, Hausdorff, radii, metrics");
+  add_inputs(dec);
+  dec->add_option("--fidelity", args->decomposition.tolerance, "target Hausdorff distance / d_eq")
+      ->check(CLI::Range(0.002, 0.2))
+      ->capture_default_str();
+  dec->add_option("--min-radius", args->decomposition.min_radius, "smallest circle radius / d_eq")
+      ->check(CLI::Range(0.002, 0.5))
+      ->capture_default_str();
+  dec->add_option("--max-circles", args->decomposition.max_circles, "circle budget (0 = none)")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  dec->callback([args] { guarded([&] { run_decompose(*args, true); }); });
+
+  CLI::App* mea = shapes->add_subcommand("measure", "shape metrics of outlines (area, d_eq, elongation, convexity, roundness, angularity)");
+  add_inputs(mea);
+  mea->callback([args] { guarded([&] { run_decompose(*args, false); }); });
+
+  CLI::App* asmb = shapes->add_subcommand("assembly", "build the assembly of a scene's [assembly] table; save CSV and SVG");
+  asmb->add_option("scene", args->scene, "scene file (TOML) with an [assembly] table")->required();
+  asmb->add_option("--out", args->assembly_out, "grains CSV to write (types go to <stem>.types.csv)");
+  asmb->add_option("--svg", args->svg, "SVG picture of the assembly");
+  asmb->callback([args] {
+    guarded([&] {
+      toml::table t = assembly_table(args->scene);
+      std::filesystem::path dir = std::filesystem::path(args->scene).parent_path();
+      Assembly as = build_assembly(t, dir.empty() ? "." : dir, args->scene);
+      print_assembly(as);
+      if (!args->assembly_out.empty()) write_assembly_csv(as, args->assembly_out);
+      if (!args->svg.empty()) write_assembly_svg(as, args->svg);
+    });
+  });
+
+  CLI::App* pic = shapes->add_subcommand("picture", "SVG of a saved assembly (grains CSV + .types.csv)");
+  pic->add_option("assembly", args->assembly_in, "saved grains CSV")->required();
+  pic->add_option("--svg", args->svg, "SVG to write")->required();
+  pic->callback([args] {
+    guarded([&] {
+      Assembly as = read_assembly_csv(args->assembly_in, "");
+      write_assembly_svg(as, args->svg);
+    });
+  });
+
+  CLI::App* keys = shapes->add_subcommand("keys", "print the [assembly] keys (name, type, unit, default, bounds)");
+  keys->callback([] {
+    std::cout << "| key | type | unit | default | bounds | meaning |\n|---|---|---|---|---|---|\n";
+    for (const AssemblyKey& k : assembly_keys())
+      std::cout << "| `" << k.name << "` | " << k.type << " | " << k.unit << " | " << k.default_value << " | " << k.bounds
+                << " | " << k.meaning << " |\n";
+  });
+}
+
+}  // namespace clump2d

@@ -17,6 +17,7 @@
 #include "core/observables.hpp"
 #include "core/state_io.hpp"
 #include "core/vtk_writer.hpp"
+#include "shapes/assembly.hpp"
 
 namespace clump2d {
 
@@ -183,6 +184,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
   const fs::path checkpoint = opt.out_dir / "checkpoint.state";
 
   if (opt.from_state) load_state_file(s, *opt.from_state, false);
+  else if (loaded.assembly && !opt.resume) write_assembly_csv(*loaded.assembly, opt.out_dir / "assembly.csv");
   setup_engines(s);
 
   std::vector<Row> rows;

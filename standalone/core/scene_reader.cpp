@@ -10,10 +10,7 @@
 #include "core/registry.hpp"
 #include "core/sha256.hpp"
 #include "geometry/disc_union.hpp"
-#if __has_include("shapes/assembly.hpp")
 #include "shapes/assembly.hpp"
-#define CLUMP2D_HAVE_ASSEMBLY 1
-#endif
 
 namespace clump2d {
 
@@ -231,7 +228,6 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
 
   // Generated or saved assembly of shaped grains.
   Vec2 assembly_cell{0.0, 0.0};
-#ifdef CLUMP2D_HAVE_ASSEMBLY
   if (const toml::table* at = sub_table(root, "assembly", file)) {
     const Assembly a = build_assembly(*at, base_dir, file);
     std::vector<int> type_base;
@@ -245,8 +241,8 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
       s.add_grain(world, s.density, pg.type);
     }
     assembly_cell = {a.cell_x, a.cell_y};
+    out.assembly = std::make_shared<Assembly>(a);
   }
-#endif
   if (s.grains.size() == 0) throw InputError(file, "grain", "the scene has no grains: give [[grain]] entries or an [assembly]");
 
   // Periodic cell.

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,8 +25,13 @@ struct SceneSettings {
   bool snapshots = true;                // VTK + state at the end of each stage
 };
 
+struct Assembly;
+
 struct LoadedScene {
   Scene scene;
+  // The generated or loaded assembly, when the scene has one: the run directory records which
+  // outline, fidelity and circle set every grain used (assembly.csv + assembly.types.csv).
+  std::shared_ptr<const Assembly> assembly;
   SceneSettings settings;
   std::vector<std::string> pipeline;  // one line per engine: "type(key=value, ...)"
 };

@@ -12,6 +12,7 @@
 #include "plugin/linear_spring.hpp"
 #include "plugin/local_damping.hpp"
 #include "plugin/verlet_collider.hpp"
+#include "plugin/yade_cundall_strack.hpp"
 
 namespace clump2d {
 
@@ -29,6 +30,9 @@ const std::vector<EngineInfo>& engine_registry() {
       {"linear_spring", "law", "linear normal/tangential springs, Coulomb friction, optional cohesion (native frame)",
        "YADE Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS gran hooke/stiffness", &LinearSpring::param_specs,
        &make<LinearSpring>},
+      {"yade_cundall_strack", "law", "YADE's Law2_ScGeom_FrictPhys_CundallStrack term by term (shear vector rotated with n)",
+       "YADE Ig2_Sphere_Sphere_ScGeom + Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS none",
+       &YadeCundallStrack::param_specs, &make<YadeCundallStrack>},
       {"liggghts_hooke_stiffness", "law",
        "LIGGGHTS' hooke/stiffness + tangential history term by term (m_eff dashpot, projected shear displacement)",
        "YADE none; LIGGGHTS pair gran model hooke/stiffness tangential history limitForce on",

@@ -1,0 +1,142 @@
+#include "plugin/yade_cundall_strack.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/scene.hpp"
+#include "plugin/contact_kinematics.hpp"
+
+namespace clump2d {
+
+YadeCundallStrack::YadeCundallStrack(ParamValues p)
+    : Engine(std::move(p)),
+      kn_(params_.number("kn")),
+      ks_(params_.number("ks")),
+      mu_(params_.number("mu")),
+      wall_mu_(params_.given("wall_mu") ? params_.number("wall_mu") : params_.number("mu")),
+      avoid_ratcheting_(params_.boolean("avoid_granular_ratcheting")) {}
+
+std::vector<ParamSpec> YadeCundallStrack::param_specs() {
+  return {
+      positive("kn", "N/m^2 (N/m per m of thickness)", std::nullopt, "normal contact stiffness (YADE: kn * thickness)"),
+      positive("ks", "N/m^2 (N/m per m of thickness)", std::nullopt, "tangential contact stiffness (YADE: ks * thickness)"),
+      number("mu", "-", std::nullopt, 0.0, 100.0, "friction coefficient tan(frictionAngle)"),
+      optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
+      boolean("avoid_granular_ratcheting", true,
+              "relative velocity as Ig2_Sphere_Sphere_ScGeom.avoidGranularRatcheting (YADE's default True)"),
+  };
+}
+
+void YadeCundallStrack::setup(Scene& scene) {
+  scene.stiffness.kn = std::max(scene.stiffness.kn, kn_);
+  scene.stiffness.ks = std::max(scene.stiffness.ks, ks_);
+}
+
+void YadeCundallStrack::step(Scene& scene) {
+  const double dt = scene.dt;
+  const auto& el = scene.elements;
+  const auto& gr = scene.grains;
+  const auto& radius = el.radius;
+  double friction_work = 0.0, elastic = 0.0, max_overlap = scene.max_overlap_ratio;
+  // A protocol stage may override friction (e.g. low-friction compaction), as for linear_spring.
+  const double mu = scene.friction_override >= 0.0 ? scene.friction_override : mu_;
+  const double wall_mu = scene.friction_override >= 0.0 ? scene.friction_override : wall_mu_;
+
+  for (ElementPair& p : scene.pairs) {
+    Vec2 image;
+    const Vec2 sep = pair_separation(scene, p, image);
+    const double reach = radius[p.a] + radius[p.b];
+    const double d2 = dot(sep, sep);
+    // YADE creates the contact when (r_a + r_b)^2 - d^2 >= 0 and erases it when delta < 0.
+    if (d2 > reach * reach) {
+      p.touching = 0;
+      p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    const double distance = std::sqrt(d2);
+    const PairFrame f = pair_frame(scene, p, sep, image, distance);
+    const bool is_new = !p.touching;
+
+    Vec2 shear{p.shear_x, p.shear_y};
+    if (is_new) {
+      shear = {0.0, 0.0};
+    } else {
+      // ScGeom::rotate: S -= S x orthonormal_axis, orthonormal_axis = n_old x n (along z).
+      const double s = p.normal_x * f.n.y - p.normal_y * f.n.x;
+      shear = {shear.x - s * shear.y, shear.y + s * shear.x};
+    }
+
+    Vec2 v_rel;
+    if (avoid_ratcheting_) {
+      const int ga = f.grain_a, gb = f.grain_b;
+      const Vec2 oa{el.wx[p.a] - gr.x[ga], el.wy[p.a] - gr.y[ga]};
+      const Vec2 ob{el.wx[p.b] - gr.x[gb], el.wy[p.b] - gr.y[gb]};
+      const Vec2 va = Vec2{gr.vx[ga], gr.vy[ga]} + spin_cross(gr.omega[ga], oa);
+      const Vec2 vb = Vec2{gr.vx[gb], gr.vy[gb]} + spin_cross(gr.omega[gb], ob);
+      Vec2 dv = vb - va;
+      if (scene.cell.periodic) dv = dv + scene.cell.velocity_gradient * f.branch;
+      const double alpha = reach / distance;
+      v_rel = alpha * dv - (gr.omega[gb] * radius[p.b] + gr.omega[ga] * radius[p.a]) * f.t;
+    } else {
+      v_rel = f.v_rel;
+    }
+    const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
+    shear = shear - (ks_ * dt) * vt;
+
+    const double fn = kn_ * std::max(f.overlap, 0.0);
+    const double max_fs = mu * fn;
+    const double s2 = dot(shear, shear);
+    if (s2 > max_fs * max_fs) {
+      // YADE's plasticDissipation: force carried x slip, |S| (|S_trial| - |S|) / ks.
+      const double ratio = max_fs / std::sqrt(s2);
+      friction_work += max_fs * (std::sqrt(s2) - max_fs) / ks_;
+      shear = ratio * shear;
+    }
+    p.touching = 1;
+    p.shear_x = shear.x;
+    p.shear_y = shear.y;
+    p.normal_x = f.n.x;
+    p.normal_y = f.n.y;
+    p.normal_force = fn;
+    p.shear_force = dot(shear, f.t);
+    elastic += 0.5 * fn * fn / kn_ + 0.5 * dot(shear, shear) / ks_;
+    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
+    apply_pair_force(scene, f, fn * f.n + shear);
+  }
+
+  for (WallPair& p : scene.wall_pairs) {
+    const double distance = wall_gap(scene, p);
+    const double r = radius[p.element];
+    if (distance > r) {
+      p.touching = 0;
+      p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      continue;
+    }
+    const WallFrame f = wall_frame(scene, p, distance);
+    Vec2 shear = p.touching ? Vec2{p.shear_x, p.shear_y} : Vec2{0.0, 0.0};
+    const Vec2 vt = f.v_rel - dot(f.v_rel, f.n) * f.n;
+    shear = shear - (ks_ * dt) * vt;
+    const double fn = kn_ * std::max(f.overlap, 0.0);
+    const double max_fs = wall_mu * fn;
+    const double s2 = dot(shear, shear);
+    if (s2 > max_fs * max_fs) {
+      // YADE's plasticDissipation: force carried x slip, |S| (|S_trial| - |S|) / ks.
+      const double ratio = max_fs / std::sqrt(s2);
+      friction_work += max_fs * (std::sqrt(s2) - max_fs) / ks_;
+      shear = ratio * shear;
+    }
+    p.touching = 1;
+    p.shear_x = shear.x;
+    p.shear_y = shear.y;
+    p.normal_force = fn;
+    p.shear_force = dot(shear, f.t);
+    elastic += 0.5 * fn * fn / kn_ + 0.5 * dot(shear, shear) / ks_;
+    max_overlap = std::max(max_overlap, f.overlap / r);
+    apply_wall_force(scene, f, p.wall, fn * f.n + shear);
+  }
+  scene.energy.friction_dissipation += friction_work;
+  scene.elastic_energy += elastic;
+  scene.max_overlap_ratio = max_overlap;
+}
+
+}  // namespace clump2d

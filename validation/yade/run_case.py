@@ -1,0 +1,476 @@
+# Builds the YADE (2023.02a) twin of a clump2d scene and runs it, writing the same series.csv columns
+# and summary.json keys as `clump2d run`.
+#
+#   yade -n -j1 -x validation/yade/run_case.py SCENE.toml --out DIR [--state FILE] [--steps N]
+#                                              [--interval N] [--trajectory]
+#
+# The scene is read twice: with tomllib (what the file says, to refuse what YADE cannot reproduce)
+# and with the clump2d Python module (plugin/python_module.cpp), which returns the scene as the
+# native engine builds it: element centres and radii, exact disc-union mass, centroid and polar
+# inertia, engine parameters with defaults. Nothing geometric is recomputed here.
+#
+# Mapping (validation/README.md has the reasons and the measured differences):
+#   slab thickness t = cell z-size (scene.thickness); spheres with the element radii in the plane
+#   z = 0; one clump per grain (appendClumped), a plain sphere for one-element grains;
+#   blockedDOFs = 'zXY' on the clump (members are ignored by NewtonIntegrator), z velocity 0;
+#   clump mass = rho A t, inertia (I, I, I) with I = rho J t (J polar moment of the disc union);
+#   member densities chosen so that YADE's sphere-mass centroid (the clump's reference point) is the
+#   disc-union centroid; Ip2_FrictMat_FrictMat_FrictPhys(kn = kn t, ks = ks t), frictionAngle =
+#   atan(mu); Law2_ScGeom_FrictPhys_CundallStrack; Ig2_Sphere_Sphere_ScGeom with the law's
+#   avoid_granular_ratcheting; NewtonIntegrator(damping = lambda, gravity); the same dt.
+#   Stress: -utils.getStress() (YADE: tension positive), equal to the 2-D stress since forces and
+#   volume both scale with t. Per-unit-thickness outputs (energies) are YADE's values / t.
+import sys
+import os
+import math
+import json
+import time
+import random
+import tomllib
+
+import numpy as np
+
+from yade import *  # noqa: F401,F403  (O, Vector3, Matrix3, engines, ...)
+from yade import utils
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+_REPO = os.path.dirname(os.path.dirname(_HERE))
+
+# A private generator: utils.sphere() reseeds Python's global `random`, so nothing here may rely on
+# it (nothing random is needed today; any future jitter must use RNG).
+RNG = random.Random(12345)
+
+COLUMNS = ("step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,coordination,"
+           "unbalanced,kinetic,solid_fraction,elastic,boundary_work,gravity_work,friction_dissipation,"
+           "viscous_dissipation,local_damping_dissipation,dashpot_dissipation,energy_error,dt,"
+           "max_overlap_ratio").split(",")
+
+
+def import_clump2d():
+    """The native module, from $CLUMP2D_PYTHON or the first build*/python directory of the repo."""
+    candidates = []
+    if os.environ.get("CLUMP2D_PYTHON"):
+        candidates.append(os.environ["CLUMP2D_PYTHON"])
+    for d in sorted(os.listdir(_REPO)):
+        if d.startswith("build"):
+            candidates.append(os.path.join(_REPO, d, "python"))
+    for c in candidates:
+        if os.path.isdir(c) and any(f.startswith("clump2d.") and f.endswith(".so") for f in os.listdir(c)):
+            sys.path.insert(0, c)
+            import clump2d
+            return clump2d
+    raise SystemExit("run_case.py: the clump2d Python module was not found; build it (target clump2d_py) "
+                     "or set CLUMP2D_PYTHON to its directory")
+
+
+def parse_args(argv):
+    args = {"scene": None, "out": None, "state": "", "steps": None, "interval": None, "trajectory": False}
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in ("--out", "--state", "--steps", "--interval"):
+            if i + 1 >= len(argv):
+                raise SystemExit("run_case.py: %s needs a value" % a)
+            args[a[2:]] = argv[i + 1]
+            i += 2
+            continue
+        if a == "--trajectory":
+            args["trajectory"] = True
+        elif a.startswith("--"):
+            raise SystemExit("run_case.py: unknown option %s (valid: --out --state --steps --interval --trajectory)" % a)
+        else:
+            args["scene"] = a
+        i += 1
+    if not args["scene"] or not args["out"]:
+        raise SystemExit("usage: yade -n -j1 -x validation/yade/run_case.py SCENE.toml --out DIR "
+                         "[--state FILE] [--steps N] [--interval N] [--trajectory]")
+    for k in ("steps", "interval"):
+        if args[k] is not None:
+            args[k] = int(args[k])
+    return args
+
+
+def centroid_weights(p, c, w0):
+    """Non-negative member weights w (sum 1) with sum w_i p_i = c, as close as possible to w0.
+
+    YADE puts a clump's reference point at the mass centroid of its member spheres; giving member i
+    the mass w_i makes that point the disc-union centroid c. Least-squares projection of w0 onto
+    the affine constraint, with an active set keeping every weight >= 2 % of its w0 (so that no
+    member gets a zero density). Returns (w, residual offset in m)."""
+    n = len(w0)
+    w0 = np.asarray(w0, float) / np.sum(w0)
+    if n == 1:
+        return w0, float(np.hypot(*(p[0] - c)))
+    floor = 0.02 * w0
+    free = np.ones(n, bool)
+    w = w0.copy()
+    for _ in range(n + 1):
+        a = np.vstack([(p[:, 0] - c[0]), (p[:, 1] - c[1]), np.ones(n)])  # A w = (0, 0, 1)
+        b = np.array([0.0, 0.0, 1.0]) - a[:, ~free] @ floor[~free]
+        af = a[:, free]
+        # Minimise |w_f - w0_f| subject to af w_f = b.
+        lam = np.linalg.lstsq(af @ af.T, b - af @ w0[free], rcond=None)[0]
+        wf = w0[free] + af.T @ lam
+        w = floor.copy()
+        w[free] = wf
+        low = free & (w < floor)
+        if not low.any():
+            break
+        free &= ~low
+        w[~free] = floor[~free]
+    w = np.maximum(w, floor)
+    w /= w.sum()
+    offset = float(np.hypot(*(w @ p - c)))
+    return w, offset
+
+
+class YadeCase:
+    def __init__(self, scene_path, state_path=""):
+        self.clump2d = import_clump2d()
+        self.path = os.path.abspath(scene_path)
+        with open(self.path, "rb") as f:
+            self.raw = tomllib.load(f)
+        # setup=True lets a critical_timestep engine fix dt exactly as the native run does.
+        self.sc = self.clump2d.read_scene(self.path, state=state_path, setup=True)
+        self.t = float(self.sc["thickness"])
+        self.mapping = {"thickness_m": self.t, "notes": []}
+        self.grain_body = []     # YADE body id of each grain (clump or sphere)
+        self.member_grain = {}   # YADE body id of a member sphere -> grain index
+        self.ori0 = []
+        self.protocol = None
+        self._check_engines()
+
+    # ---- engines ---------------------------------------------------------------------------
+    def _check_engines(self):
+        self.law = None
+        self.damping = 0.0
+        self.gravity = (0.0, 0.0)
+        for e in self.sc["engines"]:
+            typ, prm = e["type"], e["params"]
+            if typ in ("yade_cundall_strack", "linear_spring"):
+                if self.law is not None:
+                    raise SystemExit("run_case.py: only one contact law can be mapped")
+                self.law = (typ, prm)
+                if typ == "linear_spring":
+                    self.mapping["notes"].append(
+                        "linear_spring mapped to Law2_ScGeom_FrictPhys_CundallStrack: the native frame law "
+                        "differs in the shear rotation and relative velocity (use yade_cundall_strack for a "
+                        "term-by-term match)")
+                    if "cohesion" in prm.get("_given", []):
+                        raise SystemExit("run_case.py: linear_spring cohesion has no mapping here")
+            elif typ == "local_damping":
+                self.damping = float(prm["lambda"])
+                if prm.get("velocity") != "predicted":
+                    self.mapping["notes"].append(
+                        "local_damping velocity='%s' but NewtonIntegrator uses v + a dt/2 ('predicted')"
+                        % prm.get("velocity"))
+            elif typ == "gravity":
+                self.gravity = tuple(prm["acceleration"])
+            elif typ in ("verlet_collider", "leapfrog", "critical_timestep"):
+                pass
+            elif typ == "biaxial_protocol":
+                self.protocol = prm
+            else:
+                raise SystemExit("run_case.py: engine '%s' has no YADE mapping (mapped: verlet_collider, "
+                                 "yade_cundall_strack, linear_spring, local_damping, gravity, leapfrog, "
+                                 "critical_timestep, biaxial_protocol)" % typ)
+        if self.law is None:
+            raise SystemExit("run_case.py: the scene lists no contact law")
+        if self.sc["walls"]:
+            raise SystemExit("run_case.py: walls are not mapped to YADE (use a periodic cell or free grains)")
+
+    # ---- bodies ----------------------------------------------------------------------------
+    def build(self):
+        sc, t = self.sc, self.t
+        O.reset()
+        typ, prm = self.law
+        mu = float(prm["mu"])
+        fric = math.atan(mu)
+        el, gr = sc["elements"], sc["grains"]
+        cell = sc["cell"]
+        if cell["periodic"]:
+            h = cell["h"]
+            O.periodic = True
+            O.cell.hSize = Matrix3(h[0][0], h[0][1], 0, h[1][0], h[1][1], 0, 0, 0, t)
+            rmax = float(np.max(el["r"]))
+            if t <= 2.0 * rmax:
+                raise SystemExit("run_case.py: thickness %g m must exceed the largest element diameter %g m "
+                                 "(z-images would touch)" % (t, 2 * rmax))
+        offsets = []
+        mats = {}
+        for g in range(len(gr["mass"])):
+            e0, ne = int(gr["first_element"][g]), int(gr["element_count"][g])
+            idx = range(e0, e0 + ne)
+            p = np.array([[el["x"][i], el["y"][i]] for i in idx])
+            r = np.array([el["r"][i] for i in idx])
+            c = np.array([gr["x"][g], gr["y"][g]])
+            w, off = centroid_weights(p, c, r ** 3)
+            offsets.append(off)
+            spheres = []
+            for k, i in enumerate(idx):
+                rho_i = w[k] * gr["mass"][g] * t / (4.0 / 3.0 * math.pi * r[k] ** 3)
+                key = round(rho_i, 6)
+                if key not in mats:
+                    mats[key] = O.materials.append(FrictMat(density=rho_i, frictionAngle=fric, young=1e9, poisson=0.5))
+                spheres.append(utils.sphere((float(p[k, 0]), float(p[k, 1]), 0.0), float(r[k]), material=mats[key]))
+            if ne == 1:
+                bid = O.bodies.append(spheres[0])
+                members = [bid]
+            else:
+                bid, members = O.bodies.appendClumped(spheres, discretization=0)
+            for m in members:
+                self.member_grain[m] = g
+            b = O.bodies[bid]
+            b.state.mass = float(gr["mass"][g]) * t
+            inertia = float(gr["inertia"][g]) * t
+            b.state.inertia = Vector3(inertia, inertia, inertia)
+            blocked = "zXY"
+            if int(gr["blocked"][g]) & 1:
+                blocked += "x"
+            if int(gr["blocked"][g]) & 2:
+                blocked += "y"
+            if int(gr["blocked"][g]) & 4:
+                blocked += "Z"
+            b.state.blockedDOFs = blocked
+            vx, vy = float(gr["vx"][g]), float(gr["vy"][g])
+            if cell["periodic"]:
+                # YADE stores total velocities; the native state holds fluctuations.
+                L = cell["velocity_gradient"]
+                x, y = float(gr["x"][g]), float(gr["y"][g])
+                vx += L[0][0] * x + L[0][1] * y
+                vy += L[1][0] * x + L[1][1] * y
+            b.state.vel = Vector3(vx, vy, 0.0)
+            b.state.angVel = Vector3(0.0, 0.0, float(gr["omega"][g]))
+            self.grain_body.append(bid)
+            self.ori0.append(Quaternion(b.state.ori))
+        self.offsets = np.array(offsets)
+        pos_err = [math.hypot(O.bodies[b].state.pos[0] - gr["x"][g], O.bodies[b].state.pos[1] - gr["y"][g])
+                   for g, b in enumerate(self.grain_body)]
+        self.mapping["reference_point_offset_max_m"] = float(np.max(pos_err))
+        self.mapping["reference_point_offset_max_rel_radius"] = float(np.max(pos_err) / np.min(el["r"]))
+        self.mapping["weights_residual_max_m"] = float(np.max(self.offsets))
+
+        kn, ks = float(prm["kn"]) * t, float(prm["ks"]) * t
+        agr = bool(prm.get("avoid_granular_ratcheting", 1.0)) if typ == "yade_cundall_strack" else False
+        self.mapping.update({"kn_yade_N_per_m": kn, "ks_yade_N_per_m": ks, "frictionAngle_rad": fric,
+                             "avoidGranularRatcheting": agr, "damping": self.damping})
+        self.ip2 = Ip2_FrictMat_FrictMat_FrictPhys(kn=kn, ks=ks)
+        self.law2 = Law2_ScGeom_FrictPhys_CundallStrack()
+        engines = [
+            ForceResetter(),
+            InsertionSortCollider([Bo1_Sphere_Aabb()]),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=agr)], [self.ip2], [self.law2]),
+        ]
+        if self.protocol is not None:
+            from biaxial_yade import make_protocol  # noqa: E402  (validation/yade/biaxial_yade.py)
+            self.protocol_driver = make_protocol(self, self.protocol)
+            engines += self.protocol_driver.engines()
+        engines.append(NewtonIntegrator(damping=self.damping,
+                                        gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
+        O.engines = engines
+        O.dt = float(sc["dt"])
+        O.trackEnergy = True
+        self.stage = sc.get("stage", "run")
+        self.h_ref = None
+        if cell["periodic"]:
+            self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
+        else:
+            self.ref_size = None
+
+    # ---- observation -----------------------------------------------------------------------
+    def theta(self, g):
+        b = O.bodies[self.grain_body[g]]
+        q = b.state.ori * self.ori0[g].conjugate()
+        m = q.toRotationMatrix()
+        return float(self.sc["grains"]["theta"][g]) + math.atan2(m[1, 0], m[0, 0])
+
+    def observe(self):
+        t = self.t
+        row = dict.fromkeys(COLUMNS, 0.0)
+        row["step"] = O.iter
+        row["time"] = O.time
+        row["stage"] = self.stage
+        row["dt"] = O.dt
+        periodic = O.periodic
+        area = 0.0
+        if periodic:
+            hs = O.cell.hSize
+            w = math.hypot(hs[0, 0], hs[1, 0])
+            hgt = math.hypot(hs[0, 1], hs[1, 1])
+            area = abs(hs[0, 0] * hs[1, 1] - hs[0, 1] * hs[1, 0])
+            rx, ry = self.ref_size
+            row["eps_xx"] = -math.log(w / rx)
+            row["eps_yy"] = -math.log(hgt / ry)
+            row["eps_a"] = row["eps_yy"]
+            row["eps_v"] = (area - rx * ry) / (rx * ry)
+            s = utils.getStress()
+            sxx, syy, sxy = -s[0, 0], -s[1, 1], -0.5 * (s[0, 1] + s[1, 0])
+            row["sxx"], row["syy"], row["sxy"] = sxx, syy, sxy
+            c = 0.5 * (sxx + syy)
+            rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy ** 2)
+            row["p"], row["q"] = c, rad
+            row["sin_phi"] = rad / c if c > 0 else 0.0
+            row["solid_fraction"] = float(np.sum(self.sc["grains"]["area"])) / area
+        # Contacts: coordination (distinct grain pairs), elastic energy, unbalanced force ratio.
+        pairs = set()
+        elastic = 0.0
+        fsum, nc = 0.0, 0
+        maxov = 0.0
+        for i in O.interactions:
+            if not i.isReal:
+                continue
+            ga, gb = self.member_grain.get(i.id1), self.member_grain.get(i.id2)
+            if ga is None or gb is None:
+                continue
+            pairs.add((min(ga, gb), max(ga, gb)))
+            fn, fs = i.phys.normalForce, i.phys.shearForce
+            elastic += 0.5 * (fn.squaredNorm() / i.phys.kn + fs.squaredNorm() / i.phys.ks)
+            fsum += math.sqrt(fn.squaredNorm() + fs.squaredNorm())
+            nc += 1
+            rmin = min(i.geom.refR1, i.geom.refR2)
+            maxov = max(maxov, i.geom.penetrationDepth / rmin)
+        ng = len(self.grain_body)
+        row["coordination"] = 2.0 * len(pairs) / ng if ng else 0.0
+        row["elastic"] = elastic / t
+        row["max_overlap_ratio"] = maxov
+        kin, fnet = 0.0, 0.0
+        L = O.cell.velGrad if periodic else None
+        for g, bid in enumerate(self.grain_body):
+            st = O.bodies[bid].state
+            v = st.vel - L * st.pos if periodic else st.vel
+            kin += 0.5 * st.mass * (v[0] ** 2 + v[1] ** 2) + 0.5 * st.inertia[2] * st.angVel[2] ** 2
+            f = O.forces.f(bid, sync=True)
+            fnet += math.hypot(f[0], f[1])
+        row["kinetic"] = kin / t
+        row["unbalanced"] = (fnet / ng) / (fsum / nc) if nc and fsum > 0 else 0.0
+        en = dict(O.energy.items())
+        row["friction_dissipation"] = en.get("plastDissip", 0.0) / t
+        row["local_damping_dissipation"] = en.get("nonviscDamp", 0.0) / t
+        row["gravity_work"] = -en.get("gravWork", 0.0) / t
+        row["boundary_work"] = float("nan")
+        row["energy_error"] = float("nan")
+        return row
+
+    def grain_state(self):
+        out = []
+        for g, bid in enumerate(self.grain_body):
+            st = O.bodies[bid].state
+            v = st.vel - O.cell.velGrad * st.pos if O.periodic else st.vel
+            out.append((g, st.pos[0], st.pos[1], self.theta(g), v[0], v[1], st.angVel[2]))
+        return out
+
+    # ---- run -------------------------------------------------------------------------------
+    def run(self, out_dir, steps=None, interval=None, trajectory=False):
+        os.makedirs(out_dir, exist_ok=True)
+        sc = self.sc
+        steps = int(sc["steps"]) - int(sc["step"]) if steps is None else steps
+        interval = int(sc["output_interval"]) if interval is None else interval
+        rows, traj = [], []
+        t0 = time.time()
+        start = O.iter
+        self.stop_reason = "step limit"
+
+        def record():
+            if rows and rows[-1]["step"] == O.iter:
+                return
+            if self.protocol is not None:
+                self.stage = self.protocol_driver.stage_name()
+            rows.append(self.observe())
+            if trajectory:
+                traj.extend((O.iter, O.time) + s for s in self.grain_state())
+            if self.protocol is not None and self.protocol_driver.done():
+                self.stop_reason = self.protocol_driver.stop_reason()
+                O.pause()
+
+        # The recorder runs first in the engine list, so at O.iter = k it sees the state after k
+        # steps and the forces of step k (not yet reset): the native runner's row k. One O.run call
+        # (O.run per row costs ~40 ms of start/stop).
+        global _run_case_record
+        _run_case_record = record
+        O.engines = [PyRunner(command="_run_case_record()", iterPeriod=interval, label="recorder")] + O.engines
+        record()
+        O.run(steps, True)
+        record()
+        stop_reason = self.stop_reason
+        wall = time.time() - t0
+        self.write(out_dir, rows, traj, wall, stop_reason)
+        return rows
+
+    def write(self, out_dir, rows, traj, wall, stop_reason):
+        def fmt(v):
+            return v if isinstance(v, str) else ("%d" % v if isinstance(v, int) else "%.10g" % v)
+        tmp = os.path.join(out_dir, ".series.csv.partial")
+        with open(tmp, "w") as f:
+            f.write(",".join(COLUMNS) + "\n")
+            for r in rows:
+                f.write(",".join(fmt(r[c]) for c in COLUMNS) + "\n")
+        os.replace(tmp, os.path.join(out_dir, "series.csv"))
+        if traj:
+            with open(os.path.join(out_dir, "trajectory.csv"), "w") as f:
+                f.write("step,time,grain,x,y,theta,vx,vy,omega\n")
+                for r in traj:
+                    f.write("%d,%.17g,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n" % r)
+        sc = self.sc
+        last = rows[-1]
+        j = {
+            "scene": sc["name"], "scene_file": sc["scene_file"], "case_sha256": sc["scene_sha256"],
+            "seed": sc["seed"], "version": "yade " + _yade_version(), "steps": O.iter, "time_s": O.time,
+            "dt_s": O.dt, "wall_time_s": wall, "grains": len(self.grain_body), "elements": len(sc["elements"]["r"]),
+            "stop_reason": stop_reason, "pipeline": [str(type(e).__name__) for e in O.engines],
+            "energy": {"boundary_work": None, "gravity_work": last["gravity_work"], "elastic": last["elastic"],
+                       "kinetic": last["kinetic"], "friction_dissipation": last["friction_dissipation"],
+                       "viscous_dissipation": 0.0, "local_damping_dissipation": last["local_damping_dissipation"],
+                       "dashpot_dissipation": 0.0},
+        }
+        j.update(biaxial_results(rows))
+        if self.protocol is not None:
+            j.update(self.protocol_driver.summary())
+        j["yade_mapping"] = self.mapping
+        with open(os.path.join(out_dir, "summary.json.tmp"), "w") as f:
+            json.dump(j, f, indent=2)
+            f.write("\n")
+        os.replace(os.path.join(out_dir, "summary.json.tmp"), os.path.join(out_dir, "summary.json"))
+
+
+def biaxial_results(rows):
+    """The same peak / dilation / residual keys as the native runner (runner.cpp biaxial_results)."""
+    shear = [r for r in rows if r["stage"] == "shear"]
+    if not shear:
+        return {}
+    peak = max(shear, key=lambda r: r["sin_phi"])
+    d = {"sin_phi_max": peak["sin_phi"], "phi_max_deg": math.degrees(math.asin(max(-1, min(1, peak["sin_phi"])))),
+         "eps_a_at_peak": peak["eps_a"], "dilation_at_18": None}
+    for a, b in zip(shear, shear[1:]):
+        if a["eps_a"] <= 0.18 <= b["eps_a"] and b["eps_a"] > a["eps_a"]:
+            w = (0.18 - a["eps_a"]) / (b["eps_a"] - a["eps_a"])
+            d["dilation_at_18"] = a["eps_v"] + w * (b["eps_v"] - a["eps_v"])
+            break
+    last = shear[-1]["eps_a"]
+    res = [r["sin_phi"] for r in shear if r["eps_a"] >= last - 0.02]
+    d["phi_residual_deg"] = math.degrees(math.asin(max(-1, min(1, sum(res) / len(res))))) if res else 0.0
+    d["eps_a_final"] = last
+    d["eps_v_final"] = shear[-1]["eps_v"]
+    return d
+
+
+def _yade_version():
+    try:
+        import yade.config
+        return yade.config.version
+    except Exception:  # noqa: BLE001
+        return "unknown"
+
+
+def main():
+    args = parse_args(sys.argv[1:])
+    sys.path.insert(0, _HERE)
+    case = YadeCase(args["scene"], args["state"])
+    case.build()
+    case.run(args["out"], args["steps"], args["interval"], args["trajectory"])
+    print("run_case.py: %s, %d steps, outputs in %s" % (case.sc["name"], O.iter, args["out"]))
+
+
+# Under `yade -x` the script runs in yade's own namespace (__name__ is not "__main__"): run when
+# this file is the script named on the command line, not when another script imports it.
+if os.path.basename(sys.argv[0]) == "run_case.py":
+    main()

@@ -9,3 +9,18 @@ set_tests_properties(cli_dry_run_pipeline PROPERTIES LABELS cli
 add_test(NAME cli_unknown_engine_fails
          COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/bad/unknown_engine.toml --dry-run)
 set_tests_properties(cli_unknown_engine_fails PROPERTIES LABELS cli WILL_FAIL TRUE)
+
+# YADE cross-check, particle level (validation/yade/compare_particles.py): native yade_cundall_strack
+# and YADE 2023.02a trajectories (x, y, theta, v, omega every 5 steps) agree to 1e-4 relative.
+# Measured: ~1e-12 or better; the native linear_spring law differs from YADE by ~1e-3 in omega on
+# the same cases, so the tolerance separates the law variants. Needs yade and the Python module.
+find_program(CLUMP2D_YADE_EXECUTABLE yade)
+if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
+  foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped)
+    add_test(NAME yade_particle_${case}
+             COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_particles.py --tol 1e-4
+                     --out ${CMAKE_BINARY_DIR}/yade_particles ${CMAKE_SOURCE_DIR}/validation/yade/cases/${case}.toml)
+    set_tests_properties(yade_particle_${case} PROPERTIES LABELS yade TIMEOUT 300
+                         ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+  endforeach()
+endif()

@@ -8,7 +8,9 @@
 #include "core/registry.hpp"
 #include "core/runner.hpp"
 #include "core/scene_reader.hpp"
+#include "compare_command.hpp"
 #include "export_command.hpp"
+#include "plot_command.hpp"
 #include "shapes_command.hpp"
 
 using namespace clump2d;
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   // Subcommands that live in their own files (each registers its options and callback).
   register_shapes_command(app);
   register_export_command(app);
+  register_compare_command(app);
+  register_plot_command(app);
 
   CLI11_PARSE(app, argc, argv);
 

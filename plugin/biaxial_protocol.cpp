@@ -39,6 +39,7 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
       cons_unbalanced_(params_.number("consolidate_unbalanced")),
       cons_steps_(params_.integer("consolidate_steps")),
       cons_hold_(params_.integer("consolidate_hold")),
+      cons_max_rate_(params_.number("consolidate_max_rate")),
       shear_rate_(params_.number("shear_rate")),
       shear_strain_(params_.number("shear_strain")),
       kinetic_(params_.boolean("kinetic_stress")),
@@ -49,6 +50,7 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
   s.gain = params_.number("servo_gain");
   s.integral_gain = optional_or(params_, "servo_integral_gain", -1.0);
   s.max_rate = params_.number("servo_max_rate");
+  shear_max_rate_ = s.max_rate;
   servo_x_ = StressServo(s);
   servo_y_ = StressServo(s);
 }
@@ -61,7 +63,7 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       choice("start_stage", "compact", {"compact", "equilibrate", "consolidate", "shear"},
              "first stage to run (e.g. consolidate or shear when starting --from a saved state)"),
       integer("check_interval", 100, 1, 1e12, "steps between checks of the unbalanced-force criteria (O(N) each)"),
-      integer("stiffness_interval", 10, 1, 1e12, "steps between updates of the servo's stiffness estimate (O(contacts))"),
+      integer("stiffness_interval", 1, 1, 1e12, "steps between updates of the servo's stiffness estimate (O(contacts))"),
       positive("compact_rate", "1/s", 2.0, "stage 1: isotropic compression strain rate of both axes"),
       integer("compact_steps", 200000, 0, 1e12, "stage 1: step cap"),
       optional_number("compact_p", "Pa", 0.0, inf, "stage 1: stop when the mean Love stress reaches this"),
@@ -75,16 +77,18 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       number("consolidate_unbalanced", "-", 0.01, 0.0, 1.0, "stage 3: unbalanced-force ratio to reach as well"),
       integer("consolidate_steps", 200000, 0, 1e12, "stage 3: step cap"),
       integer("consolidate_hold", 3, 1, 1e9, "stage 3: consecutive checks that must meet the criteria"),
+      positive("consolidate_max_rate", "1/s", 1.0, "stage 3: rate limit of the servo while consolidating (slow, quasi-static approach)"),
       optional_number("consolidate_mu", "-", 0.0, 100.0, "stage 3: friction (absent = the law's mu)"),
       positive("shear_rate", "1/s", 0.5,
                "stage 4: axial compression strain rate; keep I = rate d sqrt(rho/sigma0) < 1e-3 (printed)"),
       number("shear_strain", "-", 0.2, 0.0, 2.0, "stage 4: axial strain (log, from the start of shear) that ends the test",
              true),
       optional_number("shear_mu", "-", 0.0, 100.0, "stage 4: friction (absent = the law's mu)"),
-      number("servo_gain", "-", 0.05, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
+      number("servo_gain", "-", 0.5, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
              true),
       optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
-      positive("servo_max_rate", "1/s", 2.0, "servo: largest |strain rate| it may impose (rate limit)"),
+      positive("servo_max_rate", "1/s", 20.0,
+               "stage 4: largest |lateral strain rate| the servo may impose (rate limit; reached only in stress drops)"),
       boolean("kinetic_stress", false, "add the kinetic term (1/A) sum m v (x) v to the stress the servo reads"),
       choice("wall_stress", "wall_force", {"wall_force", "love"},
              "walls: the servo reads the wall force / length (default) or the Love stress of the box"),
@@ -183,6 +187,8 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   if (stage == Consolidate) {
     servo_x_.reset();
     servo_y_.reset();
+    servo_x_.set_max_rate(cons_max_rate_);
+    servo_y_.set_max_rate(cons_max_rate_);
   }
   if (stage == Shear) {
     // Strains of the test count from here: eps_a and eps_v in series.csv and the summary.
@@ -190,6 +196,7 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
     scene.strain_reference = size;
     shear_start_solid_fraction_ = solid_fraction(scene, size.x * size.y);
     servo_y_.reset();
+    servo_x_.set_max_rate(shear_max_rate_);
     err_max_ = err_max_settled_ = err_sum_ = err_sq_ = 0.0;
     err_n_ = 0;
   }
@@ -329,6 +336,10 @@ void BiaxialProtocol::load_state(StateReader& r) {
     rec.solid_fraction_end = r.f64();
     rec.unbalanced_end = r.f64();
   }
+  // The rate limit belongs to the stage, not to the checkpoint.
+  const double limit = stage_ == Consolidate ? cons_max_rate_ : shear_max_rate_;
+  servo_x_.set_max_rate(limit);
+  servo_y_.set_max_rate(limit);
 }
 
 std::string BiaxialProtocol::summary_json() const {

@@ -68,6 +68,7 @@ class BiaxialProtocol final : public Engine {
   long long eq_steps_;
   double sigma0_, cons_tol_, cons_unbalanced_;
   long long cons_steps_, cons_hold_;
+  double cons_max_rate_, shear_max_rate_ = 0.0;
   double shear_rate_, shear_strain_;
   double mu_[4];  // per stage, < 0 = the law's own mu
   bool kinetic_;

@@ -24,9 +24,9 @@ class StateWriter;
 class StateReader;
 
 struct ServoSettings {
-  double gain = 0.05;           // fraction of the error removed per step by the stiffness estimate, -
+  double gain = 0.5;            // fraction of the error removed per step by the stiffness estimate, -
   double integral_gain = -1.0;  // per-step integral gain, -; < 0 means gain^2 / 4
-  double max_rate = 1.0;        // largest |strain rate| the servo may impose, 1/s
+  double max_rate = 20.0;       // largest |strain rate| the servo may impose, 1/s
 };
 
 class StressServo {
@@ -41,6 +41,7 @@ class StressServo {
   double rate(double target, double measured, double stiffness, double dt);
 
   void reset() { sum_ = 0.0; last_rate_ = 0.0; }
+  void set_max_rate(double r) { s_.max_rate = r; }  // 1/s; stages may use different limits
   double last_rate() const { return last_rate_; }
   const ServoSettings& settings() const { return s_; }
 

@@ -113,12 +113,28 @@ double initial_overlap(const Scene& s, int& ga, int& gb) {
   }
   const double cs = 2.0 * rmax;
   const long long cap = static_cast<long long>(std::sqrt(4.0 * n)) + 1;
-  // At least one cell width `cs` per cell (floor, not floor + 1), else overlaps two cells apart are missed.
-  const long long nx = std::clamp(static_cast<long long>((x1 - x0) / cs), 1LL, cap);
-  const long long ny = std::clamp(static_cast<long long>((y1 - y0) / cs), 1LL, cap);
+  // Open domain: cells tile the elements' bounding box. Periodic cell: cells tile the unit square of
+  // reduced coordinates and neighbours wrap, so overlaps through the boundary are found too. Either
+  // way a cell is at least `cs` wide (floor, not floor + 1, else overlaps two cells apart are missed).
+  const bool periodic = s.cell.periodic;
+  const Mat2 hinv = periodic ? s.cell.h.inverse() : Mat2::identity();
+  double span_x = x1 - x0, span_y = y1 - y0;
+  if (periodic) {
+    const Mat2& h = s.cell.h;
+    span_x = std::fabs(h.det()) / std::hypot(h.xy, h.yy);  // distance between the cell's edges
+    span_y = std::fabs(h.det()) / std::hypot(h.xx, h.yx);
+  }
+  const long long nx = std::clamp(static_cast<long long>(span_x / cs), 1LL, cap);
+  const long long ny = std::clamp(static_cast<long long>(span_y / cs), 1LL, cap);
   const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx * ny));
   auto cell_of = [&](std::size_t e, long long& cx, long long& cy) {
+    if (periodic) {
+      const Vec2 r = hinv * Vec2{el.wx[e], el.wy[e]};
+      cx = std::min(nx - 1, static_cast<long long>((r.x - std::floor(r.x)) * nx));
+      cy = std::min(ny - 1, static_cast<long long>((r.y - std::floor(r.y)) * ny));
+      return;
+    }
     cx = std::clamp(static_cast<long long>((el.wx[e] - x0) / sx), 0LL, nx - 1);
     cy = std::clamp(static_cast<long long>((el.wy[e] - y0) / sy), 0LL, ny - 1);
   };
@@ -127,22 +143,26 @@ double initial_overlap(const Scene& s, int& ga, int& gb) {
     cell_of(e, cx, cy);
     cells[static_cast<std::size_t>(cy * nx + cx)].push_back(static_cast<int>(e));
   }
+  // Periodic with fewer than 3 cells in a direction: visit each wrapped neighbour cell once.
+  const long long dx_lo = periodic && nx < 3 ? 0 : -1, dx_hi = periodic && nx < 2 ? 0 : 1;
+  const long long dy_lo = periodic && ny < 3 ? 0 : -1, dy_hi = periodic && ny < 2 ? 0 : 1;
   double worst = 0.0;
-  const bool periodic = s.cell.periodic;
-  const Mat2 hinv = periodic ? s.cell.h.inverse() : Mat2::identity();
   for (std::size_t e = 0; e < n; ++e) {
     long long cx, cy;
     cell_of(e, cx, cy);
-    // The periodic images are checked by a brute-force fallback when the grid is coarse; cells are
-    // sized for the open domain and wrap by nearest image.
-    for (long long dy = -1; dy <= 1; ++dy)
-      for (long long dx = -1; dx <= 1; ++dx) {
-        const long long bx = cx + dx, by = cy + dy;
-        if (bx < 0 || bx >= nx || by < 0 || by >= ny) continue;
+    for (long long dy = dy_lo; dy <= dy_hi; ++dy)
+      for (long long dx = dx_lo; dx <= dx_hi; ++dx) {
+        long long bx = cx + dx, by = cy + dy;
+        if (periodic) {
+          bx = (bx + nx) % nx;
+          by = (by + ny) % ny;
+        } else if (bx < 0 || bx >= nx || by < 0 || by >= ny) {
+          continue;
+        }
         for (int f : cells[static_cast<std::size_t>(by * nx + bx)]) {
           if (static_cast<std::size_t>(f) <= e || el.grain[f] == el.grain[e]) continue;
           Vec2 d{el.wx[f] - el.wx[e], el.wy[f] - el.wy[e]};
-          if (periodic) {
+          if (periodic) {  // nearest image
             const Vec2 r = hinv * d;
             d = d - s.image_offset(static_cast<int>(std::lround(r.x)), static_cast<int>(std::lround(r.y)));
           }

@@ -80,5 +80,55 @@ TEST(EngineCollider, RandomDiscsMatchBruteForce) {
   }
 }
 
+TEST(EngineCollider, PeriodicInitialOverlapAcrossTheBoundaryIsReported) {
+  // Two 1 cm discs 1 cm apart through the x boundary of a 0.2 m periodic cell: they overlap by
+  // half a radius, which the reader must report like any other overlap.
+  const double r = 0.01;
+  const std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\n[cell]\nperiodic = true\nsize = [0.2, 0.2]\n" +
+                           disc(0.005, 0.1, r) + disc(0.195, 0.1, r) + disc(0.1, 0.05, r) + disc(0.1, 0.15, r) +
+                           engines();
+  try {
+    test::load(toml);
+    FAIL() << "the overlap through the periodic boundary was not reported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grains 0 and 1 overlap"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EngineCollider, PeriodicRandomDiscsMatchBruteForceNearestImage) {
+  std::mt19937_64 rng(777);
+  for (int trial = 0; trial < 20; ++trial) {
+    const double lx = 0.1 + 0.01 * trial, ly = 0.12;
+    std::uniform_real_distribution<double> ux(0.0, lx), uy(0.0, ly), rad(0.002, 0.006);
+    std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\nallow_initial_overlap = true\n[cell]\nperiodic = true\nsize = [" +
+                       num(lx) + ", " + num(ly) + "]\n";
+    const int n = 40;
+    for (int i = 0; i < n; ++i) toml += disc(ux(rng), uy(rng), rad(rng));
+    toml += engines();
+    LoadedScene l = test::load(toml);
+    Scene& s = l.scene;
+    setup_engines(s);
+    double rmax = 0.0;
+    for (double r : s.elements.radius) rmax = std::max(rmax, r);
+    const double skin = 0.3 * rmax;
+    std::set<std::pair<int, int>> expected, listed;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        double dx = s.elements.wx[b] - s.elements.wx[a], dy = s.elements.wy[b] - s.elements.wy[a];
+        dx -= lx * std::round(dx / lx);  // nearest image in a rectangular cell
+        dy -= ly * std::round(dy / ly);
+        if (std::hypot(dx, dy) < s.elements.radius[a] + s.elements.radius[b] + skin) expected.insert({a, b});
+      }
+    for (const ElementPair& p : s.pairs) {
+      listed.insert({p.a, p.b});
+      // The stored image must be the near one.
+      const Vec2 img = s.image_offset(p.image_x, p.image_y);
+      const double d = std::hypot(s.elements.wx[p.b] + img.x - s.elements.wx[p.a], s.elements.wy[p.b] + img.y - s.elements.wy[p.a]);
+      EXPECT_LT(d, s.elements.radius[p.a] + s.elements.radius[p.b] + skin) << "trial " << trial;
+    }
+    EXPECT_EQ(listed, expected) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace clump2d

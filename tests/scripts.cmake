@@ -24,3 +24,13 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
                          ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
   endforeach()
 endif()
+
+# LIGGGHTS cross-check, assembly level, setup (a) (validation/liggghts/assembly_check.py): ~150
+# clumped grains prepared natively, sheared to 10 % natively and in LIGGGHTS 2-D fix rigid from the
+# same state; the issue's bounds on sin(phi) peak / RMS and eps_v. About 40 s.
+if(EXISTS /usr/bin/liggghts)
+  add_test(NAME liggghts_assembly_biaxial
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/assembly_check.py
+                   --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly)
+  set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 300)
+endif()

@@ -227,8 +227,13 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         "fix integ all rigid molecule infile rigid.infile force * on on off torque * off off on %s" %
         " ".join(blocked_lines),
         "compute pr all pressure thermo_temp virial",
-        "variable st equal step", "variable pxx equal c_pr[1]", "variable pyy equal c_pr[2]",
-        "variable pxy equal c_pr[4]", "variable lx equal lx", "variable ly equal ly",
+        # The virial fix rigid adds (constraint forces from set_xv with the previous step's forces and
+        # set_v with this step's) cancels the intra-body pair virial only up to f(n) - f(n-1): the
+        # instantaneous value is noisy in a dynamic packing. Its average over k consecutive steps
+        # telescopes that mismatch away (README); series rows and the servo read such averages.
+        "fix avg all ave/time 1 %d %d c_pr[1] c_pr[2] c_pr[4]" % (args.stress_average, out_every),
+        "variable st equal step", "variable pxx equal f_avg[1]", "variable pyy equal f_avg[2]",
+        "variable pxy equal f_avg[3]", "variable lx equal lx", "variable ly equal ly",
         "fix series all print %d \"${st} ${pxx} ${pyy} ${pxy} ${lx} ${ly}\" file series_raw.txt screen no" %
         out_every,
         "dump grains all custom %d dump.atoms id mol xu yu vx vy omegaz" % out_every,
@@ -237,16 +242,110 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         "thermo_style custom step atoms ke cpu",
     ]
     proto = m["protocol"]
+    layout = {"atom_of_grain": atom_of_grain, "periodic": periodic, "steps": steps, "box": box}
     if proto is not None:
-        lines += servo_lines(ex, m, args)
+        if not periodic or proto["boundary"] != "periodic":
+            raise MappingError("setup a maps the periodic biaxial protocol; a wall box is setup b")
+        if proto["start_stage"] != "shear":
+            raise MappingError("only the shear stage is mapped (start_stage = \"shear\", from a native state after "
+                               "consolidation with zero tangential springs, e.g. consolidate_mu = 0)")
+        n = args.servo_interval
+        lines += ["fix avs all ave/time 1 %d %d c_pr[1] c_pr[2] c_pr[4]" % (n, n),
+                  "variable sxx equal f_avs[1]", "variable syy equal f_avs[2]", "variable sxy equal f_avs[3]",
+                  "fix servo all print %d \"SERVO ${st} ${sxx} ${syy} ${sxy} ${lx} ${ly}\" screen yes" % n]
+        (work / "in.header").write_text("\n".join(lines) + "\n")
+        layout["servo"] = {"interval": n, "E": affine_stiffness(ex, law), "proto": proto}
     else:
         lines += ["run %d" % steps]
-    (work / "in.liggghts").write_text("\n".join(lines) + "\n")
-    return {"atom_of_grain": atom_of_grain, "periodic": periodic, "steps": steps}
+        (work / "in.liggghts").write_text("\n".join(lines) + "\n")
+    return layout
 
 
-def servo_lines(ex: dict, m: dict, args) -> list[str]:
-    raise MappingError("biaxial_protocol mapping is not written yet (see validation/README.md, LIGGGHTS section)")
+def affine_stiffness(ex: dict, law: dict) -> tuple[float, float]:
+    """dsigma/deps of the Love stress at fixed grain positions (biaxial_measure.cpp servo_stiffness), Pa,
+    from the touching pairs of the starting state."""
+    els = [(gi, e) for gi, g in enumerate(ex["grains"]) for e in g["elements"]]
+    h = ex["cell"]["h"]
+    area = h[0][0] * h[1][1] - h[0][1] * h[1][0]
+    exx = eyy = 0.0
+    for a, b, ix, iy, _, _ in ex["touching_pairs"]:
+        ga, ea = els[a]
+        gb, eb = els[b]
+        imx, imy = h[0][0] * ix + h[0][1] * iy, h[1][0] * ix + h[1][1] * iy
+        sx, sy = eb[0] + imx - ea[0], eb[1] + imy - ea[1]
+        d = math.hypot(sx, sy)
+        nx, ny = sx / d, sy / d
+        g_a, g_b = ex["grains"][ga], ex["grains"][gb]
+        lx, ly = g_b["x"] + imx - g_a["x"], g_b["y"] + imy - g_a["y"]
+        exx += (law["kn"] * nx * nx + law["kt"] * ny * ny) * lx * lx
+        eyy += (law["kn"] * ny * ny + law["kt"] * nx * nx) * ly * ly
+    return exx / area, eyy / area
+
+
+def run_servo(work: Path, binary: str, ex: dict, layout: dict, args) -> tuple[float, dict]:
+    """Drives LIGGGHTS through its standard input: every `interval` steps it prints the Love stress
+    (compute pressure virial), and this loop re-issues fix deform with the axial rate and the lateral
+    rate of a PI servo (the native StressServo's formula applied per interval instead of per step)."""
+    sv = layout["servo"]
+    proto = sv["proto"]
+    n = sv["interval"]
+    e_x = sv["E"][0]
+    sigma0, rate_a, target = proto["sigma0"], proto["shear_rate"], proto["shear_strain"]
+    max_rate = proto["servo_max_rate"]
+    # Per-interval gain: the native servo removes servo_gain of the error per step, so over n steps
+    # about n * servo_gain (small-gain limit), capped below the one-interval overshoot bound.
+    gain = args.servo_gain if args.servo_gain is not None else min(0.3, n * proto["servo_gain"])
+    ki = 0.25 * gain * gain
+    dt = ex["dt"]
+    ly0 = layout["box"][3] - layout["box"][2]
+    t0 = time.time()
+    screen = (work / "screen.txt").open("w")
+    proc = subprocess.Popen(["stdbuf", "-o0", binary, "-log", "log.liggghts"], cwd=work, stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, bufsize=1)
+
+    def send(text: str):
+        screen.write(">>> " + text)
+        proc.stdin.write(text)
+        proc.stdin.flush()
+
+    def wait_servo(step: int):
+        while True:
+            line = proc.stdout.readline()
+            if not line:
+                raise RuntimeError("liggghts exited early; see %s" % (work / "screen.txt"))
+            screen.write(line)
+            if "ERROR" in line:
+                raise RuntimeError("liggghts: %s" % line.strip())
+            if line.startswith("SERVO"):
+                v = line.split()
+                if int(v[1]) == step:
+                    return [float(x) for x in v[2:]]
+
+    send((work / "in.header").read_text())
+    step, rate_x, integral = 0, 0.0, 0.0
+    log = []
+    eps_a = 0.0
+    max_steps = layout["steps"]
+    while eps_a < target and step < max_steps:
+        send("fix def all deform 1 x trate %.17g y trate %.17g remap x\nrun %d post no\n" % (-rate_x, -rate_a, n))
+        step += n
+        pxx, pyy, pxy, lx, ly = wait_servo(step)
+        eps_a = -math.log(ly / ly0)
+        # StressServo::rate with the strain increment per interval instead of per step.
+        e = sigma0 - pxx
+        trial = integral + e
+        unclamped = (gain * e + ki * trial) / (e_x * n * dt) if e_x > 0 else math.copysign(max_rate, e)
+        rate_x = max(-max_rate, min(max_rate, unclamped))
+        if rate_x == unclamped or e * integral < 0:
+            integral = trial
+        log.append((step, pxx, pyy, rate_x))
+    proc.stdin.close()
+    proc.wait(timeout=120)
+    screen.close()
+    errs = [abs(p / sigma0 - 1) for (_, p, _, _) in log]
+    return time.time() - t0, {"servo_interval_steps": n, "servo_gain_per_interval": gain, "servo_stiffness_Pa": e_x,
+                              "servo_max_error": max(errs) if errs else None,
+                              "servo_mean_error": sum(errs) / len(errs) if errs else None}
 
 
 # --------------------------------------------------------------------------------------------
@@ -320,7 +419,7 @@ def principal(sxx: float, syy: float, sxy: float) -> tuple[float, float]:
 
 
 def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup: str, wall_time: float,
-                  stages: dict | None = None) -> dict:
+                  stages: dict | None = None, extra: dict | None = None) -> dict:
     grains = ex["grains"]
     total_area = sum(g["area"] for g in grains)
     raw = {}
@@ -345,7 +444,7 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
         for gi, s in enumerate(st):
             grain_rows.append((step, gi) + s)
         row = {c: "nan" for c in SERIES_COLUMNS}
-        row.update(step=step, time="%.10g" % (step * dt), stage=(stages or {}).get(step, "run"),
+        row.update(step=step, time="%.10g" % (step * dt), stage=(stages or {}).get("default", "run"),
                    kinetic="%.10g" % ke, dt="%.6g" % dt)
         if layout["periodic"] and step in raw:
             pxx, pyy, pxy, lx, ly = raw[step]
@@ -381,6 +480,7 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
         "stop_reason": "step limit", "mapping_notes": m["notes"],
         "velocity_convention": "full-step v(n) (velocity Verlet); the native series holds leapfrog v(n+1/2)",
     }
+    summary.update(extra or {})
     summary.update(biaxial_results(rows))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
@@ -433,6 +533,13 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, help="override the scene's step count")
     ap.add_argument("--clump2d", help="clump2d binary (default: build*/bin/clump2d or $CLUMP2D_BIN)")
     ap.add_argument("--liggghts", default="liggghts", help="liggghts binary")
+    ap.add_argument("--servo-interval", type=int, default=20,
+                    help="steps between re-issues of fix deform by the lateral stress servo (biaxial shear)")
+    ap.add_argument("--servo-gain", type=float,
+                    help="fraction of the lateral stress error removed per servo interval (stiffness-scaled); "
+                         "default min(0.3, interval * the protocol's servo_gain)")
+    ap.add_argument("--stress-average", type=int, default=10,
+                    help="steps over which series rows average LIGGGHTS' virial stress (1 = instantaneous)")
     ap.add_argument("--approximate", action="store_true",
                     help="map engines without a term-by-term counterpart approximately (noted in summary.json)")
     args = ap.parse_args(argv)
@@ -446,15 +553,16 @@ def main(argv=None) -> int:
         else:
             import multisphere_setup  # noqa: E402  (setup b lives in its own file)
             layout = multisphere_setup.write_inputs(ex, m, work, args)
-        wall = run_liggghts(work, args.liggghts)
-        stages = None
-        sp = work / "stages.json"
-        if sp.exists():
-            st = json.loads(sp.read_text())
-            stages = {int(k): v for k, v in st["stage_of_step"].items()}
-            stages["reference"] = st.get("reference")
+        stages, extra = None, {}
+        if layout.get("servo"):
+            wall, extra = run_servo(work, args.liggghts, ex, layout, args)
+            b = layout["box"]
+            stages = {"default": "shear", "reference": [b[1] - b[0], b[3] - b[2]]}
+        else:
+            wall = run_liggghts(work, args.liggghts)
         if args.setup == "a":
-            s = write_outputs(ex, m, layout, work, args.out, "a: true 2-D, fix rigid molecule + infile", wall, stages)
+            s = write_outputs(ex, m, layout, work, args.out, "a: true 2-D, fix rigid molecule + infile", wall, stages,
+                              extra)
         else:
             s = multisphere_setup.write_outputs(ex, m, layout, work, args.out, wall)
         print("liggghts setup %s: %d steps, %d grains, wall %.2f s; outputs in %s" %

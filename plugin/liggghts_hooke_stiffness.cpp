@@ -40,9 +40,11 @@ inline ContactResult hooke_stiffness(Vec2 n, double overlap, Vec2 v_rel, double 
   if (ft_shear > ft_friction) {
     if (shrmag != 0.0) {
       ft = (ft_friction / ft_shear) * ft;
-      const Vec2 s_new = (-1.0 / kt) * ft;
-      r.slip = 0.5 * kt * (shrmag * shrmag - dot(s_new, s_new));
-      shear = s_new;
+      // Work of the force carried over the slip this step, limit * (|Ft_trial| - limit) / kt (as
+      // linear_spring, a5aaf30): the trial-spring energy difference would also count the
+      // kt (vt dt)^2 / 2 that was never work.
+      r.slip = ft_friction * (ft_shear - ft_friction) / kt;
+      shear = (-1.0 / kt) * ft;
     } else {
       ft = {0.0, 0.0};
     }

@@ -21,7 +21,7 @@
 //   force       Fn n + Ft on b at the contact point (r - delta/2 from each centre), the opposite on
 //               a; history is zeroed as soon as the elements separate (surfacesClose).
 // Walls: the same law with n = the wall normal, m_eff = the grain mass and wall_mu.
-// Energy: elastic (kn delta^2 + kt |s|^2)/2; slip releases kt (|s_trial|^2 - |s|^2)/2 as friction;
+// Energy: elastic (kn delta^2 + kt |s|^2)/2; slip dissipates mu|Fn| (kt |s_trial| - mu|Fn|) / kt;
 // the normal dashpot's work (including the limitForce clip) is counted as dashpot dissipation.
 #pragma once
 

@@ -551,7 +551,11 @@ def main(argv=None) -> int:
         if args.setup == "a":
             layout = write_2d_inputs(ex, m, work, args)
         else:
-            import multisphere_setup  # noqa: E402  (setup b lives in its own file)
+            try:
+                import multisphere_setup  # noqa: E402  (setup b lives in its own file)
+            except ImportError:
+                raise MappingError("setup b (quasi-2-D multisphere in a wall box) is not implemented yet: see "
+                                   "validation/README.md, LIGGGHTS section, 'Setup (b)'")
             layout = multisphere_setup.write_inputs(ex, m, work, args)
         stages, extra = None, {}
         if layout.get("servo"):

@@ -238,7 +238,12 @@ void BiaxialProtocol::step(Scene& scene) {
       else if (stage_steps_ >= compact_steps_) finish("compact_steps done");
       break;
     case Equilibrate:
-      if (check && last_unbalanced_ <= eq_unbalanced_) finish("unbalanced ratio below tolerance");
+      // Without contacts the ratio is 0: the packing came apart at zero strain rate (compaction
+      // stopped before it jammed quasi-statically); nothing is left to equilibrate, say so.
+      if (check && last_unbalanced_ <= eq_unbalanced_)
+        finish(std::any_of(scene.pairs.begin(), scene.pairs.end(), [](const ElementPair& p) { return p.touching != 0; })
+                   ? "unbalanced ratio below tolerance"
+                   : "no contacts left (unjammed at zero strain rate)");
       else if (stage_steps_ >= eq_steps_) finish("step cap (equilibrate_steps) reached");
       break;
     case Consolidate:

@@ -34,3 +34,11 @@ if(EXISTS /usr/bin/liggghts)
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly)
   set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 300)
 endif()
+
+# Biaxial protocol: the default case parses and lists the protocol; its help prints the keys.
+add_test(NAME biaxial_default_dry_run
+         COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/default.toml --dry-run)
+set_tests_properties(biaxial_default_dry_run PROPERTIES LABELS biaxial
+                     PASS_REGULAR_EXPRESSION "biaxial_protocol\\(boundary=\"periodic\"")
+add_test(NAME biaxial_help COMMAND $<TARGET_FILE:clump2d> help biaxial_protocol)
+set_tests_properties(biaxial_help PROPERTIES LABELS biaxial PASS_REGULAR_EXPRESSION "servo_gain.*shear_rate|shear_rate.*servo_gain")

@@ -170,3 +170,5 @@ TEST_F(LiggghtsParticles, TwoDiscNormalImpactWithDamping) { expect_agreement(com
 TEST_F(LiggghtsParticles, ObliqueImpactWithFriction) { expect_agreement(compare_case("oblique_disc")); }
 
 TEST_F(LiggghtsParticles, DimerClumpImpact) { expect_agreement(compare_case("dimer_impact")); }
+
+TEST_F(LiggghtsParticles, DiscOnBlockedClump) { expect_agreement(compare_case("disc_on_fixed_clump")); }

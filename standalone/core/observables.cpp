@@ -64,14 +64,11 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
     o.solid_fraction = total / o.area;
   }
   if (has_domain && !s.cell.periodic) {
-    const Wall *l = nullptr, *b = nullptr;
-    for (const Wall& w : s.walls) {
-      if (w.name == "left") l = &w;
-      if (w.name == "bottom") b = &w;
-    }
-    // Force of the grains on the left wall is along -normal (pushing it outwards).
-    if (l && o.height > 0) o.sxx_wall = -dot(l->force, l->normal) / o.height;
-    if (b && o.width > 0) o.syy_wall = -dot(b->force, b->normal) / o.width;
+    const Wall *l = find_wall(s, "left"), *r = find_wall(s, "right"), *b = find_wall(s, "bottom"), *t = find_wall(s, "top");
+    // Force of the grains on a wall is along -normal (pushing it outwards). Mean of the two walls
+    // of a pair: one wall alone differs from the other by the net force on the grains (inertia).
+    if (o.height > 0) o.sxx_wall = -0.5 * (dot(l->force, l->normal) + dot(r->force, r->normal)) / o.height;
+    if (o.width > 0) o.syy_wall = -0.5 * (dot(b->force, b->normal) + dot(t->force, t->normal)) / o.width;
   }
 
   // Coordination: distinct touching grain pairs.

@@ -37,7 +37,7 @@ const char* kUnits = R"JSON({
   "eps_a": "- (axial = y, compression positive)", "eps_v": "- ((A - A_ref)/A_ref, dilation positive)",
   "sxx": "Pa (Love-Weber, grain-centroid branch vectors, compression positive)", "syy": "Pa", "sxy": "Pa",
   "p": "Pa ((s1+s3)/2)", "q": "Pa ((s1-s3)/2)", "sin_phi": "- (q/p)",
-  "sxx_wall": "Pa (wall force / length, wall box only)", "syy_wall": "Pa",
+  "sxx_wall": "Pa (mean wall force of the left/right pair / length, wall box only)", "syy_wall": "Pa (bottom/top)",
   "coordination": "- (grain-grain contacts per grain)", "unbalanced": "- (mean net force / mean contact force)",
   "kinetic": "J/m (per unit thickness; fluctuation)", "solid_fraction": "-", "elastic": "J/m",
   "boundary_work": "J/m (cumulative)", "gravity_work": "J/m", "friction_dissipation": "J/m",

@@ -45,7 +45,7 @@ const char* kEngines =
 }  // namespace
 
 TEST(BiaxialStress, PeriodicLoveStressByHand) {
-  std::string text = "[scene]\nsteps = 10\ndt = 1e-6\n[cell]\nperiodic = true\nsize = [1.0, 1.0]\n";
+  std::string text = "[scene]\nsteps = 10\ndt = 1e-6\nallow_initial_overlap = true\n[cell]\nperiodic = true\nsize = [1.0, 1.0]\n";
   text += grain(0.02, 0.5, 0.05) + grain(0.93, 0.5, 0.05);    // A-B across x: |l| = 0.09
   text += grain(0.5, 0.03, 0.05) + grain(0.5, 0.96, 0.05);    // C-D across y: |l| = 0.07
   text += grain(0.98, 0.98, 0.05) + grain(0.03, 0.03, 0.05);  // E-F across the corner: l = (0.05, 0.05)
@@ -148,7 +148,7 @@ TEST(BiaxialStress, WallBoxLoveAndWallStress) {
 // Affine stiffness of the periodic servo: for the single contact A-B along x of length l, an
 // affine strain increment d_eps of x changes the overlap by l d_eps and sigma_xx by kn l^2 d_eps / A.
 TEST(BiaxialStress, AffineStiffnessOfOneContact) {
-  std::string text = "[scene]\nsteps = 10\ndt = 1e-6\n[cell]\nperiodic = true\nsize = [1.0, 1.0]\n";
+  std::string text = "[scene]\nsteps = 10\ndt = 1e-6\nallow_initial_overlap = true\n[cell]\nperiodic = true\nsize = [1.0, 1.0]\n";
   text += grain(0.02, 0.5, 0.05) + grain(0.93, 0.5, 0.05);
   text += kEngines;
   LoadedScene ls = read_scene_text(text, "<stress>", ".");

@@ -25,12 +25,15 @@ void ContactDashpot::step(Scene& scene) {
   const auto& g = scene.grains;
   const double dt = scene.dt;
   double work = 0.0;
+  // A grain whose translation is blocked cannot take part in the contact oscillator: it counts as
+  // infinite mass (as a wall), so the damping ratio is that of the free grain's oscillator.
+  const auto inv_mass = [&](int i) { return (g.blocked[i] & 3) == 3 ? 0.0 : g.inv_mass[i]; };
   for (const ElementPair& p : scene.pairs) {
     if (!p.touching) continue;
     Vec2 image;
     const Vec2 sep = pair_separation(scene, p, image);
     const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
-    const double inv_sum = g.inv_mass[f.grain_a] + g.inv_mass[f.grain_b];
+    const double inv_sum = inv_mass(f.grain_a) + inv_mass(f.grain_b);
     if (inv_sum <= 0.0) continue;
     const double m_eff = 1.0 / inv_sum;
     const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
@@ -43,7 +46,7 @@ void ContactDashpot::step(Scene& scene) {
   for (const WallPair& p : scene.wall_pairs) {
     if (!p.touching) continue;
     const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));
-    const double inv_m = g.inv_mass[f.grain];
+    const double inv_m = inv_mass(f.grain);
     if (inv_m <= 0.0) continue;
     const double m_eff = 1.0 / inv_m;
     const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);

@@ -149,5 +149,39 @@ TEST(EngineImpact, DashpotRestitutionMatchesTheDampedOscillator) {
   }
 }
 
+// A disc dropped on a second, fully blocked disc (blocked = "xyr": it cannot move, like a wall).
+// The contact oscillator then has the free disc's mass, so the dashpot's critical damping must
+// use m_eff = m, and the restitution is the wall's exp(-pi zeta / sqrt(1 - zeta^2)).
+double blocked_target_restitution(double zeta, double dt) {
+  const double v = 0.1, g0 = 0.1 * kR;
+  std::string toml = "[scene]\ndensity = " + num(kRho) + "\ndt = " + num(dt) + "\nsteps = 100000000\n" +
+                     "[[grain]]\nelements = [[0.0, 0.0, " + num(kR) + "]]\nblocked = \"xyr\"\n" +
+                     "[[grain]]\nelements = [[0.0, " + num(2.0 * kR + g0) + ", " + num(kR) + "]]\nvelocity = [0.0, " +
+                     num(-v) + "]\n" + "[[engine]]\ntype = \"verlet_collider\"\n" +
+                     "[[engine]]\ntype = \"linear_spring\"\nkn = " + num(kKn) + "\nks = " + num(kKn) +
+                     "\nmu = 0.0\n" + "[[engine]]\ntype = \"contact_dashpot\"\nzeta_n = " + num(zeta) +
+                     "\nzeta_t = 0.0\nno_tension = false\n" + "[[engine]]\ntype = \"leapfrog\"\n";
+  LoadedScene l = test::load(toml);
+  Scene& s = l.scene;
+  setup_engines(s);
+  const double tc = kPi * std::sqrt(disc_mass() / kKn) / std::sqrt(1.0 - zeta * zeta);
+  advance(s, static_cast<long long>(std::ceil((g0 / v + 2.0 * tc) / dt)));
+  EXPECT_EQ(s.grains.y[0], 0.0) << "the blocked disc moved";
+  return s.grains.vy[1] / v;
+}
+
+TEST(EngineImpact, DashpotAgainstABlockedGrainActsLikeAWall) {
+  const double m = disc_mass();
+  for (double zeta : {0.2, 0.5}) {
+    const double exact = std::exp(-kPi * zeta / std::sqrt(1.0 - zeta * zeta));
+    const double tc = kPi * std::sqrt(m / kKn) / std::sqrt(1.0 - zeta * zeta);
+    const double e1 = blocked_target_restitution(zeta, tc / 1000), e2 = blocked_target_restitution(zeta, tc / 2000);
+    const double rich = 2.0 * e2 - e1;  // first-order lag cancelled, as for the wall above
+    std::printf("zeta %.2f on a blocked disc: e(1000) %.9f, e(2000) %.9f, Richardson %.9f, exact %.9f\n", zeta, e1, e2,
+                rich, exact);
+    EXPECT_NEAR(rich / exact, 1.0, 2e-5) << "zeta=" << zeta;
+  }
+}
+
 }  // namespace
 }  // namespace clump2d

@@ -70,7 +70,6 @@ int main(int argc, char** argv) {
   register_shapes_command(app);
   register_export_command(app);
   register_compare_command(app);
-  register_compare_command(app);
   register_plot_command(app);
 
   CLI11_PARSE(app, argc, argv);

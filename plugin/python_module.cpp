@@ -109,6 +109,42 @@ py::dict scene_dict(const LoadedScene& ls) {
   c["velocity_gradient"] = mat2(s.cell.velocity_gradient);
   out["cell"] = c;
 
+  // Element-pair contact histories (the collider's list), so another code can start from the same
+  // tangential forces: shear_x/shear_y are the law's history (yade_cundall_strack: the shear-force
+  // vector on b, N/m), normal_x/normal_y the normal of the last law evaluation.
+  {
+    const std::size_t n = s.pairs.size();
+    std::vector<int> a(n), b(n), ix(n), iy(n), touching(n);
+    std::vector<double> sx(n), sy(n), nx(n), ny(n), fn(n), fs(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const ElementPair& p = s.pairs[i];
+      a[i] = p.a;
+      b[i] = p.b;
+      ix[i] = p.image_x;
+      iy[i] = p.image_y;
+      touching[i] = static_cast<int>(p.touching);
+      sx[i] = p.shear_x;
+      sy[i] = p.shear_y;
+      nx[i] = p.normal_x;
+      ny[i] = p.normal_y;
+      fn[i] = p.normal_force;
+      fs[i] = p.shear_force;
+    }
+    py::dict pd;
+    pd["a"] = to_array(a);
+    pd["b"] = to_array(b);
+    pd["image_x"] = to_array(ix);
+    pd["image_y"] = to_array(iy);
+    pd["touching"] = to_array(touching);
+    pd["shear_x"] = to_array(sx);
+    pd["shear_y"] = to_array(sy);
+    pd["normal_x"] = to_array(nx);
+    pd["normal_y"] = to_array(ny);
+    pd["normal_force"] = to_array(fn);
+    pd["shear_force"] = to_array(fs);
+    out["pairs"] = pd;
+  }
+
   py::list walls;
   for (const Wall& w : s.walls) {
     py::dict d;

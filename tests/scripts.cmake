@@ -42,3 +42,15 @@ set_tests_properties(biaxial_default_dry_run PROPERTIES LABELS biaxial
                      PASS_REGULAR_EXPRESSION "biaxial_protocol\\(boundary=\"periodic\"")
 add_test(NAME biaxial_help COMMAND $<TARGET_FILE:clump2d> help biaxial_protocol)
 set_tests_properties(biaxial_help PROPERTIES LABELS biaxial PASS_REGULAR_EXPRESSION "servo_gain.*shear_rate|shear_rate.*servo_gain")
+
+# YADE cross-check, assembly level (validation/yade/compare_assembly.py): 150 clumps consolidated
+# once natively, then sheared to 10 % axial strain from that state in both engines; checks
+# |delta sin(phi)_peak| <= 0.02, RMS delta sin(phi) <= 0.03, |delta eps_v(10 %)| <= 0.005 and the
+# lateral stress within 1 % of sigma0 in both. ~1 min (YADE ~30 s of it).
+if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
+  add_test(NAME yade_assembly_shear
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_assembly.py
+                   --out ${CMAKE_BINARY_DIR}/yade_assembly)
+  set_tests_properties(yade_assembly_shear PROPERTIES LABELS yade TIMEOUT 400
+                       ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+endif()

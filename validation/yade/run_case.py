@@ -33,7 +33,8 @@ import numpy as np
 from yade import *  # noqa: F401,F403  (O, Vector3, Matrix3, engines, ...)
 from yade import utils
 
-_HERE = os.path.dirname(os.path.abspath(__file__))
+# Under `yade -x` __file__ is yade's launcher: locate this script through argv when it is the one run.
+_HERE = os.path.dirname(os.path.abspath(sys.argv[0] if os.path.basename(sys.argv[0]) == "run_case.py" else __file__))
 _REPO = os.path.dirname(os.path.dirname(_HERE))
 
 # A private generator: utils.sphere() reseeds Python's global `random`, so nothing here may rely on
@@ -136,6 +137,7 @@ class YadeCase:
         self.mapping = {"thickness_m": self.t, "notes": []}
         self.grain_body = []     # YADE body id of each grain (clump or sphere)
         self.member_grain = {}   # YADE body id of a member sphere -> grain index
+        self.element_body = {}   # native element index -> YADE sphere body id
         self.ori0 = []
         self.protocol = None
         self._check_engines()
@@ -218,8 +220,9 @@ class YadeCase:
                 members = [bid]
             else:
                 bid, members = O.bodies.appendClumped(spheres, discretization=0)
-            for m in members:
+            for k, m in enumerate(members):
                 self.member_grain[m] = g
+                self.element_body[e0 + k] = m
             b = O.bodies[bid]
             b.state.mass = float(gr["mass"][g]) * t
             inertia = float(gr["inertia"][g]) * t
@@ -232,14 +235,10 @@ class YadeCase:
             if int(gr["blocked"][g]) & 4:
                 blocked += "Z"
             b.state.blockedDOFs = blocked
-            vx, vy = float(gr["vx"][g]), float(gr["vy"][g])
-            if cell["periodic"]:
-                # YADE stores total velocities; the native state holds fluctuations.
-                L = cell["velocity_gradient"]
-                x, y = float(gr["x"][g]), float(gr["y"][g])
-                vx += L[0][0] * x + L[0][1] * y
-                vy += L[1][0] * x + L[1][1] * y
-            b.state.vel = Vector3(vx, vy, 0.0)
+            # The native state holds fluctuation velocities; YADE stores total ones, but its
+            # NewtonIntegrator adds (velGrad - prevVelGrad) x to every velocity each step, and
+            # prevVelGrad starts at 0: giving the fluctuation here, the first step adds L x.
+            b.state.vel = Vector3(float(gr["vx"][g]), float(gr["vy"][g]), 0.0)
             b.state.angVel = Vector3(0.0, 0.0, float(gr["omega"][g]))
             self.grain_body.append(bid)
             self.ori0.append(Quaternion(b.state.ori))
@@ -269,6 +268,10 @@ class YadeCase:
                                         gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
         O.engines = engines
         O.dt = float(sc["dt"])
+        if cell["periodic"]:
+            L = cell["velocity_gradient"]
+            O.cell.velGrad = Matrix3(L[0][0], L[0][1], 0, L[1][0], L[1][1], 0, 0, 0, 0)
+        self._transfer_contacts()
         O.trackEnergy = True
         self.stage = sc.get("stage", "run")
         self.h_ref = None
@@ -276,6 +279,42 @@ class YadeCase:
             self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
         else:
             self.ref_size = None
+
+    def _transfer_contacts(self):
+        """Starts YADE with the native tangential forces of a loaded state.
+
+        One step of [ForceResetter, collider, InteractionLoop] creates the interactions of the
+        overlapping pairs without moving anything; their shear forces are then overwritten with the
+        native ones (world frame; YADE's shearForce is the force on id2, the native one the force on
+        element b) and the step counter is reset. Without a state (fresh scene) nothing is done."""
+        pr = self.sc.get("pairs")
+        if pr is None or not np.any(pr["touching"]):
+            self.mapping["contacts_transferred"] = 0
+            return
+        engines = O.engines
+        dt = O.dt
+        # The collider needs a NewtonIntegrator in the list; with dt = 0 it moves nothing (and the
+        # shear increments v dt are zero) but takes over velGrad, adding L x to the velocities.
+        O.engines = engines[:3] + [e for e in engines if isinstance(e, NewtonIntegrator)]
+        O.dt = 0.0
+        O.step()
+        O.dt = dt
+        n, missing = 0, 0
+        for k in np.nonzero(pr["touching"])[0]:
+            ba, bb = self.element_body[int(pr["a"][k])], self.element_body[int(pr["b"][k])]
+            i = O.interactions[ba, bb] if O.interactions.has(ba, bb) else None
+            if i is None or not i.isReal:
+                missing += 1
+                continue
+            # Native forces are per unit thickness (N/m): the slab carries t times them.
+            sgn = (1.0 if i.id2 == bb else -1.0) * self.t
+            i.phys.shearForce = Vector3(sgn * float(pr["shear_x"][k]), sgn * float(pr["shear_y"][k]), 0.0)
+            n += 1
+        O.engines = engines
+        O.resetTime()
+        O.trackEnergy = True
+        self.mapping["contacts_transferred"] = n
+        self.mapping["contacts_separated_before_transfer"] = missing
 
     # ---- observation -----------------------------------------------------------------------
     def theta(self, g):
@@ -385,8 +424,8 @@ class YadeCase:
         # The recorder runs first in the engine list, so at O.iter = k it sees the state after k
         # steps and the forces of step k (not yet reset): the native runner's row k. One O.run call
         # (O.run per row costs ~40 ms of start/stop).
-        global _run_case_record
-        _run_case_record = record
+        import __main__  # PyRunner commands run in the namespace of yade's __main__
+        __main__._run_case_record = record
         O.engines = [PyRunner(command="_run_case_record()", iterPeriod=interval, label="recorder")] + O.engines
         record()
         O.run(steps, True)

@@ -142,3 +142,27 @@ TEST(BiaxialAffine, WallBoxShrinksAtTheImposedRate) {
   EXPECT_NEAR(s.walls[0].point.x + s.walls[1].point.x, 1.0, 1e-12);
   EXPECT_EQ(s.grains.x[0], 0.2);
 }
+
+// Per-stage friction: <stage>_mu is handed to the laws through Scene::friction_override while that
+// stage runs, and -1 (the law's own mu) in a stage that gives none. Stage boundaries here: compact
+// ends after compact_steps = 5; equilibrate, with no contacts at all, ends at its first check.
+TEST(BiaxialAffine, FrictionPerStage) {
+  LoadedScene ls = read_scene_text(
+      scene_text("[cell]\nperiodic = true\nsize = [1.0, 0.8]\n",
+                 "[[engine]]\ntype = \"biaxial_protocol\"\ncompact_steps = 5\ncompact_mu = 0.0\nequilibrate_mu = 0.25\n"
+                 "check_interval = 20\n"),
+      "<friction>", ".");
+  Scene& s = ls.scene;
+  setup_engines(s);
+  advance(s, 3);
+  EXPECT_EQ(s.stage, "compact");
+  EXPECT_EQ(s.friction_override, 0.0);
+  advance(s, 7);
+  EXPECT_EQ(s.stage, "equilibrate");
+  EXPECT_EQ(s.friction_override, 0.25);
+  EXPECT_EQ(s.cell.velocity_gradient.xx, 0.0);  // zero strain rate
+  advance(s, 30);
+  EXPECT_EQ(s.stage, "consolidate");
+  EXPECT_EQ(s.stage_index, 2);
+  EXPECT_EQ(s.friction_override, -1.0);
+}

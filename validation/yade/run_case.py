@@ -464,6 +464,13 @@ class YadeCase:
         j.update(biaxial_results(rows))
         if self.protocol is not None:
             j.update(self.protocol_driver.summary())
+        # Read back what Ip2_FrictMat_FrictMat_FrictPhys(kn, ks) gave a contact (expect kn t, ks t).
+        for i in O.interactions:
+            if i.isReal:
+                self.mapping["phys_kn_sample"] = i.phys.kn
+                self.mapping["phys_ks_sample"] = i.phys.ks
+                self.mapping["phys_tan_friction_sample"] = i.phys.tangensOfFrictionAngle
+                break
         j["yade_mapping"] = self.mapping
         with open(os.path.join(out_dir, "summary.json.tmp"), "w") as f:
             json.dump(j, f, indent=2)

@@ -22,7 +22,6 @@ void Leapfrog::step(Scene& scene) {
     const Mat2& v = scene.contact_virial;
     boundary -= (v.xx * l.xx + v.xy * l.xy + v.yx * l.yx + v.yy * l.yy) * dt;
   }
-  scene.energy.boundary_work += boundary;
 
   // Gravity work and kinetic energy refer to t_n, the time of this step's forces and elastic
   // energy: the work of the previous drift x_{n-1} -> x_n (none before the first step), and the
@@ -33,7 +32,14 @@ void Leapfrog::step(Scene& scene) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint8_t blocked = g.blocked[i];
     const double vx0 = g.vx[i], vy0 = g.vy[i], w0 = g.omega[i];
-    if (scene.step > 0) gravity_work += g.mass[i] * (scene.gravity.x * vx0 + scene.gravity.y * vy0) * dt;
+    // Gravity works only on free DOFs. A blocked DOF moves at its prescribed velocity and, like a
+    // wall, works on the grains it touches with minus the force it receives (its gravity, which
+    // the integrator ignores, taken out).
+    const double gx = (blocked & 1) ? 0.0 : scene.gravity.x, gy = (blocked & 2) ? 0.0 : scene.gravity.y;
+    if (scene.step > 0) gravity_work += g.mass[i] * (gx * vx0 + gy * vy0) * dt;
+    if (blocked & 1) boundary -= (g.fx[i] - g.mass[i] * scene.gravity.x) * vx0 * dt;
+    if (blocked & 2) boundary -= (g.fy[i] - g.mass[i] * scene.gravity.y) * vy0 * dt;
+    if (blocked & 4) boundary -= g.torque[i] * w0 * dt;
     if (!(blocked & 1)) g.vx[i] += g.fx[i] * g.inv_mass[i] * dt;
     if (!(blocked & 2)) g.vy[i] += g.fy[i] * g.inv_mass[i] * dt;
     if (!(blocked & 4)) g.omega[i] += g.torque[i] * g.inv_inertia[i] * dt;
@@ -45,11 +51,14 @@ void Leapfrog::step(Scene& scene) {
     g.x[i] += dx;
     g.y[i] += dy;
     g.theta[i] += g.omega[i] * dt;
-    const double m = (blocked & 3) ? 0.0 : g.mass[i], j = (blocked & 4) ? 0.0 : g.inertia[i];  // as kinetic_energy()
-    kinetic += 0.5 * (m * (vx0 * g.vx[i] + vy0 * g.vy[i]) + j * w0 * g.omega[i]);
+    // Free DOFs only, as kinetic_energy(): prescribed motion is the driver's, not the grains'.
+    const double mx = (blocked & 1) ? 0.0 : g.mass[i], my = (blocked & 2) ? 0.0 : g.mass[i];
+    const double j = (blocked & 4) ? 0.0 : g.inertia[i];
+    kinetic += 0.5 * (mx * vx0 * g.vx[i] + my * vy0 * g.vy[i] + j * w0 * g.omega[i]);
     scene.update_element_positions(i);
   }
   scene.energy.gravity_work += gravity_work;
+  scene.energy.boundary_work += boundary;
   scene.kinetic_centred = kinetic;
   // The conserved total is kinetic_centred + elastic at t_0, known only once the laws have run
   // (initial overlaps store energy too).

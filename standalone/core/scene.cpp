@@ -75,9 +75,11 @@ void Scene::reset_forces() {
 double Scene::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t g = 0; g < grains.size(); ++g) {
-    const double m = (grains.blocked[g] & 3) ? 0.0 : grains.mass[g];
+    // Free DOFs only (a grain blocked in x still moves freely in y).
+    const double mx = (grains.blocked[g] & 1) ? 0.0 : grains.mass[g];
+    const double my = (grains.blocked[g] & 2) ? 0.0 : grains.mass[g];
     const double j = (grains.blocked[g] & 4) ? 0.0 : grains.inertia[g];
-    e += 0.5 * m * (grains.vx[g] * grains.vx[g] + grains.vy[g] * grains.vy[g]) +
+    e += 0.5 * (mx * grains.vx[g] * grains.vx[g] + my * grains.vy[g] * grains.vy[g]) +
          0.5 * j * grains.omega[g] * grains.omega[g];
   }
   return e;

@@ -91,5 +91,58 @@ TEST(EngineDamping, LocalDampingScalesGravityByOneMinusOrPlusLambda) {
   EXPECT_EQ(s.grains.vx[0], 0.0);
 }
 
+// Blocked (prescribed) DOFs in the ledger: a grain blocked in x only still falls freely in y and
+// its kinetic energy is that of y; a fully blocked grain moving at a prescribed velocity works on
+// what it pushes like a wall.
+TEST(EngineDamping, PartlyBlockedGrainFallsWithAnExactLedger) {
+  const double dt = 1e-4, g = 9.81;
+  std::string toml = one_disc(dt, 0.5, 1.0, 0.0, "[[engine]]\ntype = \"gravity\"\nacceleration = [0.0, -9.81]\n");
+  toml.replace(toml.find("spin = "), 0, "blocked = \"x\"\n");
+  LoadedScene l = test::load(toml);
+  Scene& s = l.scene;
+  setup_engines(s);
+  double worst = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    advance(s, 1);
+    worst = std::max(worst, std::fabs(s.energy.initial + s.energy.gravity_work - s.kinetic_centred) / s.energy.initial);
+  }
+  const double m = s.grains.mass[0];
+  std::printf("x-blocked fall: ledger %.3e, kinetic %.9e (1/2 m vy^2 = %.9e)\n", worst, s.kinetic_energy(),
+              0.5 * m * s.grains.vy[0] * s.grains.vy[0]);
+  EXPECT_EQ(s.grains.vx[0], 0.5) << "the prescribed velocity is kept";
+  EXPECT_NEAR(s.grains.x[0], 0.5 * 5000 * dt, 1e-12);
+  EXPECT_NEAR(s.grains.vy[0], 1.0 - g * 5000 * dt, 1e-12);
+  EXPECT_DOUBLE_EQ(s.kinetic_energy(), 0.5 * m * s.grains.vy[0] * s.grains.vy[0]);
+  EXPECT_LT(worst, 1e-11);  // algebraic identity for a constant force, rounding only
+}
+
+TEST(EngineDamping, DrivenGrainWorksLikeAMovingWall) {
+  // A blocked disc driven at vd hits a free disc at rest (no friction, no damping): the free disc
+  // leaves at 2 vd (elastic reflection off an infinite mass), and the driver's work, booked as
+  // boundary work, equals the kinetic energy it gave, 2 m vd^2.
+  const double r = 0.01, vd = 0.05, kn = 1e6, rho = 2650.0;
+  const double m = rho * 3.14159265358979323846 * r * r;
+  const double tc = 3.14159265358979323846 * std::sqrt(m / kn), dt = tc / 2000, g0 = 0.1 * r;
+  const std::string toml = "[scene]\ndensity = " + num(rho) + "\ndt = " + num(dt) +
+                           "\nsteps = 1\n[[grain]]\nelements = [[0.0, 0.0, " + num(r) +
+                           "]]\nblocked = \"xyr\"\nvelocity = [" + num(vd) + ", 0.0]\n[[grain]]\nelements = [[" +
+                           num(2 * r + g0) + ", 0.0, " + num(r) + "]]\n" +
+                           "[[engine]]\ntype = \"verlet_collider\"\n[[engine]]\ntype = \"linear_spring\"\nkn = " +
+                           num(kn) + "\nks = " + num(kn) + "\nmu = 0.0\n[[engine]]\ntype = \"leapfrog\"\n";
+  LoadedScene l = test::load(toml);
+  Scene& s = l.scene;
+  setup_engines(s);
+  advance(s, static_cast<long long>(std::ceil((g0 / vd + 3.0 * tc) / dt)));
+  const double ke = s.kinetic_centred;
+  std::printf("driven disc: v_free/vd %.9f, boundary work %.9e, kinetic %.9e (2 m vd^2 = %.9e)\n", s.grains.vx[1] / vd,
+              s.energy.boundary_work, ke, 2.0 * m * vd * vd);
+  EXPECT_EQ(s.elastic_energy, 0.0) << "separated";
+  EXPECT_NEAR(s.grains.vx[1] / vd, 2.0, 1e-6);  // (omega dt)^2 = 2.5e-6 scale, see test_engine_impact
+  // After the contact the booked work is vd times the impulse m (v_free - 0) exactly, so the
+  // balance is v_free vd = v_free^2 / 2: holds to the restitution error.
+  EXPECT_NEAR(s.energy.boundary_work, ke, 1e-6 * ke);
+  EXPECT_NEAR(s.energy.initial, 0.0, 1e-300) << "the driven grain's motion is not the system's energy";
+}
+
 }  // namespace
 }  // namespace clump2d

@@ -27,7 +27,7 @@ endif()
 
 # LIGGGHTS cross-check, assembly level, setup (a) (validation/liggghts/assembly_check.py): ~150
 # clumped grains prepared natively, sheared to 10 % natively and in LIGGGHTS 2-D fix rigid from the
-# same state; the issue's bounds on sin(phi) peak / RMS and eps_v. About 40 s.
+# same state; the issue's bounds on sin(phi) peak / RMS and eps_v. About 2.5 min.
 if(EXISTS /usr/bin/liggghts)
   add_test(NAME liggghts_assembly_biaxial
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/assembly_check.py

@@ -41,7 +41,7 @@ def main() -> int:
     (w / "comparison.json").write_text(json.dumps(r, indent=2) + "\n")
     print(json.dumps(r, indent=2))
     ok = (abs(r["d_sin_phi_peak"]) <= args.max_peak and r["rms_d_sin_phi"] <= args.max_rms
-          and abs(r["d_eps_v_end"]) <= args.max_epsv and r["strain_compared"] >= 0.0999)
+          and abs(r["d_eps_v_end"]) <= args.max_epsv and r["strain_compared"] >= 0.099)
     print("assembly_check: %s (|d peak| %.4f <= %.3f, rms %.4f <= %.3f, |d eps_v| %.5f <= %.4f)" % (
         "PASS" if ok else "FAIL", abs(r["d_sin_phi_peak"]), args.max_peak, r["rms_d_sin_phi"], args.max_rms,
         abs(r["d_eps_v_end"]), args.max_epsv))

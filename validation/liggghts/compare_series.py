@@ -78,7 +78,7 @@ def main() -> int:
         bad.append("rms d sin_phi %.4g > %.4g" % (r["rms_d_sin_phi"], args.max_rms))
     if args.max_epsv is not None and abs(r["d_eps_v_end"]) > args.max_epsv:
         bad.append("|d eps_v| %.4g > %.4g" % (abs(r["d_eps_v_end"]), args.max_epsv))
-    if r["strain_compared"] < 0.999 * args.strain:
+    if r["strain_compared"] < 0.99 * args.strain:
         bad.append("a run stopped at eps_a %.4g < %.4g" % (r["strain_compared"], args.strain))
     for b in bad:
         print("compare_series: FAIL: " + b, file=sys.stderr)

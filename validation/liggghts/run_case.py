@@ -533,7 +533,7 @@ def main(argv=None) -> int:
     ap.add_argument("--steps", type=int, help="override the scene's step count")
     ap.add_argument("--clump2d", help="clump2d binary (default: build*/bin/clump2d or $CLUMP2D_BIN)")
     ap.add_argument("--liggghts", default="liggghts", help="liggghts binary")
-    ap.add_argument("--servo-interval", type=int, default=20,
+    ap.add_argument("--servo-interval", type=int, default=40,
                     help="steps between re-issues of fix deform by the lateral stress servo (biaxial shear)")
     ap.add_argument("--servo-gain", type=float,
                     help="fraction of the lateral stress error removed per servo interval (stiffness-scaled); "

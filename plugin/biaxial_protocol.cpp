@@ -84,7 +84,7 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       number("shear_strain", "-", 0.2, 0.0, 2.0, "stage 4: axial strain (log, from the start of shear) that ends the test",
              true),
       optional_number("shear_mu", "-", 0.0, 100.0, "stage 4: friction (absent = the law's mu)"),
-      number("servo_gain", "-", 0.5, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
+      number("servo_gain", "-", 0.8, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
              true),
       optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
       positive("servo_max_rate", "1/s", 20.0,

@@ -7,7 +7,7 @@
 //    series.csv rows they are computed from (recomputed here independently);
 //  - the stage snapshots exist and a run started --from the consolidated state starts at sigma0.
 // The margins (8 degrees of phi_max, 0.5 % of dilation) are a fraction of the differences
-// measured on these cases (33.5 vs 16.2 deg, +1.4 % vs +0.2 %) and far above their sensitivity
+// measured on these cases (38.5 vs 14.8 deg, +10.8 % vs +0.7 %) and far above their sensitivity
 // to round-off; they test the trend, not the numbers.
 #include <gtest/gtest.h>
 

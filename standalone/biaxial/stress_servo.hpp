@@ -24,7 +24,7 @@ class StateWriter;
 class StateReader;
 
 struct ServoSettings {
-  double gain = 0.5;            // fraction of the error removed per step by the stiffness estimate, -
+  double gain = 0.8;            // fraction of the error removed per step by the stiffness estimate, -
   double integral_gain = -1.0;  // per-step integral gain, -; < 0 means gain^2 / 4
   double max_rate = 20.0;       // largest |strain rate| the servo may impose, 1/s
 };

@@ -1,0 +1,318 @@
+#!/usr/bin/python3.11
+"""The campaign report (the workflow's last rule): Tables 2-5 re-measured beside the paper's
+values, Figures 7-14 re-made as PNG, the paper's trend checks marked held / not held, the three
+assemblies, the damping-sensitivity comparison. Markdown + HTML + JSON.
+
+  /usr/bin/python3.11 validation/campaign/report.py RESULTS_DIR [--out RESULTS_DIR/report]
+
+RESULTS_DIR is the workflow's `results` (cases/manifest.json, runs/<case>/summary.json and
+series.csv, assembly/<series>.svg, compare/...). Nothing here is tuned to the paper's numbers: the
+differences are printed as measured.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import html
+import json
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SERIES = ("high", "medium", "round")
+SERIES_NAME = {"high": "High angular", "medium": "Medium angular", "round": "Round"}
+PRESSURES = ("0.1", "0.5", "1", "2", "4")
+FRICTIONS = ("0", "0.25", "0.5", "0.75")
+# The seed paper's Tables 2-5 (phi_max in degrees, dilation at eps_a = 18 % in %).
+PAPER_T2 = {"0.1": (41.8, 39.7, 30.3), "0.5": (42.1, 38.0, 30.8), "1": (41.5, 36.8, 30.4), "2": (41.0, 35.8, 28.4),
+            "4": (40.5, 36.4, 27.1)}
+PAPER_T3 = {"0.1": (7.4, 6.6, 3.4), "0.5": (7.1, 6.8, 4.1), "1": (6.2, 5.5, 3.9), "2": (6.1, 5.1, 2.5),
+            "4": (5.4, 3.6, 2.4)}
+PAPER_T4 = {"0": (18.3, 14.3, 12.9), "0.25": (34.6, 30.2, 25.2), "0.5": (41.5, 36.8, 30.4), "0.75": (44.0, 38.7, 33.2)}
+PAPER_T5 = {"0": (1.0, 0.5, 0.6), "0.25": (3.3, 2.0, 0.7), "0.5": (6.2, 5.5, 3.9), "0.75": (8.8, 6.3, 5.3)}
+
+
+def case_name(series: str, kind: str, value: str) -> str:
+    if kind == "mu" and value == "0.5":
+        return f"{series}_p1"  # the paper's Tables 2 and 4 share this test
+    return f"{series}_{kind}{value}"
+
+
+class Results:
+    def __init__(self, root: Path):
+        self.root = root
+        self.manifest = json.loads((root / "cases" / "manifest.json").read_text())
+        self.summary: dict[str, dict] = {}
+        for c in self.manifest["cases"]:
+            p = root / "runs" / c["name"] / "summary.json"
+            if p.exists():
+                self.summary[c["name"]] = json.loads(p.read_text())
+
+    def phi_max(self, case: str):
+        s = self.summary.get(case)
+        return None if s is None or "phi_max_deg" not in s else s["phi_max_deg"]
+
+    def dilation(self, case: str):
+        """(eps_v in %, eps_a where measured): at 18 % when reached, else at the final strain."""
+        s = self.summary.get(case)
+        if s is None:
+            return None, None
+        if s.get("dilation_at_18") is not None:
+            return 100 * s["dilation_at_18"], 0.18
+        if "eps_v_final" in s:
+            return 100 * s["eps_v_final"], s.get("eps_a_final")
+        return None, None
+
+    def shear(self, case: str):
+        xs, ss, vs = [], [], []
+        p = self.root / "runs" / case / "series.csv"
+        if not p.exists():
+            return xs, ss, vs
+        with p.open() as f:
+            for r in csv.DictReader(f):
+                if r["stage"] != "shear":
+                    continue
+                try:
+                    x, s, v = float(r["eps_a"]), float(r["sin_phi"]), float(r["eps_v"])
+                except ValueError:
+                    continue
+                if all(math.isfinite(t) for t in (x, s, v)):
+                    xs.append(x), ss.append(s), vs.append(v)
+        return xs, ss, vs
+
+
+def fmt(x, f="{:.1f}"):
+    return "–" if x is None else f.format(x)
+
+
+def table_rows(res: Results, kind: str, values, paper: dict, quantity: str):
+    """Rows: condition, then per series ours | paper | diff."""
+    rows = []
+    strains = set()
+    for v in values:
+        row = [v]
+        for i, s in enumerate(SERIES):
+            case = case_name(s, kind, v)
+            if quantity == "phi":
+                ours = res.phi_max(case)
+            else:
+                ours, at = res.dilation(case)
+                if at is not None:
+                    strains.add(round(at, 4))
+            ref = paper[v][i]
+            row += [fmt(ours), fmt(ref), fmt(None if ours is None else ours - ref, "{:+.1f}")]
+        rows.append(row)
+    return rows, strains
+
+
+def monotone(values, increasing: bool):
+    """(held strictly at every step, held from the first to the last value, violations)."""
+    vals = [v for v in values if v is not None]
+    if len(vals) < len(values) or len(vals) < 2:
+        return None, None, []
+    steps = [(b - a) for a, b in zip(vals, vals[1:])]
+    bad = [i for i, d in enumerate(steps) if (d <= 0 if increasing else d >= 0)]
+    overall = (vals[-1] > vals[0]) if increasing else (vals[-1] < vals[0])
+    return not bad, overall, bad
+
+
+def mark(ok):
+    return "n/a (runs missing)" if ok is None else ("held" if ok else "**not held**")
+
+
+def trend_checks(res: Results):
+    checks = []
+    # Angularity up -> phi_max up and dilation up, at every pressure and friction.
+    for kind, values in (("p", PRESSURES), ("mu", FRICTIONS)):
+        for v in values:
+            cases = [case_name(s, kind, v) for s in reversed(SERIES)]  # round, medium, high
+            phis = [res.phi_max(c) for c in cases]
+            dils = [res.dilation(c)[0] for c in cases]
+            label = f"σ3 = {v} MPa" if kind == "p" else f"μ = {v}"
+            pt = PAPER_T2 if kind == "p" else PAPER_T4
+            pd = PAPER_T3 if kind == "p" else PAPER_T5
+            checks.append({"trend": f"angularity ↑ → φ_max ↑ ({label})", "ours": monotone(phis, True)[0],
+                           "paper": monotone(list(reversed(pt[v])), True)[0],
+                           "values": "round/medium/high " + "/".join(fmt(x) for x in phis) + "°"})
+            checks.append({"trend": f"angularity ↑ → dilation ↑ ({label})", "ours": monotone(dils, True)[0],
+                           "paper": monotone(list(reversed(pd[v])), True)[0],
+                           "values": "round/medium/high " + "/".join(fmt(x, "{:.2f}") for x in dils) + " %"})
+    for i, s in enumerate(SERIES):
+        phis = [res.phi_max(case_name(s, "p", p)) for p in PRESSURES]
+        strict, overall, _ = monotone(phis, False)
+        checks.append({"trend": f"σ3 ↑ → φ_max ↓ ({SERIES_NAME[s]}, every step 0.1→4 MPa)", "ours": strict,
+                       "paper": monotone([PAPER_T2[p][i] for p in PRESSURES], False)[0],
+                       "values": "/".join(fmt(x) for x in phis) + "°"})
+        checks.append({"trend": f"σ3 ↑ → φ_max ↓ ({SERIES_NAME[s]}, 0.1 MPa vs 4 MPa)", "ours": overall,
+                       "paper": monotone([PAPER_T2[p][i] for p in PRESSURES], False)[1],
+                       "values": f"{fmt(phis[0])}° → {fmt(phis[-1])}°"})
+        phis = [res.phi_max(case_name(s, "mu", m)) for m in FRICTIONS]
+        checks.append({"trend": f"μ ↑ → φ_max ↑ ({SERIES_NAME[s]})", "ours": monotone(phis, True)[0],
+                       "paper": monotone([PAPER_T4[m][i] for m in FRICTIONS], True)[0],
+                       "values": "/".join(fmt(x) for x in phis) + "°"})
+    return checks
+
+
+def figures(res: Results, out: Path):
+    made = []
+    specs = [
+        (7, 8, "High angular grains, different confining pressures", [(case_name("high", "p", p), f"{p} MPa") for p in PRESSURES]),
+        (9, 10, "Three series, σ3 = 1 MPa", [(case_name(s, "p", "1"), SERIES_NAME[s]) for s in SERIES]),
+        (11, 12, "High angular grains, different friction coefficients", [(case_name("high", "mu", m), f"μ = {m}") for m in FRICTIONS]),
+        (13, 14, "Three series, μ = 0.75", [(case_name(s, "mu", "0.75"), SERIES_NAME[s]) for s in SERIES]),
+    ]
+    for fs, fv, title, curves in specs:
+        for num, q, ylabel in ((fs, 1, r"$\sin\phi_{mob}$"), (fv, 2, r"$\varepsilon_v$ (%), dilation positive")):
+            fig, ax = plt.subplots(figsize=(6.4, 4.4))
+            for case, label in curves:
+                xs, ss, vs = res.shear(case)
+                if not xs:
+                    continue
+                ys = ss if q == 1 else [100 * v for v in vs]
+                ax.plot([100 * x for x in xs], ys, lw=1.2, label=label)
+            ax.set_xlabel(r"$\varepsilon_a$ (%)")
+            ax.set_ylabel(ylabel)
+            ax.set_title(f"Figure {num}: {title}", fontsize=10)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=8)
+            fig.tight_layout()
+            name = f"figure_{num:02d}.png"
+            fig.savefig(out / name, dpi=110)
+            plt.close(fig)
+            made.append((num, name, title, "sin φ_mob" if q == 1 else "ε_v"))
+    return made
+
+
+def md_table(header, rows):
+    s = "| " + " | ".join(header) + " |\n|" + "---|" * len(header) + "\n"
+    for r in rows:
+        s += "| " + " | ".join(str(c) for c in r) + " |\n"
+    return s
+
+
+def html_table(header, rows):
+    s = "<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>\n"
+    for r in rows:
+        s += "<tr>" + "".join(f"<td>{html.escape(str(c)).replace('**', '')}</td>" for c in r) + "</tr>\n"
+    return s + "</table>\n"
+
+
+def main(argv):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("results", type=Path)
+    ap.add_argument("--out", type=Path)
+    a = ap.parse_args(argv[1:])
+    out = a.out or a.results / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    res = Results(a.results)
+    tiny = res.manifest.get("tiny", False)
+    blocks = []  # ("h"/"p"/"table"/"img", ...)
+
+    blocks.append(("h1", "clump2d: the seed paper's campaign re-measured"))
+    missing = [c["name"] for c in res.manifest["cases"] if c["name"] not in res.summary]
+    intro = (f"Results in `{a.results}`. {len(res.summary)} of {len(res.manifest['cases'])} runs present"
+             + (f" (missing: {', '.join(missing)})" if missing else "") + ". "
+             "Shear stage only; φ_max = asin(max sin φ_mob); dilation = ε_v at ε_a = 18 % (Tables 3, 5). "
+             "Periodic cell (the paper used a circular specimen; see below). Parameters are Table 1's, "
+             "damping and rates as cases/paper/README.md states; nothing is tuned to the paper's values.")
+    if tiny:
+        intro += (" **TINY configuration (CI smoke run): 40 grains, 2 % axial strain — the numbers are not "
+                  "comparable with the paper; dilation is taken at the final strain.**")
+    blocks.append(("p", intro))
+
+    tabs = {}
+    for num, kind, values, paper, q, title in (
+            (2, "p", PRESSURES, PAPER_T2, "phi", "Table 2: φ_max (°) at different confining pressures (μ = 0.5)"),
+            (3, "p", PRESSURES, PAPER_T3, "dil", "Table 3: dilation (%) at ε_a = 18 %, different confining pressures"),
+            (4, "mu", FRICTIONS, PAPER_T4, "phi", "Table 4: φ_max (°) at different friction coefficients (σ3 = 1 MPa)"),
+            (5, "mu", FRICTIONS, PAPER_T5, "dil", "Table 5: dilation (%) at ε_a = 18 %, different friction coefficients")):
+        rows, strains = table_rows(res, kind, values, paper, q)
+        head = ["σ3 (MPa)" if kind == "p" else "μ"]
+        for s in SERIES:
+            head += [f"{SERIES_NAME[s]}: ours", "paper", "Δ"]
+        blocks.append(("h2", title))
+        if q == "dil" and strains and strains != {0.18}:
+            blocks.append(("p", "Dilation measured at ε_a = " + ", ".join(f"{100 * x:g} %" for x in sorted(strains))
+                           + " (the runs stop before 18 %)."))
+        blocks.append(("table", head, rows))
+        tabs[num] = {"header": head, "rows": rows}
+
+    blocks.append(("h2", "Trend checks (paper section 6)"))
+    checks = trend_checks(res)
+    rows = [[c["trend"], mark(c["ours"]), c["values"], mark(c["paper"])] for c in checks]
+    blocks.append(("table", ["trend", "ours", "our values", "paper's own tables"], rows))
+    held = sum(1 for c in checks if c["ours"])
+    blocks.append(("p", f"{held} of {len(checks)} checks held in our runs. 'Every step' asks for a strict decrease at "
+                   "each pressure step; the paper's own Table 2 does not meet it for the high and medium series."))
+
+    blocks.append(("h2", "Figures 7–14 (re-made)"))
+    for num, name, title, q in figures(res, out):
+        blocks.append(("img", name, f"Figure {num}: {q} against ε_a — {title}"))
+
+    blocks.append(("h2", "Assemblies (paper Figure 6)"))
+    for s in SERIES:
+        svg = a.results / "assembly" / f"{s}.svg"
+        if svg.exists():
+            shutil.copyfile(svg, out / f"assembly_{s}.svg")
+            blocks.append(("img", f"assembly_{s}.svg", f"{SERIES_NAME[s]} assembly"))
+
+    blocks.append(("h2", "Damping interpretation: sensitivity"))
+    dj = a.results / "compare" / "damping" / "compare.json"
+    if dj.exists():
+        d = json.loads(dj.read_text())
+        p = d["pairs"][0]
+        ec = (a.results / "compare" / "damping" / "exit_code")
+        verdict = {"pass": "not sensitive within the tolerance", "fail": "**sensitive beyond the tolerance**"}.get(
+            p["verdict"], p["verdict"])
+        blocks.append(("p", "high_p1 with the chosen reading (α = 5 s⁻¹ global + ζ = 0.01 contact) against the other "
+                       "reading (α = 0.01 s⁻¹ + ζ = 0.05), `validation/campaign/damping_tolerance.toml`: "
+                       f"{verdict} (compare exit {ec.read_text().strip() if ec.exists() else '?'})."))
+        blocks.append(("table", ["Δ peak φ (°)", "Δ ε_a at peak", "RMS Δ sin φ", "Δ dilation", "at ε_a", "Δ residual φ (°)"],
+                       [[fmt(p.get("d_phi_max_deg"), "{:+.2f}"), fmt(p.get("d_eps_a_at_peak"), "{:+.4f}"),
+                         fmt(p.get("rms_d_sin_phi"), "{:.4f}"), fmt(p.get("d_dilation"), "{:+.4f}"),
+                         fmt(p.get("dilation_strain"), "{:.3f}"), fmt(p.get("d_phi_residual_deg"), "{:+.2f}")]]))
+    else:
+        blocks.append(("p", "Not run."))
+    blocks.append(("h2", "Per-condition comparisons"))
+    blocks.append(("p", "High/medium/round at each condition: " + ", ".join(
+        f"[{c}](../compare/{c}/compare.md)" for c in [f"p{p}" for p in PRESSURES] + ["mu0", "mu0.25", "mu0.75"]) + "."))
+    blocks.append(("h2", "Not done yet"))
+    blocks.append(("p", "The circular specimen with a strain-rate-driven outer layer (the paper's boundary) is not "
+                   "implemented; every run here is a periodic cell. The full 1000-grain campaign has to be run "
+                   "(hours per case); a tiny report is what CI makes."))
+
+    md, body = "", ""
+    for b in blocks:
+        if b[0] == "h1":
+            md += f"# {b[1]}\n\n"
+            body += f"<h1>{html.escape(b[1])}</h1>\n"
+        elif b[0] == "h2":
+            md += f"## {b[1]}\n\n"
+            body += f"<h2>{html.escape(b[1])}</h2>\n"
+        elif b[0] == "p":
+            md += b[1] + "\n\n"
+            body += f"<p>{html.escape(b[1]).replace('**', '')}</p>\n"
+        elif b[0] == "table":
+            md += md_table(b[1], b[2]) + "\n"
+            body += html_table(b[1], b[2])
+        elif b[0] == "img":
+            md += f"![{b[2]}]({b[1]})\n\n"
+            body += f'<figure><img src="{html.escape(b[1])}" width="560"><figcaption>{html.escape(b[2])}</figcaption></figure>\n'
+    (out / "report.md").write_text(md)
+    (out / "report.html").write_text("<!DOCTYPE html><html><head><meta charset='utf-8'><title>clump2d campaign</title>"
+                                     "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}"
+                                     "</style></head><body>\n" + body + "</body></html>\n")
+    (out / "report.json").write_text(json.dumps({"tables": tabs, "trends": checks, "missing": missing, "tiny": tiny},
+                                                indent=2, ensure_ascii=False) + "\n")
+    print(f"report.py: {out / 'report.md'} ({len(res.summary)} runs, {held}/{len(checks)} trend checks held)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -8,11 +8,12 @@
 # at shear_rate (goal far beyond the end so that the rate stays constant), z fixed
 # (maxStrainRate z = 0). The run stops when eps_a = -ln(Ly/Ly0) >= shear_strain, as natively.
 #
-# PeriTriaxController's own stress (ptc.stress) is not the measured stress: its Love sum uses the
-# member-sphere centres as branch points, and it adds a predicted increment. The controller is
-# therefore steered on utils.getStress() (clump-centroid branch vectors, the native definition):
-# every `correct_interval` steps the goal is rescaled by the ratio of ptc.stressTensor[0,0] to
-# getStress()[0,0], so that the measured lateral stress tracks sigma0.
+# PeriTriaxController controls its own `stress`, which includes a predicted increment; the
+# measured stress is utils.getStress() (clump-centroid branch vectors, the native definition; in
+# 2023.02a ptc.stressTensor equals it exactly: ratio 1.0 in every check of the assembly test).
+# Left alone, the controller holds the measured lateral stress ~0.1 % above sigma0 (max 0.19 %);
+# every `correct_interval` steps the x goal gets an integral correction -0.5 (measured - goal)
+# that removes this offset (then max 0.06 %).
 import math
 
 from yade import utils
@@ -39,6 +40,7 @@ class PeriodicShear:
         self.correct_interval = int(correct_interval)
         self.finished = False
         self.errors = []
+        self.ratios = []  # ptc.stressTensor[0,0] / getStress()[0,0] at each goal correction
         self.ly0 = None
 
     def engines(self):
@@ -65,8 +67,13 @@ class PeriodicShear:
             measured = s[0, 0]
             own = self.ptc.stressTensor[0, 0]
             if measured < 0 and own < 0:
-                # Goal for the controller's own measure that puts the measured stress at sigma0.
-                self.ptc.goal = Vector3(-self.sigma0 * own / measured, self.ptc.goal[1], 0.0)
+                self.ratios.append(own / measured)
+            # Integral correction of the goal: removes the steady offset that the controller's
+            # predicted stress leaves in the measured one (gain 0.5 per correction, stable since
+            # the controller settles on a new goal within a few steps).
+            g = self.ptc.goal[0] - 0.5 * (measured + self.sigma0)
+            g = min(max(g, -1.2 * self.sigma0), -0.8 * self.sigma0)
+            self.ptc.goal = Vector3(g, self.ptc.goal[1], 0.0)
             self.errors.append(abs(-measured / self.sigma0 - 1.0))
         if self.axial_strain() >= self.target:
             self.finished = True
@@ -92,6 +99,9 @@ class PeriodicShear:
             "servo_rms_rel_error_shear": math.sqrt(sum(x * x for x in e) / len(e)) if e else None,
             "yade_controller": "PeriTriaxController(stressMask=1) steered on utils.getStress() every %d steps"
                                % self.correct_interval,
+            "ptc_over_getstress_xx_min": min(self.ratios) if self.ratios else None,
+            "ptc_over_getstress_xx_mean": sum(self.ratios) / len(self.ratios) if self.ratios else None,
+            "ptc_over_getstress_xx_max": max(self.ratios) if self.ratios else None,
         }
 
 

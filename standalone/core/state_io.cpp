@@ -14,7 +14,7 @@ namespace clump2d {
 
 namespace {
 constexpr char kMagic[8] = {'C', 'L', 'U', 'M', 'P', '2', 'D', 'S'};
-constexpr std::uint64_t kVersion = 2;  // 2: ElementPair gained normal_x, normal_y
+constexpr std::uint64_t kVersion = 3;  // 2: ElementPair gained normal_x, normal_y; 3: friction_override
 
 std::uint64_t fnv1a(const char* p, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -132,6 +132,7 @@ void save_state_file(const Scene& s, const std::filesystem::path& path) {
   w.f64(s.dt);
   w.str(s.stage);
   w.i64(s.stage_index);
+  w.f64(s.friction_override);
   w.f64(s.strain_reference.x);
   w.f64(s.strain_reference.y);
   const EnergyLedger& e = s.energy;
@@ -193,7 +194,8 @@ void load_state_file(Scene& s, const std::filesystem::path& path, bool with_engi
   StateReader r(std::move(data), origin);
   char magic[8];
   r.bytes(magic, 8);
-  if (r.u64() != kVersion) throw InputError(origin, "", "unsupported state file version");
+  const std::uint64_t version = r.u64();
+  if (version != kVersion && version != 2) throw InputError(origin, "", "unsupported state file version");
   const std::string hash = r.str();
   if (with_engines && hash != s.scene_hash)
     throw InputError(origin, "", "checkpoint was written by a different scene file (hash mismatch); use --from to start a new scene from a state");
@@ -202,6 +204,9 @@ void load_state_file(Scene& s, const std::filesystem::path& path, bool with_engi
   const double dt = r.f64();
   std::string stage = r.str();
   const std::int64_t stage_index = r.i64();
+  // The stage's friction must be in force for the first step after a resume: the laws run before
+  // the protocol that sets it each step (version 2 files have none: the laws' own mu).
+  const double friction_override = version >= 3 ? r.f64() : -1.0;
   Vec2 ref;
   ref.x = r.f64();
   ref.y = r.f64();
@@ -264,6 +269,7 @@ void load_state_file(Scene& s, const std::filesystem::path& path, bool with_engi
     s.dt = dt;
     s.stage = stage;
     s.stage_index = static_cast<int>(stage_index);
+    s.friction_override = friction_override;
     s.strain_reference = ref;
     s.energy = e;
     const std::uint64_t n = r.u64();

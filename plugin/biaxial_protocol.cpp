@@ -170,6 +170,8 @@ void BiaxialProtocol::setup(Scene& scene) {
                  inertial_number_);
 
   if (stage_ < 0) enter(scene, start_stage_, "");
+  // In force from the first step: the laws run before this engine sets it again.
+  scene.friction_override = mu_[stage_];
 }
 
 void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_of_previous) {

@@ -54,3 +54,15 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   set_tests_properties(yade_assembly_shear PROPERTIES LABELS yade TIMEOUT 400
                        ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
 endif()
+
+# The paper campaign (validation/campaign) end to end in its tiny configuration: 40 grains, 2 %
+# strain, 25 runs through Snakemake (assemblies, preps, runs, comparisons, report), then
+# resumability (nothing redone; one deleted run is the only run redone), the Slurm profile's dry
+# run, and cases/paper in step with make_cases.py. About 2 minutes on 2 cores.
+find_program(CLUMP2D_SNAKEMAKE snakemake)
+if(CLUMP2D_SNAKEMAKE AND EXISTS /usr/bin/python3.11)
+  add_test(NAME cli_campaign_tiny
+           COMMAND bash ${CMAKE_SOURCE_DIR}/validation/campaign/ci_tiny.sh $<TARGET_FILE:clump2d>
+                   ${CMAKE_BINARY_DIR}/campaign_tiny)
+  set_tests_properties(cli_campaign_tiny PROPERTIES LABELS cli TIMEOUT 400 RUN_SERIAL TRUE)
+endif()

@@ -11,7 +11,7 @@ cluster: >-
   --time={resources.runtime}
   --output=logs/slurm/{rule}-%j.out
 cluster-cancel: scancel
-cluster-status: validation/campaign/slurm/status.py
+cluster-status: status.py      # resolved against this profile directory
 jobs: 100
 latency-wait: 60
 restart-times: 1

@@ -352,7 +352,8 @@ state: start from a native state file (mechanical state only).)doc");
         return py::make_tuple(r.exit_code, r.message);
       },
       py::arg("path"), py::arg("out"), py::arg("state") = "",
-      "Runs a scene exactly as `clump2d run` does, writing series.csv and summary.json into `out`; returns (exit_code, message).");
+      "Runs a scene exactly as `clump2d run` does, writing series.csv and summary.json into `out`; returns (exit_code, "
+      "message).");
 
   m.def(
       "engines",

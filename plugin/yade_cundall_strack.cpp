@@ -19,7 +19,8 @@ YadeCundallStrack::YadeCundallStrack(ParamValues p)
 std::vector<ParamSpec> YadeCundallStrack::param_specs() {
   return {
       positive("kn", "N/m^2 (N/m per m of thickness)", std::nullopt, "normal contact stiffness (YADE: kn * thickness)"),
-      positive("ks", "N/m^2 (N/m per m of thickness)", std::nullopt, "tangential contact stiffness (YADE: ks * thickness)"),
+      positive("ks", "N/m^2 (N/m per m of thickness)", std::nullopt,
+               "tangential contact stiffness (YADE: ks * thickness)"),
       number("mu", "-", std::nullopt, 0.0, 100.0, "friction coefficient tan(frictionAngle)"),
       optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
       boolean("avoid_granular_ratcheting", true,

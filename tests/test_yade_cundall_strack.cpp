@@ -15,6 +15,7 @@ namespace {
 
 // Two unit discs, b at distance d from a along x (overlap 2 - d), law parameters as given.
 LoadedScene two_discs(double d, double mu, const std::string& extra = "") {
+  // clang-format off
   const std::string text = R"(
 [scene]
 density = 1000.0
@@ -35,6 +36,7 @@ mu = )" + test::num(mu) + "\n" + extra + R"(
 [[engine]]
 type = "leapfrog"
 )";
+  // clang-format on
   LoadedScene ls = test::load(text);
   setup_engines(ls.scene);
   ls.scene.engines[0]->step(ls.scene);  // the collider lists the pair

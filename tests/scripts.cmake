@@ -66,3 +66,13 @@ if(CLUMP2D_SNAKEMAKE AND EXISTS /usr/bin/python3.11)
                    ${CMAKE_BINARY_DIR}/campaign_tiny)
   set_tests_properties(cli_campaign_tiny PROPERTIES LABELS cli TIMEOUT 400 RUN_SERIAL TRUE)
 endif()
+
+# LIGGGHTS cross-check, setup (b) (validation/liggghts/wallbox_check.py): 60 clumps in a wall box,
+# native walls boundary vs LIGGGHTS quasi-2-D fix multisphere with mesh walls from the same state;
+# asserts that it runs and holds the wall stress, records the differences. About 2 min.
+if(EXISTS /usr/bin/liggghts)
+  add_test(NAME liggghts_wallbox_multisphere
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/wallbox_check.py
+                   --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_wallbox)
+  set_tests_properties(liggghts_wallbox_multisphere PROPERTIES LABELS liggghts TIMEOUT 400)
+endif()

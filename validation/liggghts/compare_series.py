@@ -18,13 +18,21 @@ from pathlib import Path
 import numpy as np
 
 
-def shear_rows(run: Path):
+def shear_rows(run: Path, stress: str = "love"):
+    """Shear-stage rows; stress "love" reads sin_phi and sxx, "wall" recomputes sin_phi from the
+    wall stresses sxx_wall, syy_wall (the only stress of LIGGGHTS setup b)."""
     eps_a, sin_phi, eps_v, sxx = [], [], [], []
     with (run / "series.csv").open() as f:
         for r in csv.DictReader(f):
             if r["stage"] != "shear":
                 continue
-            vals = [float(r[k]) for k in ("eps_a", "sin_phi", "eps_v", "sxx")]
+            if stress == "wall":
+                sx, sy = float(r["sxx_wall"]), float(r["syy_wall"])
+                if math.isnan(sx) or math.isnan(sy) or sx + sy <= 0:
+                    continue
+                vals = [float(r["eps_a"]), abs(sx - sy) / (sx + sy), float(r["eps_v"]), sx]
+            else:
+                vals = [float(r[k]) for k in ("eps_a", "sin_phi", "eps_v", "sxx")]
             if any(math.isnan(v) for v in vals):
                 continue
             eps_a.append(vals[0])
@@ -36,9 +44,9 @@ def shear_rows(run: Path):
             np.asarray(sxx)[order])
 
 
-def compare(native: Path, other: Path, strain: float, points: int = 201) -> dict:
-    a = shear_rows(native)
-    b = shear_rows(other)
+def compare(native: Path, other: Path, strain: float, points: int = 201, stress: str = "love") -> dict:
+    a = shear_rows(native, stress)
+    b = shear_rows(other, stress)
     top = min(strain, a[0][-1], b[0][-1])
     grid = np.linspace(0.0, top, points)
     sa = np.interp(grid, a[0], a[1])
@@ -65,11 +73,13 @@ def main() -> int:
     ap.add_argument("native", type=Path)
     ap.add_argument("other", type=Path)
     ap.add_argument("--strain", type=float, default=0.1)
+    ap.add_argument("--stress", choices=["love", "wall"], default="love",
+                    help="sin(phi) from the Love stress (default) or from the wall stresses")
     ap.add_argument("--max-peak", type=float)
     ap.add_argument("--max-rms", type=float)
     ap.add_argument("--max-epsv", type=float)
     args = ap.parse_args()
-    r = compare(args.native, args.other, args.strain)
+    r = compare(args.native, args.other, args.strain, stress=args.stress)
     print(json.dumps(r, indent=2))
     bad = []
     if args.max_peak is not None and abs(r["d_sin_phi_peak"]) > args.max_peak:

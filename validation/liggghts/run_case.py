@@ -557,6 +557,11 @@ def main(argv=None) -> int:
                 raise MappingError("setup b (quasi-2-D multisphere in a wall box) is not implemented yet: see "
                                    "validation/README.md, LIGGGHTS section, 'Setup (b)'")
             layout = multisphere_setup.write_inputs(ex, m, work, args)
+            wall, rows, extra = multisphere_setup.run_servo(work, args.liggghts, ex, layout, args)
+            s = multisphere_setup.write_outputs(ex, m, layout, work, args.out, wall, rows, extra)
+            print("liggghts setup b: %d steps, %d grains, wall %.2f s; outputs in %s" %
+                  (s["steps"], s["grains"], wall, args.out))
+            return 0
         stages, extra = None, {}
         if layout.get("servo"):
             wall, extra = run_servo(work, args.liggghts, ex, layout, args)
@@ -564,20 +569,19 @@ def main(argv=None) -> int:
             stages = {"default": "shear", "reference": [b[1] - b[0], b[3] - b[2]]}
         else:
             wall = run_liggghts(work, args.liggghts)
-        if args.setup == "a":
-            s = write_outputs(ex, m, layout, work, args.out, "a: true 2-D, fix rigid molecule + infile", wall, stages,
-                              extra)
-        else:
-            s = multisphere_setup.write_outputs(ex, m, layout, work, args.out, wall)
+        s = write_outputs(ex, m, layout, work, args.out, "a: true 2-D, fix rigid molecule + infile", wall, stages,
+                          extra)
         print("liggghts setup %s: %d steps, %d grains, wall %.2f s; outputs in %s" %
               (args.setup, s["steps"], s["grains"], wall, args.out))
         return 0
-    except MappingError as e:
-        print("run_case: cannot map the scene: %s" % e, file=sys.stderr)
-        return 2
     except (RuntimeError, subprocess.CalledProcessError) as e:
         print("run_case: %s" % e, file=sys.stderr)
         return 1
+    except Exception as e:  # noqa: BLE001  (multisphere_setup raises run_case.MappingError from its own import)
+        if type(e).__name__ != "MappingError":
+            raise
+        print("run_case: cannot map the scene: %s" % e, file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

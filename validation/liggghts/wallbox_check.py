@@ -1,0 +1,54 @@
+#!/usr/bin/python3.11
+"""Setup (b) cross-check (ctest -L liggghts): 60 clumped grains prepared natively in a box of four
+frictionless walls (wallbox_prep.toml, consolidated with mu = 0), sheared to eps_a = 10 % natively
+(walls boundary) and in LIGGGHTS quasi-2-D fix multisphere with mesh walls from the same state
+(wallbox_shear.toml, run_case --setup b). sin(phi) from the wall stresses in both. The issue asks
+for setup (b) to run and be compared, not for agreement bounds: this check asserts that it runs to
+the target strain with the lateral wall stress held (mean servo error <= 15 %) and writes the
+differences to WORK/comparison.json (numbers in validation/README.md).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import compare_series  # noqa: E402
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--clump2d", required=True)
+    ap.add_argument("--work", type=Path, required=True)
+    ap.add_argument("--servo-interval", type=int, default=100)
+    args = ap.parse_args()
+    w = args.work
+    cases = HERE / "cases"
+    run = lambda cmd: subprocess.run([str(c) for c in cmd], check=True)
+    run([args.clump2d, "run", cases / "wallbox_prep.toml", "--out", w / "prep", "--quiet"])
+    state = w / "prep" / "state_2_consolidate.state"
+    run([args.clump2d, "run", cases / "wallbox_shear.toml", "--from", state, "--out", w / "native", "--quiet"])
+    run([sys.executable, HERE / "run_case.py", cases / "wallbox_shear.toml", "--setup", "b", "--from", state,
+         "--out", w / "liggghts", "--clump2d", args.clump2d, "--servo-interval", args.servo_interval])
+    r = compare_series.compare(w / "native", w / "liggghts", 0.1, stress="wall")
+    lig = json.loads((w / "liggghts" / "summary.json").read_text())
+    nat = json.loads((w / "native" / "summary.json").read_text())
+    r.update({k: lig.get(k) for k in ("servo_interval_steps", "servo_gain_per_interval", "servo_max_error",
+                                       "servo_mean_error", "wall_time_s")})
+    r["native_servo_mean_error"] = nat.get("servo_mean_rel_error_shear")
+    r["native_servo_max_error"] = nat.get("servo_max_rel_error_shear")
+    (w / "comparison.json").write_text(json.dumps(r, indent=2) + "\n")
+    print(json.dumps(r, indent=2))
+    ok = r["strain_compared"] >= 0.099 and r["servo_mean_error"] <= 0.15
+    print("wallbox_check: %s (setup b ran to eps_a %.4f, servo mean error %.3f; d sin_phi_peak %+.4f, RMS %.4f, "
+          "d eps_v %+.4f)" % ("PASS" if ok else "FAIL", r["strain_compared"], r["servo_mean_error"],
+                              r["d_sin_phi_peak"], r["rms_d_sin_phi"], r["d_eps_v_end"]))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

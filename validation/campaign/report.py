@@ -3,10 +3,11 @@
 values, Figures 7-14 re-made as PNG, the paper's trend checks marked held / not held, the three
 assemblies, the damping-sensitivity comparison. Markdown + HTML + JSON.
 
-  /usr/bin/python3.11 validation/campaign/report.py RESULTS_DIR [--out RESULTS_DIR/report]
+  /usr/bin/python3.11 validation/campaign/report.py RESULTS_DIR [--cases DIR] [--out RESULTS_DIR/report]
 
-RESULTS_DIR is the workflow's `results` (cases/manifest.json, runs/<case>/summary.json and
-series.csv, assembly/<series>.svg, compare/...). Nothing here is tuned to the paper's numbers: the
+RESULTS_DIR is the workflow's `results` (runs/<case>/summary.json and
+series.csv, assembly/<series>.svg, compare/...); --cases the scene directory with manifest.json
+(cases/paper, or RESULTS_DIR/cases when the workflow generated them). Nothing here is tuned to the paper's numbers: the
 differences are printed as measured.
 """
 from __future__ import annotations
@@ -45,9 +46,9 @@ def case_name(series: str, kind: str, value: str) -> str:
 
 
 class Results:
-    def __init__(self, root: Path):
+    def __init__(self, root: Path, cases: Path | None = None):
         self.root = root
-        self.manifest = json.loads((root / "cases" / "manifest.json").read_text())
+        self.manifest = json.loads(((cases or root / "cases") / "manifest.json").read_text())
         self.summary: dict[str, dict] = {}
         for c in self.manifest["cases"]:
             p = root / "runs" / c["name"] / "summary.json"
@@ -207,11 +208,14 @@ def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("results", type=Path)
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--cases", type=Path, help="directory with manifest.json (default RESULTS_DIR/cases)")
     a = ap.parse_args(argv[1:])
     out = a.out or a.results / "report"
     out.mkdir(parents=True, exist_ok=True)
-    res = Results(a.results)
+    res = Results(a.results, a.cases)
     tiny = res.manifest.get("tiny", False)
+    count = res.manifest.get("count", 40 if tiny else 1000)
+    small = tiny or count != 1000 or res.manifest.get("shear_strain", 0.2) < 0.18
     blocks = []  # ("h"/"p"/"table"/"img", ...)
 
     blocks.append(("h1", "clump2d: the seed paper's campaign re-measured"))
@@ -221,9 +225,11 @@ def main(argv):
              "Shear stage only; φ_max = asin(max sin φ_mob); dilation = ε_v at ε_a = 18 % (Tables 3, 5). "
              "Periodic cell (the paper used a circular specimen; see below). Parameters are Table 1's, "
              "damping and rates as cases/paper/README.md states; nothing is tuned to the paper's values.")
-    if tiny:
-        intro += (" **TINY configuration (CI smoke run): 40 grains, 2 % axial strain — the numbers are not "
-                  "comparable with the paper; dilation is taken at the final strain.**")
+    if small:
+        intro += (f" **{'TINY' if tiny else 'SMALL'} configuration: {count} grains, "
+                  f"{100 * res.manifest.get('shear_strain', 0.2):g} % axial strain — the numbers are not comparable "
+                  "with the paper's 1000-grain tests" + ("; dilation is taken at the final strain" if
+                                                         res.manifest.get("shear_strain", 0.2) < 0.18 else "") + ".**")
     blocks.append(("p", intro))
 
     tabs = {}

@@ -14,8 +14,14 @@
 // biaxial_stiffness.hpp). The real response is softer (grains rearrange), so gain < 1 removes a
 // fraction `gain` of the error per step at most and cannot overshoot in one step. The integral
 // term removes the steady error a pure P servo keeps while shearing (the lateral stress drifts at
-// a rate proportional to the axial rate); integral_gain = gain^2/4 puts the two closed-loop poles
-// of the discrete loop e_{n+1} = e_n - gain e_n - integral_gain S_n together (critical damping).
+// a rate proportional to the axial rate). On the affine plant sigma_{n+1} = sigma_n + E d_eps_n the
+// loop e_{n+1} = e_n - gain e_n - integral_gain S_n has the characteristic polynomial
+// z^2 - (2 - gain - ki) z + (1 - gain): critically damped at ki = (1 - sqrt(1 - gain))^2, which is
+// ~gain^2/4 for small gains. The default ki = gain^2/4 is below it (overdamped, no oscillation)
+// and stays stable when the real, softer response lowers the effective gain.
+// With the integral the loop is of type 2: a step in the target overshoots (the summed error must
+// return to zero). Consolidation approaches at the rate limit, where nothing is integrated, so the
+// overshoot stays of the order of one unclamped step (tests/test_biaxial_stress_servo.cpp).
 #pragma once
 
 namespace clump2d {

@@ -3,6 +3,7 @@
 // (timings belong to benchmarks, not tests).
 //
 //   build/bin/bench_speed [--series high] [--grains 1000,4000] [--steps 2000] [--pressure 1e6]
+//   (environment SKIN=0.05 overrides the collider's skin_factor, to study the Verlet trade-off)
 //
 // Each assembly is generated loose, compacted isotropically in the periodic cell with local damping
 // until the mean Love stress reaches --pressure, then timed over --steps steps of the same pipeline
@@ -30,6 +31,7 @@ std::string scene_text(const std::string& series, int grains, double rate) {
     << "[assembly]\nseries = \"" << series << "\"\ncount = " << grains << "\nsolid_fraction = 0.55\nseed = 7\n"
     << "[cell]\nperiodic = true\n"
     << "[[engine]]\ntype = \"verlet_collider\"\n"
+    << (std::getenv("SKIN") ? std::string("skin_factor = ") + std::getenv("SKIN") + "\n" : std::string())
     << "[[engine]]\ntype = \"linear_spring\"\nkn = 2.45e9\nks = 2.45e9\nmu = 0.5\n"
     << "[[engine]]\ntype = \"local_damping\"\nlambda = 0.3\n"
     << "[[engine]]\ntype = \"leapfrog\"\n"
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("series,grains,elements,contacts,dt_s,compaction_steps,timed_steps,ns_per_step,ns_per_element_step,ns_per_contact_step,steps_per_s,collider_rebuilds,peak_rss_MiB\n");
+  std::printf("series,grains,elements,contacts,candidate_pairs,dt_s,compaction_steps,timed_steps,ns_per_step,ns_per_element_step,ns_per_contact_step,steps_per_s,collider_rebuilds,peak_rss_MiB\n");
   std::stringstream list(grain_list);
   std::string item;
   while (std::getline(list, item, ',')) {
@@ -87,8 +89,8 @@ int main(int argc, char** argv) {
     long long contacts = 0;
     for (const ElementPair& p : s.pairs) contacts += p.touching ? 1 : 0;
     const double ns_step = 1e9 * sec / static_cast<double>(steps);
-    std::printf("%s,%d,%zu,%lld,%.4g,%lld,%lld,%.1f,%.2f,%.2f,%.1f,-,%.1f\n", series.c_str(), n, s.elements.size(),
-                contacts, s.dt, compaction, steps, ns_step, ns_step / static_cast<double>(s.elements.size()),
+    std::printf("%s,%d,%zu,%lld,%zu,%.4g,%lld,%lld,%.1f,%.2f,%.2f,%.1f,-,%.1f\n", series.c_str(), n, s.elements.size(),
+                contacts, s.pairs.size(), s.dt, compaction, steps, ns_step, ns_step / static_cast<double>(s.elements.size()),
                 contacts > 0 ? ns_step / static_cast<double>(contacts) : 0.0, steps / sec, peak_rss_kib() / 1024.0);
     std::fflush(stdout);
   }

@@ -52,8 +52,12 @@ void LinearSpring::run(Scene& scene) {
     const double d2 = dot(sep, sep);
     const bool overlapping = d2 < reach * reach;
     if (!overlapping && !(Cohesive && p.touching)) {
-      p.touching = 0;
-      p.shear_x = p.normal_force = p.shear_force = 0.0;
+      // Most candidates are apart: write only when a contact just ended, so the pass over the
+      // Verlet list stays read-only for them (no dirty cache lines).
+      if (p.touching) {
+        p.touching = 0;
+        p.shear_x = p.normal_force = p.shear_force = 0.0;
+      }
       continue;
     }
     const double distance = std::sqrt(d2);

@@ -201,6 +201,9 @@ TEST(CliCompare, EngineLabelsFromSummary) {
   EXPECT_EQ(r.j["runs"][3]["label"], "mine");
   EXPECT_EQ(r.j["pairs"].size(), 6u);  // every pair of 4 runs
   EXPECT_EQ(r.j["ensembles"], false);
+  // Runs that share a directory name are named parent/name.
+  EXPECT_EQ(r.j["runs"][0]["name"], "labels/n#1");  // the same directory twice: parent/name, then #n
+  EXPECT_EQ(r.j["runs"][3]["name"], "labels/n#2");
 }
 
 TEST(CliCompare, EnsemblesMeanAndBand) {
@@ -219,6 +222,17 @@ TEST(CliCompare, EnsemblesMeanAndBand) {
   }
   write_tolerance(d / "tol.toml", "[tolerance]\npeak_sin_phi = 0.001\nrms_sin_phi = 0.001\nband_fraction_sin_phi = 0.95\n"
                                   "[compare]\nband_sigma = 2.0\n");
+  // Without --ensembles the same labels do not group: every run pair is judged.
+  {
+    std::vector<std::string> a = args;
+    a.push_back("--tolerance");
+    a.push_back((d / "tol.toml").string());
+    const Result r0 = compare(a, d / "out0");
+    EXPECT_EQ(r0.j["ensembles"], false);
+    EXPECT_EQ(r0.j["pairs"].size(), 10u);
+    EXPECT_EQ(r0.code, 1) << r0.out;  // e.g. native_-10 vs lig_25 differ by 0.035 > 0.001
+  }
+  args.push_back("--ensembles");
   args.push_back("--tolerance");
   args.push_back((d / "tol.toml").string());
   const Result r = compare(args, d / "out", "");  // with plots

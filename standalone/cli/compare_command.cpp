@@ -402,7 +402,7 @@ std::string md_num(double x, const char* f = "%.4g") {
 struct CompareArgs {
   std::vector<std::string> runs;
   std::string tolerance, out = "compare", python = "/usr/bin/python3.11", plot_script;
-  bool reference = false, no_plot = false, no_ensembles = false;
+  bool reference = false, no_plot = false, ensembles = false;
   double max_strain = 0.0;
   int points = 0;
 };
@@ -418,11 +418,22 @@ int run_compare(const CompareArgs& args) {
   std::vector<Run> runs;
   for (const auto& spec : args.runs) runs.push_back(load_run(spec));
   {
+    // Run names: the directory name; parent/name where two runs share it; then #n.
     std::map<std::string, int> seen;
+    for (Run& r : runs) seen[r.name]++;
+    for (Run& r : runs)
+      if (seen[r.name] > 1) {
+        fs::path p = fs::path(r.dir).lexically_normal();
+        if (!p.has_filename()) p = p.parent_path();
+        const std::string parent = p.parent_path().filename().string();
+        if (!parent.empty() && parent != ".") r.name = parent + "/" + r.name;
+      }
+    seen.clear();
     for (Run& r : runs) seen[r.name]++;
     std::map<std::string, int> k;
     for (Run& r : runs)
       if (seen[r.name] > 1) r.name = r.name + "#" + std::to_string(++k[r.name]);
+    for (Run& r : runs) std::replace(r.name.begin(), r.name.end(), ',', '_');
   }
 
   // Global common range (used for the ensembles and the curves table).
@@ -446,10 +457,13 @@ int run_compare(const CompareArgs& args) {
     }
     it->members.push_back(i);
   }
-  // Ensembles need two labels at least, one of them with several runs (runs that all share one
-  // label are compared pair by pair); --no-ensembles compares every run pair instead.
-  const bool ensembles = !args.no_ensembles && groups.size() > 1 &&
+  // Ensembles only on request (--ensembles): runs that share a label are not necessarily the same
+  // case (two native runs of different scenes are not seeds of one ensemble). They need two labels
+  // at least, one of them with several runs.
+  const bool ensembles = args.ensembles && groups.size() > 1 &&
                          std::any_of(groups.begin(), groups.end(), [](const Group& g) { return g.members.size() > 1; });
+  if (args.ensembles && !ensembles)
+    std::fprintf(stderr, "clump2d compare: --ensembles needs two engine labels and one with several runs; comparing run pairs\n");
 
   std::vector<double> grid(set.points);
   for (int i = 0; i < set.points; ++i) grid[i] = glo + (ghi - glo) * i / (set.points - 1);
@@ -807,7 +821,8 @@ void register_compare_command(CLI::App& app) {
   c->add_flag("--reference", args->reference, "compare the first run (or engine) against each other instead of every pair");
   c->add_option("--max-strain", args->max_strain, "compare up to this eps_a at most");
   c->add_option("--points", args->points, "grid points on the common eps_a range (default 201)");
-  c->add_flag("--no-ensembles", args->no_ensembles, "judge every run pair even when engine labels repeat");
+  c->add_flag("--ensembles", args->ensembles,
+              "runs with the same engine label are seeds of one ensemble: compare mean curves against the band");
   c->add_flag("--no-plot", args->no_plot, "tables only, no PNGs");
   c->add_option("--python", args->python, "interpreter with matplotlib for the plots");
   c->add_option("--plot-script", args->plot_script, "plot script (default validation/plot_compare.py of the source tree)");

@@ -4,8 +4,8 @@
 // the differences in peak sin(phi), eps_a at the peak, RMS and max of delta sin(phi) and delta eps_v,
 // dilation at 18 % (or at the largest common eps_a), residual phi. Runs with the same engine label
 // (summary.json "engine"; YADE's "version" = "yade ..."; none = "native"; or LABEL=DIR on the
-// command line) form an ensemble: mean curve and band (mean +- k sd), and ensemble means are
-// compared against the band. Writes runs.csv, pairs.csv, groups.csv, curves.csv, compare.md,
+// command line) form, with --ensembles, an ensemble: mean curve and band (mean +- k sd), and
+// ensemble means are compared against the band. Writes runs.csv, pairs.csv, groups.csv, curves.csv, compare.md,
 // compare.json and, through validation/plot_compare.py, overlay PNGs. Exit 1 when a tolerance
 // from --tolerance fails, 2 on bad input. The tolerance file format is in validation/README_compare.md.
 #pragma once

@@ -291,7 +291,7 @@ def main(argv):
     blocks.append(("h2", "Not done yet"))
     blocks.append(("p", "The circular specimen with a strain-rate-driven outer layer (the paper's boundary) is not "
                    "implemented; every run here is a periodic cell. The full 1000-grain campaign has to be run "
-                   "(hours per case); a tiny report is what CI makes."))
+                   "(about 9-10 CPU-hours, estimated); a tiny report is what CI makes."))
 
     md, body = "", ""
     for b in blocks:

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -61,6 +62,37 @@ double energy_error(const Scene& s, double kinetic) {
                      e.local_damping_dissipation + e.dashpot_dissipation;
   const double scale = std::max({std::fabs(in), std::fabs(out), 1e-300});
   return (in - out) / scale;
+}
+
+// Energy growth an unstable integration shows long before anything turns non-finite: the energy
+// stored in the grains (kinetic + elastic) can never exceed what was put in (initial + boundary work
+// + gravity work, all counted as magnitudes so that a wall moving out cannot hide growth); a factor
+// 10 above it, plus a floor of one contact at 0.1 % overlap of the smallest element (so a scene at
+// rest with nothing put in is not flagged by roundoff), is growth no dissipation-free error makes.
+// An overlap deeper than the smaller element's radius means an element has passed through another.
+// Returns "" when the state is sound.
+std::string blow_up_reason(const Scene& s, double kinetic) {
+  const EnergyLedger& e = s.energy;
+  if (s.step > 0) kinetic = s.kinetic_centred;
+  double r_min = std::numeric_limits<double>::infinity();
+  for (double r : s.elements.radius) r_min = std::min(r_min, r);
+  const double floor = 0.5 * s.stiffness.kn * (1e-3 * r_min) * (1e-3 * r_min);
+  const double in = std::fabs(e.initial) + std::fabs(e.boundary_work) + std::fabs(e.gravity_work);
+  const double stored = kinetic + s.elastic_energy;
+  char buf[320];
+  if (stored > 10.0 * in + floor) {
+    std::snprintf(buf, sizeof buf,
+                  "kinetic + elastic energy %.4g J/m exceeds 10 x the energy put in (initial + boundary work + gravity "
+                  "work = %.4g J/m)",
+                  stored, in);
+    return buf;
+  }
+  if (s.max_overlap_ratio > 1.0) {
+    std::snprintf(buf, sizeof buf, "an overlap of %.4g x the smaller element radius (max_overlap_ratio > 1)",
+                  s.max_overlap_ratio);
+    return buf;
+  }
+  return "";
 }
 
 std::string format_row(const Scene& s, const Observation& o) {
@@ -250,6 +282,13 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         result.exit_code = 3;
         result.message = "numerical blow-up at step " + std::to_string(s.step) +
                          " (non-finite energy): the timestep is too large for the stiffness and masses";
+        break;
+      }
+      if (const std::string why = blow_up_reason(s, o.kinetic); !why.empty()) {
+        result.exit_code = 3;
+        result.message = "numerical blow-up at step " + std::to_string(s.step) + ": " + why +
+                         "; the timestep is too large for the stiffness and masses (dt = " + std::to_string(s.dt) +
+                         " s); no results written";
         break;
       }
     }

@@ -13,7 +13,7 @@ std::vector<ParamSpec> VerletCollider::param_specs() {
   return {
       number("skin", "m", 0.0, 0.0, 1e9,
              "Verlet distance added to the contact range; 0 = skin_factor times the largest element radius"),
-      number("skin_factor", "-", 0.1, 0.0, 10.0,
+      number("skin_factor", "-", 0.3, 0.0, 10.0,
              "skin as a fraction of the largest element radius when skin = 0", true),
   };
 }

@@ -11,8 +11,19 @@
 #include <string>
 #include <utility>
 
+
 #include "core/input_error.hpp"
 #include "engine_test_util.hpp"
+#include "plugin/verlet_collider.hpp"
+
+namespace {
+// The collider's declared default skin factor (the scenes here do not set it).
+double default_skin_factor() {
+  for (const clump2d::ParamSpec& p : clump2d::VerletCollider::param_specs())
+    if (p.name == "skin_factor") return *p.default_number;
+  return -1.0;
+}
+}  // namespace
 
 namespace clump2d {
 namespace {
@@ -68,7 +79,7 @@ TEST(EngineCollider, RandomDiscsMatchBruteForce) {
     setup_engines(s);
     double rmax = 0.0;
     for (double r : s.elements.radius) rmax = std::max(rmax, r);
-    const double skin = 0.3 * rmax;  // the collider's default
+    const double skin = default_skin_factor() * rmax;  // the collider's default
     std::set<std::pair<int, int>> expected, listed;
     for (int a = 0; a < n; ++a)
       for (int b = a + 1; b < n; ++b) {
@@ -110,7 +121,7 @@ TEST(EngineCollider, PeriodicRandomDiscsMatchBruteForceNearestImage) {
     setup_engines(s);
     double rmax = 0.0;
     for (double r : s.elements.radius) rmax = std::max(rmax, r);
-    const double skin = 0.3 * rmax;
+    const double skin = default_skin_factor() * rmax;
     std::set<std::pair<int, int>> expected, listed;
     for (int a = 0; a < n; ++a)
       for (int b = a + 1; b < n; ++b) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/scene.hpp"
+#include "core/state_io.hpp"
 
 namespace clump2d {
 
@@ -13,15 +14,34 @@ void Leapfrog::step(Scene& scene) {
   const bool periodic = scene.cell.periodic;
   const Mat2 l = scene.cell.velocity_gradient;
 
-  // Work of the boundaries over this step, with the forces of this step (J/m):
-  // walls: force on the grains (-wall.force) times the wall displacement;
-  // cell:  -A sigma : L dt = -(sum f (x) l) : L dt, the power the affine field feeds the contacts.
-  double boundary = 0.0;
-  for (const Wall& w : scene.walls) boundary -= dot(w.force, w.velocity) * dt;
-  if (periodic) {
-    const Mat2& v = scene.contact_virial;
-    boundary -= (v.xx * l.xx + v.xy * l.xy + v.yx * l.yx + v.yy * l.yy) * dt;
+  // Work of the boundaries (J/m): walls: force on the grains (-wall.force) times the wall
+  // displacement; cell: -A sigma : L dt = -(sum f (x) l) : L dt, the power the affine field feeds
+  // the contacts; blocked DOFs (below): minus the force they receive times their displacement.
+  // Trapezoid rule (see the header): `boundary` collects the second half of the last drift's work
+  // (this step's forces times that drift), `ahead` the first half of this drift's (this step's forces
+  // times the coming displacement), kept for the next step. With the whole of `ahead` booked now,
+  // as before, the ledger ran one drift ahead of the elastic energy (first order in dt).
+  const std::size_t nw = scene.walls.size();
+  prev_.resize(4 + 2 * nw + 3 * n, 0.0);
+  const Mat2& v = scene.contact_virial;
+  double boundary = 0.0, ahead = 0.0;
+  if (has_prev_) {
+    boundary += 0.5 * pending_;
+    for (std::size_t k = 0; k < nw; ++k)
+      boundary -= 0.5 * (scene.walls[k].force.x * prev_[4 + 2 * k] + scene.walls[k].force.y * prev_[5 + 2 * k]);
+    if (periodic) boundary -= 0.5 * (v.xx * prev_[0] + v.xy * prev_[1] + v.yx * prev_[2] + v.yy * prev_[3]);
   }
+  for (std::size_t k = 0; k < nw; ++k) {
+    const Wall& w = scene.walls[k];
+    ahead -= dot(w.force, w.velocity) * dt;
+    prev_[4 + 2 * k] = w.velocity.x * dt;
+    prev_[5 + 2 * k] = w.velocity.y * dt;
+  }
+  if (periodic) ahead -= (v.xx * l.xx + v.xy * l.xy + v.yx * l.yx + v.yy * l.yy) * dt;
+  prev_[0] = periodic ? l.xx * dt : 0.0;
+  prev_[1] = periodic ? l.xy * dt : 0.0;
+  prev_[2] = periodic ? l.yx * dt : 0.0;
+  prev_[3] = periodic ? l.yy * dt : 0.0;
 
   // Gravity work and kinetic energy refer to t_n, the time of this step's forces and elastic
   // energy: the work of the previous drift x_{n-1} -> x_n (none before the first step), and the
@@ -37,9 +57,15 @@ void Leapfrog::step(Scene& scene) {
     // the integrator ignores, taken out).
     const double gx = (blocked & 1) ? 0.0 : scene.gravity.x, gy = (blocked & 2) ? 0.0 : scene.gravity.y;
     if (scene.step > 0) gravity_work += g.mass[i] * (gx * vx0 + gy * vy0) * dt;
-    if (blocked & 1) boundary -= (g.fx[i] - g.mass[i] * scene.gravity.x) * vx0 * dt;
-    if (blocked & 2) boundary -= (g.fy[i] - g.mass[i] * scene.gravity.y) * vy0 * dt;
-    if (blocked & 4) boundary -= g.torque[i] * w0 * dt;
+    if (blocked) {
+      const double fbx = g.fx[i] - g.mass[i] * scene.gravity.x, fby = g.fy[i] - g.mass[i] * scene.gravity.y;
+      double* d = &prev_[4 + 2 * nw + 3 * i];
+      if (has_prev_) boundary -= 0.5 * (fbx * d[0] + fby * d[1] + g.torque[i] * d[2]);
+      d[0] = (blocked & 1) ? vx0 * dt : 0.0;
+      d[1] = (blocked & 2) ? vy0 * dt : 0.0;
+      d[2] = (blocked & 4) ? w0 * dt : 0.0;
+      ahead -= fbx * d[0] + fby * d[1] + g.torque[i] * d[2];
+    }
     if (!(blocked & 1)) g.vx[i] += g.fx[i] * g.inv_mass[i] * dt;
     if (!(blocked & 2)) g.vy[i] += g.fy[i] * g.inv_mass[i] * dt;
     if (!(blocked & 4)) g.omega[i] += g.torque[i] * g.inv_inertia[i] * dt;
@@ -59,12 +85,26 @@ void Leapfrog::step(Scene& scene) {
   }
   scene.energy.gravity_work += gravity_work;
   scene.energy.boundary_work += boundary;
+  pending_ = ahead;
+  has_prev_ = true;
   scene.kinetic_centred = kinetic;
   // The conserved total is kinetic_centred + elastic at t_0, known only once the laws have run
   // (initial overlaps store energy too).
   if (scene.step == 0) scene.energy.initial = kinetic + scene.elastic_energy;
   for (Wall& w : scene.walls) w.point = w.point + dt * w.velocity;
   if (periodic) scene.cell.h = scene.cell.h + dt * (l * scene.cell.h);
+}
+
+void Leapfrog::save_state(StateWriter& w) const {
+  w.u64(has_prev_ ? 1 : 0);
+  w.f64(pending_);
+  w.f64s(prev_);
+}
+
+void Leapfrog::load_state(StateReader& r) {
+  has_prev_ = r.u64() != 0;
+  pending_ = r.f64();
+  prev_ = r.f64s();
 }
 
 }  // namespace clump2d

@@ -18,6 +18,17 @@ class Leapfrog final : public Engine {
   static std::vector<ParamSpec> param_specs() { return {}; }
   const char* type() const override { return "leapfrog"; }
   void step(Scene& scene) override;
+  void save_state(StateWriter& w) const override;
+  void load_state(StateReader& r) override;
+
+ private:
+  // Boundary work is booked by the trapezoid rule: the drift x_{n-1} -> x_n is paid with the mean
+  // of the forces at t_{n-1} and t_n, so the ledger at t_n holds to second order. Kept between
+  // steps (and in checkpoints): half the work of the last drift with its starting forces, and that
+  // drift's displacements (cell L dt, each wall's v dt, each blocked DOF's v dt: x, y, theta).
+  bool has_prev_ = false;
+  double pending_ = 0.0;       // J/m
+  std::vector<double> prev_;   // [L dt (4)] [wall dx, dy per wall] [dx, dy, dtheta per grain]
 };
 
 }  // namespace clump2d

@@ -17,7 +17,7 @@ using test::num;
 
 struct PeriodicRun {
   double ledger;    // max |in - out| / max(in, out) over the run, with boundary_work as booked
-  double trapezoid; // the same with the booked work shifted to the trapezoid rule through t_n
+  double trapezoid; // the same with a further shift of half a step's work (no longer the rule booked)
   double boundary;  // boundary work at the end, J/m
   double elastic0, elastic1;
 };
@@ -54,8 +54,8 @@ PeriodicRun periodic_run(double dt) {
     const double e_out = s.kinetic_centred + s.elastic_energy + g.friction_dissipation;
     const double in = g.initial + g.boundary_work;
     out.ledger = std::max(out.ledger, std::fabs(in - e_out) / std::max(std::fabs(in), std::fabs(e_out)));
-    // Work through t_n by the trapezoid rule: the booked left-end sum minus half its first and
-    // half its last term.
+    // Shifted by half the first and half the last increment (what turned the old one-step-ahead
+    // booking into the trapezoid rule; printed only, for comparison).
     const double in_t = in - 0.5 * first - 0.5 * increment;
     out.trapezoid = std::max(out.trapezoid, std::fabs(in_t - e_out) / std::max(std::fabs(in_t), std::fabs(e_out)));
   }
@@ -71,16 +71,12 @@ TEST(EnginePeriodic, CellWorkBalancesKineticAndElasticEnergy) {
   // Compressing a loaded packing does work on it (the frictionless square lattice has no shear
   // stiffness, so the perturbed lattice collapses and part of its elastic energy turns kinetic).
   EXPECT_GT(a.boundary, 0.0);
-  // The integrator books -V_n : L dt for the step it is about to take, one step ahead of the
-  // energies at t_n: a first-order but non-accumulating offset of one step's work (~1.3e-3 J/m of
-  // ~4 J/m here). The balance must hold to 1e-3 and halve with dt...
-  EXPECT_LT(a.ledger, 1e-3);
-  EXPECT_NEAR(a.ledger / b.ledger, 2.0, 0.3);
-  // ...and with that offset removed (trapezoid rule through t_n) it is second order: the cell-work
-  // formula itself is right (ratio ~4 per halving, > 3 required; measured 3.6e-5 at dt = 1e-5 s
-  // while the lattice collapses, bar 1e-4: an order below the un-shifted balance).
-  EXPECT_LT(a.trapezoid, 1e-4);
-  EXPECT_GT(a.trapezoid / b.trapezoid, 3.0);
+  // The integrator books the cell's work by the trapezoid rule through t_n (plugin/leapfrog.cpp;
+  // it booked -V_n : L dt one step ahead before, a first-order offset of one step's work, 1.6e-4
+  // here): the balance is second order, ratio ~4 per halving (> 3 required; measured 3.6e-5 at
+  // dt = 1e-5 s while the lattice collapses, bar 1e-4).
+  EXPECT_LT(a.ledger, 1e-4);
+  EXPECT_GT(a.ledger / b.ledger, 3.0);
 }
 
 }  // namespace

@@ -55,6 +55,8 @@ void LinearSpring::run(Scene& scene) {
       // Most candidates are apart: write only when a contact just ended, so the pass over the
       // Verlet list stays read-only for them (no dirty cache lines).
       if (p.touching) {
+        // The shear spring's energy goes with the contact, no force doing work on it: dissipated.
+        friction_work += 0.5 * p.shear_x * p.shear_x / ks_;
         p.touching = 0;
         p.shear_x = p.normal_force = p.shear_force = 0.0;
       }
@@ -64,6 +66,8 @@ void LinearSpring::run(Scene& scene) {
     const PairFrame f = pair_frame(scene, p, sep, image, distance);
     double fn = kn_ * f.overlap;
     if (Cohesive && fn < -cohesion_) {  // the bond breaks: no force from now until it re-forms
+      // The springs' energy at this separation (>= c^2 / 2 kn) is released without work: dissipated.
+      friction_work += 0.5 * fn * fn / kn_ + 0.5 * p.shear_x * p.shear_x / ks_;
       p.touching = 0;
       p.shear_x = p.normal_force = p.shear_force = 0.0;
       continue;
@@ -71,7 +75,11 @@ void LinearSpring::run(Scene& scene) {
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = mu * std::max(fn, 0.0) + cohesion_;
     if (std::fabs(fs) > limit) {
-      friction_work += limit * (std::fabs(fs) - limit) / ks_;  // slip x force carried
+      // Slip x the force carried, averaged over the step (trapezoid, like the work the contact does
+      // on the grains in the leapfrog ledger): 1/2 (f_{n-1} + f_n) slip. With f_n alone the ledger
+      // was first order in dt wherever the limit changes (1-4 % in the hard-case biaxial shears).
+      const double prev = std::copysign(1.0, fs) * p.shear_x;
+      friction_work += 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks_;
       fs = std::copysign(limit, fs);
     }
     p.touching = 1;
@@ -87,6 +95,7 @@ void LinearSpring::run(Scene& scene) {
     const double distance = wall_gap(scene, p);
     const double r = radius[p.element];
     if (distance >= r && !(Cohesive && p.touching)) {
+      if (p.touching) friction_work += 0.5 * p.shear_x * p.shear_x / ks_;  // as for element pairs
       p.touching = 0;
       p.shear_x = p.normal_force = p.shear_force = 0.0;
       continue;
@@ -94,6 +103,7 @@ void LinearSpring::run(Scene& scene) {
     const WallFrame f = wall_frame(scene, p, distance);
     const double fn = kn_ * f.overlap;
     if (Cohesive && fn < -cohesion_) {
+      friction_work += 0.5 * fn * fn / kn_ + 0.5 * p.shear_x * p.shear_x / ks_;  // as for element pairs
       p.touching = 0;
       p.shear_x = p.normal_force = p.shear_force = 0.0;
       continue;
@@ -103,7 +113,8 @@ void LinearSpring::run(Scene& scene) {
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = wall_mu_ * std::max(fn, 0.0) + cohesion_;
     if (std::fabs(fs) > limit) {
-      friction_work += limit * (std::fabs(fs) - limit) / ks_;  // slip x force carried
+      const double prev = std::copysign(1.0, fs) * p.shear_x;  // as for element pairs
+      friction_work += 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks_;
       fs = std::copysign(limit, fs);
     }
     p.touching = 1;

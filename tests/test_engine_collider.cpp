@@ -143,3 +143,54 @@ TEST(EngineCollider, PeriodicRandomDiscsMatchBruteForceNearestImage) {
 
 }  // namespace
 }  // namespace clump2d
+
+namespace clump2d {
+namespace {
+
+// Radius ratio 1:10 in a moving periodic packing: the Verlet list (cell size set by the largest
+// element, skin a fraction of it) must never miss an overlap, checked against brute force (nearest
+// image) every 25 steps while the discs move and collide for 4000 steps.
+TEST(EngineCollider, RadiusRatioTenMovingDiscsNeverMissAnOverlap) {
+  std::mt19937_64 rng(4242);
+  const double lx = 0.2, ly = 0.2;
+  std::uniform_real_distribution<double> ux(0.0, lx), uy(0.0, ly), rad(0.001, 0.01), vel(-2.0, 2.0);
+  std::string toml = "[scene]\ndt = 2e-6\nsteps = 1\nallow_initial_overlap = true\n[cell]\nperiodic = true\nsize = [" +
+                     num(lx) + ", " + num(ly) + "]\n";
+  const int n = 80;
+  for (int i = 0; i < n; ++i) {
+    toml += "[[grain]]\nelements = [[" + num(ux(rng)) + ", " + num(uy(rng)) + ", " + num(rad(rng)) + "]]\n";
+    toml += "velocity = [" + num(vel(rng)) + ", " + num(vel(rng)) + "]\n";
+  }
+  toml += engines();
+  LoadedScene l = test::load(toml);
+  Scene& s = l.scene;
+  setup_engines(s);
+  double rmin = 1.0, rmax = 0.0;
+  for (double r : s.elements.radius) {
+    rmin = std::min(rmin, r);
+    rmax = std::max(rmax, r);
+  }
+  ASSERT_GT(rmax / rmin, 7.0);  // the draw really spans (nearly) a decade
+  long long checked_overlaps = 0;
+  for (int round = 0; round < 160; ++round) {
+    advance(s, 25);
+    std::set<std::pair<int, int>> listed;
+    for (const ElementPair& p : s.pairs) listed.insert({p.a, p.b});
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        double dx = s.elements.wx[b] - s.elements.wx[a], dy = s.elements.wy[b] - s.elements.wy[a];
+        const Vec2 red = s.cell.h.inverse() * Vec2{dx, dy};
+        const Vec2 img = s.image_offset(-static_cast<int>(std::lround(red.x)), -static_cast<int>(std::lround(red.y)));
+        dx += img.x;
+        dy += img.y;
+        if (std::hypot(dx, dy) < s.elements.radius[a] + s.elements.radius[b]) {
+          ++checked_overlaps;
+          EXPECT_TRUE(listed.count({a, b})) << "overlap " << a << "-" << b << " missing at step " << s.step;
+        }
+      }
+  }
+  EXPECT_GT(checked_overlaps, 0);  // the test saw contacts, so it could fail
+}
+
+}  // namespace
+}  // namespace clump2d

@@ -184,8 +184,14 @@ Outline parse_svg_path(const std::string& d, const std::string& file) {
 
 void validate_outline(Outline& outline, const std::string& file) {
   auto& v = outline.vertices;
-  for (const Point& p : v)
+  for (const Point& p : v) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) throw InputError(file, "", "outline has a non-finite coordinate");
+    // Boost.Geometry's robust intersection policy rescales to 64-bit integers and throws
+    // boost::numeric::positive_overflow on huge coordinates (found by fuzz/fuzz_scene_reader.cpp):
+    // no grain outline is a kilometre across in any unit, so say so here.
+    if (std::fabs(p.x) > 1e6 || std::fabs(p.y) > 1e6)
+      throw InputError(file, "", "outline coordinate out of range (|x|, |y| <= 1e6 in the file's units)");
+  }
   if (v.size() < 3)
     throw InputError(file, "", "outline has " + std::to_string(v.size()) + " vertices; a polygon needs at least 3");
   for (std::size_t k = 0; k < v.size(); ++k) {

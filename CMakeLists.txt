@@ -49,6 +49,12 @@ file(GLOB CLUMP2D_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/standalone/c
 add_executable(clump2d ${CLUMP2D_CLI_SOURCES})
 target_link_libraries(clump2d PRIVATE clump2d_lib CLI11::CLI11)
 
+# libFuzzer targets for the scene and outline readers (fuzz/; clang++ only, instruments the library).
+option(CLUMP2D_FUZZ "Build the libFuzzer targets in fuzz/ (needs -DCMAKE_CXX_COMPILER=clang++)" OFF)
+if(CLUMP2D_FUZZ AND EXISTS ${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()
+
 if(CLUMP2D_BUILD_PYTHON AND EXISTS ${CMAKE_SOURCE_DIR}/plugin/python_module.cpp)
   # YADE runs on Debian's /usr/bin/python3.11, not on whatever python3 is first on PATH.
   set(Python_EXECUTABLE /usr/bin/python3.11 CACHE FILEPATH "Interpreter the module is built for")

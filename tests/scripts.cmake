@@ -76,3 +76,15 @@ if(EXISTS /usr/bin/liggghts)
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_wallbox)
   set_tests_properties(liggghts_wallbox_multisphere PROPERTIES LABELS liggghts TIMEOUT 400)
 endif()
+
+# Fuzz smoke test (fuzz/fuzz_scene_reader.cpp), only in a clang build configured with
+# -DCLUMP2D_FUZZ=ON: 30 s of libFuzzer on the scene and outline readers from the seed corpus
+# (fuzz/corpus: the cases/tests scenes and a few outlines). New inputs go to the build directory,
+# never into the source tree. A crash, sanitizer report, leak or non-InputError exception fails it.
+if(TARGET fuzz_scene_reader)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz_corpus)
+  add_test(NAME fuzz_scene_reader_smoke
+           COMMAND $<TARGET_FILE:fuzz_scene_reader> -max_total_time=30 -timeout=10 -rss_limit_mb=2048
+                   ${CMAKE_BINARY_DIR}/fuzz_corpus ${CMAKE_SOURCE_DIR}/fuzz/corpus)
+  set_tests_properties(fuzz_scene_reader_smoke PROPERTIES LABELS fuzz TIMEOUT 120)
+endif()

@@ -16,6 +16,8 @@
 // Checked on every step block:
 //   - everything finite (positions, velocities, energy);
 //   - max overlap (per contact, relative to the smaller of the two radii) below the case's bound;
+//     the overlap in metres over the assembly's smallest element radius is printed too (sampled
+//     every block): it differs only where element sizes differ (big-big contacts vs r_min);
 //   - the energy ledger: (initial + boundary work - elastic - kinetic - dissipations) / scale within
 //     1 % once the energy put in exceeds 1e-6 of its final value (the column's ratio is 0/0 before);
 // and at the end, after a forced collider rebuild, every grain's reduced coordinates in [0, 1).
@@ -33,6 +35,7 @@
 #include "core/observables.hpp"
 #include "engine_test_util.hpp"
 #include "geometry/disc_union.hpp"
+#include "plugin/contact_kinematics.hpp"
 
 namespace clump2d {
 namespace {
@@ -81,6 +84,7 @@ struct Case {
 };
 
 struct Outcome {
+  double max_overlap_rmin = 0.0;  // max overlap (m, sampled every block) / the smallest element radius
   double max_overlap = 0.0, max_energy_error = 0.0, final_energy_error = 0.0, eps_yy = 0.0, sxx = 0.0, syy = 0.0;
   long long steps = 0, worst_step = 0;
   double seconds = 0.0, worst_scale = 0.0;  // worst ledger row: step, energy scale / final scale
@@ -146,6 +150,8 @@ Outcome run_case(const Case& c) {
   LoadedScene l = test::load(scene_text(c, d_mean));
   Scene& s = l.scene;
   setup_engines(s);
+  double r_min = 1e300;
+  for (double r : s.elements.radius) r_min = std::min(r_min, r);
   const double rate = c.inertial / (d_mean * std::sqrt(kRho / c.sigma0));  // 1/s
   const double rate_c = 10.0 * rate;                                       // compaction, 1/s
   std::vector<long long> scratch;
@@ -158,6 +164,13 @@ Outcome run_case(const Case& c) {
     for (int i = 0; i < block; ++i) {
       advance(s, 1);
       out.max_overlap = std::max(out.max_overlap, s.max_overlap_ratio);
+    }
+    for (const ElementPair& p : s.pairs) {
+      if (!p.touching) continue;
+      Vec2 image;
+      const Vec2 sep = pair_separation(s, p, image);
+      const double ov = s.elements.radius[p.a] + s.elements.radius[p.b] - norm(sep);
+      out.max_overlap_rmin = std::max(out.max_overlap_rmin, ov / r_min);
     }
     double scale;
     const double err = ledger_error(s, scale);
@@ -214,10 +227,10 @@ Outcome run_case(const Case& c) {
     EXPECT_TRUE(r.x >= -1e-12 && r.x < 1.0 + 1e-12 && r.y >= -1e-12 && r.y < 1.0 + 1e-12)
         << c.name << ": grain " << g << " at reduced (" << r.x << ", " << r.y << ")";
   }
-  std::printf("%-26s %4zu grains %5zu elements %7lld steps %5.1f s: eps_yy %.3f sxx %.3g syy %.3g Pa, max overlap %.3e, "
+  std::printf("%-26s %4zu grains %5zu elements %7lld steps %5.1f s: eps_yy %.3f sxx %.3g syy %.3g Pa, max overlap %.3e (%.3e r_min), "
               "max |energy_error| %.3e (step %lld, scale %.1e of final; final %.3e)\n",
               c.name.c_str(), s.grains.size(), s.elements.size(), out.steps, out.seconds, out.eps_yy, out.sxx, out.syy,
-              out.max_overlap, out.max_energy_error, out.worst_step, out.worst_scale, out.final_energy_error);
+              out.max_overlap, out.max_overlap_rmin, out.max_energy_error, out.worst_step, out.worst_scale, out.final_energy_error);
   return out;
 }
 

@@ -38,6 +38,23 @@ void LinearSpring::step(Scene& scene) {
   else run<false>(scene);
 }
 
+namespace {
+
+// Coulomb limit of the scalar shear spring: caps fs at +-limit and returns the slip work, the slip
+// times the force carried averaged over the step (trapezoid, like the work the contact does on the
+// grains in the leapfrog ledger): 1/2 (f_{n-1} + f_n) slip. With f_n alone the ledger was first
+// order in dt wherever the limit changes (1-4 % in the hard-case biaxial shears). `previous` is the
+// spring force of the last step (N/m). Shared by element pairs and element-wall pairs.
+inline double coulomb_cap(double& fs, double previous, double limit, double ks) {
+  if (std::fabs(fs) <= limit) return 0.0;
+  const double prev = std::copysign(1.0, fs) * previous;
+  const double work = 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks;
+  fs = std::copysign(limit, fs);
+  return work;
+}
+
+}  // namespace
+
 template <bool Cohesive>
 void LinearSpring::run(Scene& scene) {
   const double dt = scene.dt;
@@ -74,14 +91,7 @@ void LinearSpring::run(Scene& scene) {
     }
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = mu * std::max(fn, 0.0) + cohesion_;
-    if (std::fabs(fs) > limit) {
-      // Slip x the force carried, averaged over the step (trapezoid, like the work the contact does
-      // on the grains in the leapfrog ledger): 1/2 (f_{n-1} + f_n) slip. With f_n alone the ledger
-      // was first order in dt wherever the limit changes (1-4 % in the hard-case biaxial shears).
-      const double prev = std::copysign(1.0, fs) * p.shear_x;
-      friction_work += 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks_;
-      fs = std::copysign(limit, fs);
-    }
+    friction_work += coulomb_cap(fs, p.shear_x, limit, ks_);
     p.touching = 1;
     p.shear_x = fs;
     p.normal_force = fn;
@@ -112,11 +122,7 @@ void LinearSpring::run(Scene& scene) {
     // tangential force on the element opposes that motion.
     double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
     const double limit = wall_mu_ * std::max(fn, 0.0) + cohesion_;
-    if (std::fabs(fs) > limit) {
-      const double prev = std::copysign(1.0, fs) * p.shear_x;  // as for element pairs
-      friction_work += 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks_;
-      fs = std::copysign(limit, fs);
-    }
+    friction_work += coulomb_cap(fs, p.shear_x, limit, ks_);
     p.touching = 1;
     p.shear_x = fs;
     p.normal_force = fn;

@@ -33,6 +33,23 @@ void YadeCundallStrack::setup(Scene& scene) {
   scene.stiffness.ks = std::max(scene.stiffness.ks, ks_);
 }
 
+namespace {
+
+// Coulomb by rescaling, as Law2_ScGeom_FrictPhys_CundallStrack: a shear-force vector longer than
+// max_fs is scaled back onto the limit, and the slip work is YADE's plasticDissipation, force
+// carried x slip, |S| (|S_trial| - |S|) / ks. Returns that work (J/m). Shared by element pairs and
+// element-wall pairs.
+inline double coulomb_rescale(Vec2& shear, double max_fs, double ks) {
+  const double s2 = dot(shear, shear);
+  if (s2 <= max_fs * max_fs) return 0.0;
+  const double ratio = max_fs / std::sqrt(s2);
+  const double work = max_fs * (std::sqrt(s2) - max_fs) / ks;
+  shear = ratio * shear;
+  return work;
+}
+
+}  // namespace
+
 void YadeCundallStrack::step(Scene& scene) {
   const double dt = scene.dt;
   const auto& el = scene.elements;
@@ -86,13 +103,7 @@ void YadeCundallStrack::step(Scene& scene) {
 
     const double fn = kn_ * std::max(f.overlap, 0.0);
     const double max_fs = mu * fn;
-    const double s2 = dot(shear, shear);
-    if (s2 > max_fs * max_fs) {
-      // YADE's plasticDissipation: force carried x slip, |S| (|S_trial| - |S|) / ks.
-      const double ratio = max_fs / std::sqrt(s2);
-      friction_work += max_fs * (std::sqrt(s2) - max_fs) / ks_;
-      shear = ratio * shear;
-    }
+    friction_work += coulomb_rescale(shear, max_fs, ks_);
     p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;
@@ -119,13 +130,7 @@ void YadeCundallStrack::step(Scene& scene) {
     shear = shear - (ks_ * dt) * vt;
     const double fn = kn_ * std::max(f.overlap, 0.0);
     const double max_fs = wall_mu * fn;
-    const double s2 = dot(shear, shear);
-    if (s2 > max_fs * max_fs) {
-      // YADE's plasticDissipation: force carried x slip, |S| (|S_trial| - |S|) / ks.
-      const double ratio = max_fs / std::sqrt(s2);
-      friction_work += max_fs * (std::sqrt(s2) - max_fs) / ks_;
-      shear = ratio * shear;
-    }
+    friction_work += coulomb_rescale(shear, max_fs, ks_);
     p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;

@@ -8,10 +8,14 @@
 // is kn/m times the tridiagonal [-1, 2, -1] with both ends fixed: its largest eigenvalue is
 // 2 (1 + cos(pi / (N + 1))) kn/m = 3.919 kn/m, and the Gershgorin row bound critical_timestep
 // uses is 4 kn/m (tangential rows, ks = 0.1 kn, stay below it), so dt_crit(bound) is within 1 % of
-// the true 2 / omega_max. With safety 1.5, omega_max dt = 2.97 > 2: leapfrog's amplification
-// factor is |1 - (omega dt)^2 / 2| + sqrt(...) = 6.8 per step and the nudge (and roundoff) grows
-// without bound; with safety 0.9, omega_max dt = 1.78 < 2: stable. interval = 1 makes the timestep
-// engine use the actual contacts from step 1 on (at setup no contact has been evaluated yet).
+// the true 2 / omega_max. The unstable run's safety is 1.5 sqrt(4 / 3.919) = 1.515, so that
+// dt = 1.5 x the TRUE critical value: omega_max dt = 3 > 2, leapfrog's amplification factor is
+// the larger root of z^2 + 7 z + 1 (6.85 per step) and the nudge (and roundoff) grows without
+// bound; with safety 0.9, omega_max dt = 1.78 < 2: stable. interval = 1 makes the timestep engine
+// use the actual contacts from step 1 on (at setup no contact has been evaluated yet).
+// TimestepIsTheComputedCriticalValue checks, in process on the same scene, that the dt the engine
+// runs with after step 1 is critical_timestep's value x safety and stands in the stated ratio to the
+// true 2 / omega_max, so the two runs below test the computed critical timestep, not a guess.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -24,6 +28,10 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "core/runner.hpp"
+#include "core/scene_reader.hpp"
+#include "plugin/critical_timestep.hpp"
 
 namespace {
 
@@ -40,6 +48,14 @@ std::string slurp(const fs::path& p) {
 
 constexpr int kDiscs = 10;
 constexpr double kR = 0.01, kOverlap = 1e-3 * kR;  // m
+constexpr double kKn = 1e6, kRho = 1000.0;        // N/m per m, kg/m^3
+
+// Largest eigenvalue of the row's stiffness matrix over kn/m (see the header) and the ratio of the
+// Gershgorin bound's dt_crit to the true one.
+const double kLambdaMax = 2.0 * (1.0 + std::cos(M_PI / (kDiscs + 1)));
+const double kBoundOverTrue = std::sqrt(kLambdaMax / 4.0);
+// dt = 1.5 x the true critical value.
+const double kUnstableSafety = 1.5 / kBoundOverTrue;
 
 std::string row_scene(double safety) {
   std::ostringstream o;
@@ -82,10 +98,27 @@ RunOut run(double safety, const std::string& name) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err), out};
 }
 
+TEST(StabilityBlowUp, TimestepIsTheComputedCriticalValue) {
+  const double m = kRho * M_PI * kR * kR;                         // kg/m
+  const double true_crit = 2.0 / std::sqrt(kLambdaMax * kKn / m);  // s
+  for (const double safety : {kUnstableSafety, 0.9}) {
+    clump2d::LoadedScene l = clump2d::read_scene_text(row_scene(safety), "<disc row>", ".");
+    clump2d::Scene& s = l.scene;
+    clump2d::setup_engines(s);
+    clump2d::advance(s, 2);  // step 0 evaluates the contacts, step 1 recomputes dt from them
+    const double computed = clump2d::critical_timestep(s, 0.0);
+    std::printf("safety %.4f: dt %.6g s, computed dt_crit %.6g s, true 2/omega_max %.6g s, dt / true %.4f\n", safety,
+                s.dt, computed, true_crit, s.dt / true_crit);
+    EXPECT_NEAR(s.dt, safety * computed, 1e-12 * s.dt);
+    EXPECT_NEAR(computed, kBoundOverTrue * true_crit, 1e-9 * true_crit);
+    EXPECT_NEAR(s.dt / true_crit, safety * kBoundOverTrue, 1e-9);
+  }
+}
+
 TEST(StabilityBlowUp, TimestepAboveTheLimitStopsWithExitCode3AndNoResults) {
   ASSERT_TRUE(fs::exists(kBinary)) << "build the clump2d target first: " << kBinary;
-  const RunOut r = run(1.5, "unstable");
-  std::printf("safety 1.5: exit %d, %s", r.code, r.err.c_str());
+  const RunOut r = run(kUnstableSafety, "unstable");
+  std::printf("safety %.4f (1.5 x the true dt_crit): exit %d, %s", kUnstableSafety, r.code, r.err.c_str());
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("numerical blow-up at step"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("timestep is too large"), std::string::npos) << r.err;

@@ -1,334 +1,337 @@
-// Hard cases (label stability): small periodic biaxial tests of awkward assemblies and parameters,
-// each a few seconds. A case is built as [[grain]] entries on a loose lattice (random orientations
-// from a fixed sequence), read by the real scene reader, and driven through the cell's velocity
-// gradient by a servo in this file (the periodic cell, no protocol engine):
-//   compaction: L_ii = -r_c * clamp(2 (sigma0 - s_ii) / sigma0, -1, 1) until both stresses are within
-//               5 % of sigma0 (or a step cap);
-//   shear:      L_yy = -rate (axial, constant), L_xx = -4 rate * clamp(2 (sigma0 - s_xx) / sigma0, -1, 1)
-//               (lateral stress held near sigma0; dilatancy needs more than `rate` of lateral
-//               extension) until eps_yy reaches the case's strain.
-// rate is set from the inertial number I = rate * d_mean * sqrt(rho / sigma0). dt is fixed (a
-// critical_timestep engine at setup, assumed contacts), so the ledger sees no dt change. Safety
-// 0.25: the largest ledger error is at the first contacts of the compaction (energy ~2e-5 of the
-// final), where a contact detected only once it overlaps by up to its approach speed x dt gains
-// or loses O(v dt / overlap) of its energy -- leapfrog's own first-order onset error, which the
-// ledger reports truthfully: measured 1.0e-2, 5.4e-3, 2.7e-3 at safety 0.5, 0.25, 0.125 (mu = 0).
-// Checked on every step block:
-//   - everything finite (positions, velocities, energy);
-//   - max overlap (per contact, relative to the smaller of the two radii) below the case's bound;
-//     the overlap in metres over the assembly's smallest element radius is printed too (sampled
-//     every block): it differs only where element sizes differ (big-big contacts vs r_min);
-//   - the energy ledger: (initial + boundary work - elastic - kinetic - dissipations) / scale within
-//     1 % once the energy put in exceeds 1e-6 of its final value (the column's ratio is 0/0 before);
-// and at the end, after a forced collider rebuild, every grain's reduced coordinates in [0, 1).
+// Hard cases (label stability, issue 9): small periodic biaxial tests of awkward assemblies and
+// parameters, each a few seconds, run by the real biaxial_protocol engine (compact -> equilibrate
+// -> consolidate -> shear, periodic boundary) on the scene files cases/tests/stability/*.toml
+// (written by make_cases.py there, which states what every case shares; `clump2d run` runs them
+// as they are). The test steps the loaded scene itself (setup_engines + advance: the engines
+// run_scene runs) so that it sees every step and every contact. Checked per case (bounds and
+// their reasons in Bounds below):
+//   - everything finite (positions, velocities, spins, energy), every block of 20 steps;
+//   - overlap: the deepest contact overlap in metres (sampled every block) over the assembly's
+//     smallest element radius r_min, below 6 sigma1_max d_max / (kn r_min). A linear spring
+//     overlaps by f / kn whatever the element's radius, and f ~ sigma d (sigma the major principal
+//     Love stress, sampled every block; d_max the largest grain's bounding diameter: in 1:10 the
+//     big discs set the chain force). So a tiny element or a small disc carrying a chain's force
+//     overlaps as deep as a big one, and its overlap / r_min is 20x (tiny elements) or 10x (1:10)
+//     that of the base case. sigma1_max, not sigma0: these dense 36-grain packings of lobed clumps
+//     reach sigma1 = 2-20 sigma0 (peak sin phi up to 0.9), which sigma0 alone would not bound;
+//     plus every contact's overlap / smaller radius below 1 (no element passes through another);
+//   - the energy ledger (scene.energy, the columns of series.csv): (initial + boundary work -
+//     elastic - kinetic - dissipations) / scale within 1 % at every block once the energy put in
+//     exceeds 1e-6 of its final value (the ratio is 0/0 before any contact);
+//   - consolidation ended by "sigma0 reached within tolerance" (not the step cap) and both Love
+//     stresses within consolidate_tolerance (1 %) of sigma0 on the step the shear starts;
+//   - the protocol's lateral servo during shear: the mean of its own per-step |sxx/sigma0 - 1|,
+//     and from block samples after the first 1 % of axial strain the 99th percentile, the
+//     longest excursion above 5 % (in axial strain) and the max;
+//   - the response: the shear reached its strain, a positive peak sin phi (q/p of the Love
+//     stress); mu = 1 stronger than mu = 0 from the same packing;
+//   - after a forced collider rebuild (which wraps), every grain's reduced coordinates in [0, 1).
+// dt is 0.25 x the critical value critical_timestep computes at setup (assumed contacts) and fixed
+// (except elements_1_and_100, see its file): the largest ledger error is at the first contacts of
+// the compaction, where a contact found only once it overlaps by up to its approach speed x dt
+// gains or loses O(v dt / overlap) of its energy, leapfrog's first-order onset error (measured
+// 1.0e-2, 5.4e-3, 2.7e-3 at safety 0.5, 0.25, 0.125).
+//
+// Measured (Release; seconds on 2 shared cores under load; overlap in r_min and in units of
+// sigma1_max d_max / kn; ratio = deepest overlap / smaller radius of its pair; servo: mean, p99,
+// longest excursion > 5 % in axial strain, max after 1 %):
+//   case                  s   energy   overlap/r_min (/s1 d/kn, ratio)  s1/s0  servo mean  p99     exc     max    peak sin phi
+//   tiny_and_overlapping 13.0 3.2e-3   0.849 (2.95, 0.41)               14.2   6e-4       1.2e-3  8.6e-5  0.37   0.868
+//   elements_1_and_100   10.8 9.9e-4   0.048 (1.76, 0.048)               2.65  1e-4       9e-4    0       0.006  0.493
+//   radius_ratio_10       6.5 1.1e-3   0.090 (3.18, 0.026)               3.46  <1e-5      <1e-4   0       0.001  0.570
+//   mu_0                  3.0 5.2e-3   0.0054 (1.87, 0.0061)             2.09  2e-4       1.3e-3  0       0.008  0.379
+//   mu_1                  2.2 5.2e-3   0.049 (2.86, 0.049)              12.5   5e-4       2.7e-3  1.4e-4  0.146  0.852
+//   ks_kn_1               2.4 5.2e-3   0.021 (2.39, 0.021)               6.47  2e-4       1.4e-3  0       0.011  0.740
+//   ks_kn_0.1             1.6 7.3e-3   0.015 (2.01, 0.015)               5.25  1e-4       7e-4    0       0.003  0.736
+//   cohesion              1.9 5.2e-3   0.034 (2.91, 0.034)               8.40  2e-4       1.5e-3  0       0.066  0.789
+//   sigma0_0.1MPa         8.5 5.5e-3   0.011 (4.08, 0.011)              20.1   4e-4       1.9e-3  0       0.040  0.907
+//   sigma0_4MPa           1.4 4.5e-3   0.055 (1.61, 0.055)               6.21  1e-4       4e-4    0       0.002  0.723
+//   strain_40pct          8.9 5.0e-3   0.034 (2.96, 0.034)               8.35  1e-4       7e-4    0       0.009  0.786
+//   fast_I_1e-2           1.2 5.2e-3   0.023 (2.60, 0.023)               6.49  3.0e-3     5.0e-2  6.2e-4  0.128  0.737
+// Every consolidation ended within 1e-4 of sigma0 on both axes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <sstream>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/observables.hpp"
-#include "engine_test_util.hpp"
-#include "geometry/disc_union.hpp"
+#include "core/runner.hpp"
+#include "core/scene_reader.hpp"
+#include "plugin/biaxial_protocol.hpp"
 #include "plugin/contact_kinematics.hpp"
 
 namespace clump2d {
 namespace {
 
-using Shape = std::vector<Circle>;  // body-frame circles, m
+namespace fs = std::filesystem;
 
-// Grain shapes. R is the largest element radius of the grain.
-Shape disc(double r) { return {{0.0, 0.0, r}}; }
+constexpr double kKn = 2.45e9;  // N/m per m, every case file
 
-Shape trimer(double r) {  // three elements 1.2 r apart (overlapping members)
-  return {{-0.6 * r, -0.35 * r, r}, {0.6 * r, -0.35 * r, r}, {0.0, 0.69 * r, r}};
-}
+// Bounds a case is held to (see the header for where each comes from); a case that needs another
+// value says why where it sets it.
+struct Bounds {
+  // Deepest overlap < overlap_c * sigma1_max d_max / kn. The mean contact force of a 2-D packing
+  // is p d (p = Z phi <f> / (pi d) with Z phi ~ pi); along the major principal direction of a
+  // sheared packing forces are up to ~2x the mean and the tail of the force distribution of ~100
+  // contacts reaches ~3x that: 6. Measured 1.6-4.1 (4.1 at 0.1 MPa, where the stiffer network is
+  // the most heterogeneous).
+  double overlap_c = 6.0;
+  // Servo, over the shear after its first 1 % of axial strain (the transient from consolidation):
+  // mean of the protocol's per-step |sxx/sigma0 - 1| (steady lag of a PI loop: measured <= 6e-4)
+  // and the 99th percentile of the block samples (measured <= 2.7e-3): 1 %, the consolidation
+  // tolerance. A servo that lost the stress would sit at tens of % for a long stretch.
+  double servo_mean = 0.01, servo_p99 = 0.01;
+  // Longest excursion of |sxx/sigma0 - 1| above 5 %, in axial strain: a chain collapse in a cell
+  // of 36 grains drops the lateral stress for a moment; the servo must bring it back within
+  // 1e-3 (1 % of the test's 10 % strain; measured <= 1.4e-4).
+  double servo_excursion = 1e-3;
+  // Largest single error after 1 %: such a collapse at a stress ratio sigma1/sigma0 of 6-14 takes
+  // a large part of the lateral stress with it for a block (measured 0.37 with tiny elements at
+  // sigma1 = 14 sigma0, <= 0.15 elsewhere); 0.5 says the servo never loses the stress altogether,
+  // the excursion bound says it holds it.
+  double servo_max = 0.5;
+};
+constexpr double kExcursionLevel = 0.05;  // |sxx/sigma0 - 1| that counts as an excursion
 
-// Five elements of radius R whose centres are 0.1 R apart (heavily overlapping), with six tiny
-// elements (0.05 R, r_min / r_max = 0.05) on the outline, protruding by half their radius.
-Shape tiny_and_overlapping(double R) {
-  Shape s;
-  for (int i = 0; i < 5; ++i) s.push_back({(i - 2) * 0.1 * R, 0.0, R});
-  for (int k = 0; k < 6; ++k) {
-    const double a = 2.0 * M_PI * k / 6.0 + 0.3;
-    const double cx = (std::cos(a) > 0 ? 0.2 : -0.2) * R;  // centre of the end element on that side
-    s.push_back({cx + R * std::cos(a), R * std::sin(a), 0.05 * R});
-  }
-  return s;
-}
-
-// 100 elements: a core of 0.85 R and 99 elements of 0.08 R on a ring of radius 0.92 R around it.
-Shape hundred(double R) {
-  Shape s = {{0.0, 0.0, 0.85 * R}};
-  for (int k = 0; k < 99; ++k) {
-    const double a = 2.0 * M_PI * k / 99.0;
-    s.push_back({0.92 * R * std::cos(a), 0.92 * R * std::sin(a), 0.08 * R});
-  }
-  return s;
-}
-
-struct Case {
+struct Measured {
   std::string name;
-  std::function<Shape(int site)> shape;  // shape of the grain at lattice site `site`
-  int nx = 6, ny = 6;
-  double mu = 0.5, ks_over_kn = 1.0, cohesion = 0.0;  // cohesion N/m, 0 = none
-  double sigma0 = 1e6;                                // Pa
-  double inertial = 1e-3;                             // I of the shear
-  double strain = 0.1;                                // axial strain of the shear
-  double overlap_bound = 0.05;                        // max overlap / smaller radius
+  double r_min = 0, d_max = 0, sigma0 = 0, delta_ref = 0;
+  double max_overlap = 0;          // m, deepest overlap sampled
+  int overlap_stage = -1;          // stage of the deepest overlap
+  double s1_max = 0;               // largest principal Love stress sampled, Pa
+  double max_overlap_ratio = 0;    // per contact / smaller radius, every step
+  double max_energy_error = 0, final_energy_error = 0;
+  long long worst_step = 0;
+  double cons_sxx = 0, cons_syy = 0;  // Love stress on the step the shear starts, Pa
+  std::string cons_reason;
+  double servo_mean = 0, servo_max = 0, servo_max_settled = 0, inertial = 0;
+  // Sampled every block in shear after eps_a = 1 %: 99th percentile of |sxx/sigma0 - 1| and the
+  // longest excursion above kExcursionLevel, in axial strain.
+  double servo_p99 = 0, servo_excursion = 0;
+  double peak_sin_phi = -1, eps_a = 0, sxx = 0, syy = 0;
+  long long steps = 0, shear_start = -1;
+  double seconds = 0, tolerance = 0;
+  bool finite = true, shear_reached = false;
 };
 
-struct Outcome {
-  double max_overlap_rmin = 0.0;  // max overlap (m, sampled every block) / the smallest element radius
-  double max_overlap = 0.0, max_energy_error = 0.0, final_energy_error = 0.0, eps_yy = 0.0, sxx = 0.0, syy = 0.0;
-  long long steps = 0, worst_step = 0;
-  double seconds = 0.0, worst_scale = 0.0;  // worst ledger row: step, energy scale / final scale
-};
-
-constexpr double kR = 0.01, kRho = 2650.0, kKn = 2.45e9;
-
-std::string scene_text(const Case& c, double& d_mean) {
-  std::ostringstream o;
-  o.precision(17);
-  // Lattice pitch from the largest bounding radius, so no two grains overlap at the start.
-  std::vector<Shape> shapes;
-  double bound = 0.0, dsum = 0.0;
-  for (int i = 0; i < c.nx * c.ny; ++i) {
-    shapes.push_back(c.shape(i));
-    double b = 0.0;
-    for (const Circle& e : shapes.back()) b = std::max(b, std::hypot(e.x, e.y) + e.r);
-    bound = std::max(bound, b);
-    dsum += 2.0 * b;
-  }
-  d_mean = dsum / (c.nx * c.ny);
-  const double pitch = 2.05 * bound;
-  o << "[scene]\nname = \"" << c.name << "\"\ndensity = " << kRho << "\nsteps = 1000000000\nsnapshots = false\n\n";
-  o << "[cell]\nperiodic = true\nsize = [" << pitch * c.nx << ", " << pitch * c.ny << "]\n\n";
-  unsigned long long lcg = 2463534242ull;
-  auto rnd = [&]() {
-    lcg = lcg * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(lcg >> 11) / 9007199254740992.0;
-  };
-  for (int j = 0; j < c.ny; ++j)
-    for (int i = 0; i < c.nx; ++i) {
-      const Shape& s = shapes[static_cast<std::size_t>(j * c.nx + i)];
-      const double cx = (i + 0.5) * pitch, cy = (j + 0.5) * pitch, a = 2.0 * M_PI * rnd();
-      o << "[[grain]]\nelements = [";
-      for (std::size_t k = 0; k < s.size(); ++k) {
-        const double x = cx + std::cos(a) * s[k].x - std::sin(a) * s[k].y;
-        const double y = cy + std::sin(a) * s[k].x + std::cos(a) * s[k].y;
-        o << (k ? ", " : "") << "[" << x << ", " << y << ", " << s[k].r << "]";
-      }
-      o << "]\n";
-    }
-  o << "\n[[engine]]\ntype = \"verlet_collider\"\n";
-  o << "[[engine]]\ntype = \"linear_spring\"\nkn = " << kKn << "\nks = " << kKn * c.ks_over_kn << "\nmu = " << c.mu << "\n";
-  if (c.cohesion > 0.0) o << "cohesion = " << c.cohesion << "\n";
-  o << "[[engine]]\ntype = \"local_damping\"\nlambda = 0.2\n";
-  o << "[[engine]]\ntype = \"leapfrog\"\n";
-  o << "[[engine]]\ntype = \"critical_timestep\"\nsafety = 0.25\n";
-  return o.str();
+fs::path case_file(const std::string& name) {
+  return fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "tests" / "stability" / (name + ".toml");
 }
 
-double ledger_error(const Scene& s, double& in_out) {
+double ledger_error(const Scene& s, double& scale) {
   const EnergyLedger& e = s.energy;
   const double in = e.initial + e.boundary_work + e.gravity_work;
   const double out = s.elastic_energy + s.kinetic_centred + e.friction_dissipation + e.viscous_dissipation +
                      e.local_damping_dissipation + e.dashpot_dissipation;
-  in_out = std::max(std::fabs(in), std::fabs(out));
-  return (in - out) / std::max(in_out, 1e-300);
+  scale = std::max(std::fabs(in), std::fabs(out));
+  return (in - out) / std::max(scale, 1e-300);
 }
 
-Outcome run_case(const Case& c) {
-  Outcome out;
-  double d_mean = 0.0;
-  LoadedScene l = test::load(scene_text(c, d_mean));
+Measured run_case(const std::string& name) {
+  Measured m;
+  m.name = name;
+  LoadedScene l = read_scene_file(case_file(name));
   Scene& s = l.scene;
   setup_engines(s);
-  double r_min = 1e300;
-  for (double r : s.elements.radius) r_min = std::min(r_min, r);
-  const double rate = c.inertial / (d_mean * std::sqrt(kRho / c.sigma0));  // 1/s
-  const double rate_c = 10.0 * rate;                                       // compaction, 1/s
+  const BiaxialProtocol* protocol = nullptr;
+  for (const auto& e : s.engines)
+    if (const auto* p = dynamic_cast<const BiaxialProtocol*>(e.get())) protocol = p;
+  if (!protocol) {
+    ADD_FAILURE() << name << ": no biaxial_protocol engine";
+    return m;
+  }
+  m.inertial = protocol->inertial_number();
+  {
+    const auto j = nlohmann::json::parse(protocol->summary_json());
+    m.sigma0 = j["sigma0_Pa"].get<double>();
+  }
+  m.r_min = 1e300;
+  for (double r : s.elements.radius) m.r_min = std::min(m.r_min, r);
+  // Bounding diameter of each grain about its centroid.
+  for (std::size_t e = 0; e < s.elements.size(); ++e) {
+    const double d = 2.0 * (std::hypot(s.elements.ox[e], s.elements.oy[e]) + s.elements.radius[e]);
+    m.d_max = std::max(m.d_max, d);
+  }
+  m.delta_ref = m.sigma0 * m.d_max / kKn;
+
   std::vector<long long> scratch;
+  std::vector<std::pair<double, long long>> ledger_err;  // (error, step)
+  std::vector<double> ledger_scale;
   const int block = 20;
-  auto clampd = [](double v) { return std::clamp(v, -1.0, 1.0); };
-  // Ledger samples, checked once the energy scale is known (see the header).
-  std::vector<std::pair<double, double>> ledger;  // (error, scale)
-  bool finite = true;
-  auto run_block = [&]() {
-    for (int i = 0; i < block; ++i) {
+  std::vector<double> shear_err;
+  double excursion_start = -1.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (m.finite && !s.stop_requested && s.step < s.max_steps) {
+    for (int i = 0; i < block && !s.stop_requested; ++i) {
+      const int before = s.stage_index;
       advance(s, 1);
-      out.max_overlap = std::max(out.max_overlap, s.max_overlap_ratio);
+      m.max_overlap_ratio = std::max(m.max_overlap_ratio, s.max_overlap_ratio);
+      if (before == BiaxialProtocol::Consolidate && s.stage_index == BiaxialProtocol::Shear) {
+        // The protocol switched on this step's forces: the stress it judged.
+        const Observation o = observe(s, scratch);
+        m.cons_sxx = o.sxx;
+        m.cons_syy = o.syy;
+        m.shear_start = s.step;
+      }
     }
     for (const ElementPair& p : s.pairs) {
       if (!p.touching) continue;
       Vec2 image;
       const Vec2 sep = pair_separation(s, p, image);
       const double ov = s.elements.radius[p.a] + s.elements.radius[p.b] - norm(sep);
-      out.max_overlap_rmin = std::max(out.max_overlap_rmin, ov / r_min);
+      if (ov > m.max_overlap) {
+        m.max_overlap = ov;
+        m.overlap_stage = s.stage_index;
+      }
+    }
+    {
+      const Observation o = observe(s, scratch);
+      double s1, s3;
+      principal(o.sxx, o.syy, o.sxy, s1, s3);
+      m.s1_max = std::max(m.s1_max, s1);
+      if (s.stage_index == BiaxialProtocol::Shear) {
+        m.peak_sin_phi = std::max(m.peak_sin_phi, o.sin_phi);
+        const double e = std::fabs(o.sxx / m.sigma0 - 1.0);
+        if (o.eps_a >= 0.01) shear_err.push_back(e);
+        if (e > kExcursionLevel && o.eps_a >= 0.01) {
+          if (excursion_start < 0.0) excursion_start = o.eps_a;
+          m.servo_excursion = std::max(m.servo_excursion, o.eps_a - excursion_start);
+        } else {
+          excursion_start = -1.0;
+        }
+      }
     }
     double scale;
     const double err = ledger_error(s, scale);
-    ledger.push_back({err, scale});
+    ledger_err.push_back({err, s.step});
+    ledger_scale.push_back(scale);
     for (std::size_t g = 0; g < s.grains.size(); ++g)
-      finite = finite && std::isfinite(s.grains.x[g]) && std::isfinite(s.grains.y[g]) && std::isfinite(s.grains.vx[g]) &&
-               std::isfinite(s.grains.vy[g]) && std::isfinite(s.grains.omega[g]);
-    finite = finite && std::isfinite(err) && std::isfinite(s.elastic_energy);
-    return finite;
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  // Compaction: servo on both axes.
-  const long long cap = static_cast<long long>(2.0 / (rate_c * s.dt));  // strain 2 at rate_c: never reached
-  for (long long n = 0; n < cap && finite; n += block) {
-    const Observation o = observe(s, scratch);
-    if (std::fabs(o.sxx - c.sigma0) < 0.05 * c.sigma0 && std::fabs(o.syy - c.sigma0) < 0.05 * c.sigma0) break;
-    s.cell.velocity_gradient = {-rate_c * clampd(2.0 * (c.sigma0 - o.sxx) / c.sigma0), 0.0, 0.0,
-                                -rate_c * clampd(2.0 * (c.sigma0 - o.syy) / c.sigma0)};
-    run_block();
+      m.finite = m.finite && std::isfinite(s.grains.x[g]) && std::isfinite(s.grains.y[g]) && std::isfinite(s.grains.vx[g]) &&
+                 std::isfinite(s.grains.vy[g]) && std::isfinite(s.grains.omega[g]);
+    m.finite = m.finite && std::isfinite(err) && std::isfinite(s.elastic_energy);
   }
-  // Shear: constant axial rate, lateral stress held.
-  const double h0 = s.cell.h.yy;
-  while (finite && std::log(h0 / s.cell.h.yy) < c.strain) {
-    const Observation o = observe(s, scratch);
-    s.cell.velocity_gradient = {-4.0 * rate * clampd(2.0 * (c.sigma0 - o.sxx) / c.sigma0), 0.0, 0.0, -rate};
-    run_block();
-  }
-  s.cell.velocity_gradient = Mat2::zero();
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  m.steps = s.step;
   const Observation o = observe(s, scratch);
-  out.eps_yy = std::log(h0 / s.cell.h.yy);
-  out.sxx = o.sxx;
-  out.syy = o.syy;
-  out.steps = s.step;
-  EXPECT_TRUE(finite) << c.name << ": non-finite state at step " << s.step;
-  const double final_scale = ledger.back().second;
-  std::size_t worst_at = 0;
-  for (std::size_t k = 0; k < ledger.size(); ++k)
-    if (ledger[k].second > 1e-6 * final_scale && std::fabs(ledger[k].first) > out.max_energy_error) {
-      out.max_energy_error = std::fabs(ledger[k].first);
-      worst_at = k;
+  m.eps_a = o.eps_a;
+  m.sxx = o.sxx;
+  m.syy = o.syy;
+  m.shear_reached = s.stop_requested && protocol->stage() == BiaxialProtocol::Shear;
+  m.servo_mean = protocol->servo_mean_error();
+  m.servo_max = protocol->servo_max_error();
+  m.servo_max_settled = protocol->servo_max_error_settled();
+  if (!shear_err.empty()) {
+    std::sort(shear_err.begin(), shear_err.end());
+    m.servo_p99 = shear_err[static_cast<std::size_t>(0.99 * static_cast<double>(shear_err.size() - 1))];
+  }
+  {
+    const auto j = nlohmann::json::parse(protocol->summary_json());
+    for (const auto& st : j["stages"])
+      if (st["name"] == "consolidate" && st.contains("end_reason")) m.cons_reason = st["end_reason"].get<std::string>();
+  }
+  const double final_scale = ledger_scale.empty() ? 0.0 : ledger_scale.back();
+  for (std::size_t k = 0; k < ledger_err.size(); ++k)
+    if (ledger_scale[k] > 1e-6 * final_scale && std::fabs(ledger_err[k].first) > m.max_energy_error) {
+      m.max_energy_error = std::fabs(ledger_err[k].first);
+      m.worst_step = ledger_err[k].second;
     }
-  out.worst_step = static_cast<long long>(worst_at + 1) * block;
-  out.worst_scale = ledger[worst_at].second / final_scale;
-  out.final_energy_error = ledger.back().first;
+  if (!ledger_err.empty()) m.final_energy_error = ledger_err.back().first;
 
   // No grain has left the cell: after a forced rebuild (which wraps), every centroid's reduced
   // coordinates are in [0, 1) up to roundoff.
+  s.stop_requested = false;
   s.pairs_valid = false;
   advance(s, 1);
   const Mat2 hinv = s.cell.h.inverse();
   for (std::size_t g = 0; g < s.grains.size(); ++g) {
     const Vec2 r = hinv * Vec2{s.grains.x[g], s.grains.y[g]};
     EXPECT_TRUE(r.x >= -1e-12 && r.x < 1.0 + 1e-12 && r.y >= -1e-12 && r.y < 1.0 + 1e-12)
-        << c.name << ": grain " << g << " at reduced (" << r.x << ", " << r.y << ")";
+        << name << ": grain " << g << " at reduced (" << r.x << ", " << r.y << ")";
   }
-  std::printf("%-26s %4zu grains %5zu elements %7lld steps %5.1f s: eps_yy %.3f sxx %.3g syy %.3g Pa, max overlap %.3e (%.3e r_min), "
-              "max |energy_error| %.3e (step %lld, scale %.1e of final; final %.3e)\n",
-              c.name.c_str(), s.grains.size(), s.elements.size(), out.steps, out.seconds, out.eps_yy, out.sxx, out.syy,
-              out.max_overlap, out.max_overlap_rmin, out.max_energy_error, out.worst_step, out.worst_scale, out.final_energy_error);
-  return out;
+  std::printf(
+      "%-22s %3zu grains %5zu el %8lld steps %5.1f s | I %.2g | overlap %.3e m = %.3g r_min = %.2f delta_ref in stage %d, s1_max %.2f sigma0 -> %.2f s1_max d_max/kn (ratio/smaller "
+      "%.3g) | energy max %.2e (step %lld) final %.2e | consolidated sxx %.4f syy %.4f sigma0 (%s) | servo mean %.4f max "
+      "%.3f settled %.3f p99 %.4f excursion %.2e | peak sin phi %.3f (%.1f deg) | eps_a %.3f\n",
+      name.c_str(), s.grains.size(), s.elements.size(), m.steps, m.seconds, m.inertial, m.max_overlap,
+      m.max_overlap / m.r_min, m.max_overlap / m.delta_ref, m.overlap_stage, m.s1_max / m.sigma0, m.max_overlap * kKn / (m.s1_max * m.d_max), m.max_overlap_ratio, m.max_energy_error, m.worst_step,
+      m.final_energy_error, m.cons_sxx / m.sigma0, m.cons_syy / m.sigma0, m.cons_reason.c_str(), m.servo_mean, m.servo_max,
+      m.servo_max_settled, m.servo_p99, m.servo_excursion, m.peak_sin_phi, std::asin(std::clamp(m.peak_sin_phi, -1.0, 1.0)) * 180.0 / M_PI, m.eps_a);
+  return m;
 }
 
-void check(const Case& c) {
-  const Outcome o = run_case(c);
-  EXPECT_LT(o.max_overlap, c.overlap_bound) << c.name;
-  EXPECT_LT(o.max_energy_error, 0.01) << c.name;
-  EXPECT_GE(o.eps_yy, c.strain) << c.name;
+// The checks every case must pass.
+Measured check(const std::string& name, const Bounds& b = Bounds()) {
+  const Measured m = run_case(name);
+  EXPECT_TRUE(m.finite) << name << ": non-finite state at step " << m.steps;
+  EXPECT_TRUE(m.shear_reached) << name << ": the protocol did not finish its shear (step " << m.steps << ")";
+  EXPECT_GT(m.eps_a, 0.0) << name;
+  EXPECT_LT(m.max_overlap / m.r_min, b.overlap_c * m.s1_max * m.d_max / (kKn * m.r_min))
+      << name << ": overlap / r_min above " << b.overlap_c << " sigma1_max d_max / (kn r_min)";
+  // No element passes through another (the runner's own blow-up criterion).
+  EXPECT_LT(m.max_overlap_ratio, 1.0) << name;
+  EXPECT_LT(m.max_energy_error, 0.01) << name << ": energy ledger open at step " << m.worst_step;
+  EXPECT_EQ(m.cons_reason, "sigma0 reached within tolerance") << name;
+  EXPECT_LE(std::fabs(m.cons_sxx / m.sigma0 - 1.0), 0.01) << name;
+  EXPECT_LE(std::fabs(m.cons_syy / m.sigma0 - 1.0), 0.01) << name;
+  EXPECT_LT(m.servo_mean, b.servo_mean) << name << ": mean |sxx/sigma0 - 1| in shear";
+  EXPECT_LT(m.servo_p99, b.servo_p99) << name << ": 99th percentile of |sxx/sigma0 - 1| after 1 % axial strain";
+  EXPECT_LT(m.servo_excursion, b.servo_excursion) << name << ": longest excursion above 5 %, axial strain";
+  EXPECT_LT(m.servo_max_settled, b.servo_max) << name << ": max |sxx/sigma0 - 1| after 1 % axial strain";
+  // A positive deviatoric strength: frictionless disc packings give sin phi ~ 0.1 in 2-D, clumps
+  // more; 0.05 is above the noise of a 36-grain Love stress at the peak.
+  EXPECT_GT(m.peak_sin_phi, 0.05) << name << ": no deviatoric strength";
+  return m;
 }
 
-Case base(const std::string& name) {
-  Case c;
-  c.name = name;
-  c.shape = [](int) { return trimer(kR); };
-  return c;
+TEST(StabilityCases, TinyElementsAndHeavilyOverlappingMembers) { check("tiny_and_overlapping"); }
+
+TEST(StabilityCases, OneAndHundredElementGrainsTogether) { check("elements_1_and_100"); }
+
+TEST(StabilityCases, RadiusRatio1To10) { check("radius_ratio_10"); }
+
+// mu = 0 and mu = 1 shear the same frictionless-prepared packing (bit-identical up to the shear):
+// friction must make it stronger. Margin 0.1 in sin phi: frictionless trimers still interlock
+// (measured peak 0.38), mu = 1 adds far more than that (0.85).
+TEST(StabilityCases, FrictionZeroAndOne) {
+  const Measured m0 = check("mu_0");
+  const Measured m1 = check("mu_1");
+  EXPECT_EQ(m0.shear_start, m1.shear_start) << "the preparation should not depend on the shear friction";
+  EXPECT_GT(m1.peak_sin_phi, m0.peak_sin_phi + 0.1);
 }
 
-TEST(StabilityCases, TinyElementsAndHeavilyOverlappingMembers) {
-  Case c = base("tiny_and_overlapping");
-  c.shape = [](int) { return tiny_and_overlapping(kR); };
-  // A tiny element (0.05 R) carries a contact alone: its overlap relative to its own radius is 20x
-  // that of a full element at the same force.
-  c.overlap_bound = 0.25;
-  check(c);
-}
+TEST(StabilityCases, KsOverKnOne) { check("ks_kn_1"); }
 
-TEST(StabilityCases, OneAndHundredElementGrainsTogether) {
-  Case c = base("1_and_100_elements");
-  c.nx = c.ny = 5;
-  c.shape = [](int site) { return site % 6 == 0 ? hundred(1.5 * kR) : disc(kR); };
-  c.overlap_bound = 0.25;  // the ring elements are 0.08 R
-  check(c);
-}
+TEST(StabilityCases, KsOverKnTenth) { check("ks_kn_0.1"); }
 
-TEST(StabilityCases, RadiusRatio1To10) {
-  Case c = base("radius_ratio_10");
-  // 8 x 8 sites: the collider needs a cell at least 3 x (2 r_max + skin) wide, and the loose lattice
-  // of big and small discs compacts by a factor ~1.5 in each direction.
-  c.nx = c.ny = 8;
-  c.shape = [](int site) { return site % 2 == 0 ? disc(2.0 * kR) : disc(0.2 * kR); };
-  c.overlap_bound = 0.1;  // a 0.2 R disc squeezed between two 2 R discs carries their chain force
-  check(c);
-}
+TEST(StabilityCases, Cohesion) { check("cohesion"); }
 
-TEST(StabilityCases, Frictionless) {
-  Case c = base("mu_0");
-  c.mu = 0.0;
-  check(c);
-}
+TEST(StabilityCases, LowConfinement) { check("sigma0_0.1MPa"); }
 
-TEST(StabilityCases, FrictionOne) {
-  Case c = base("mu_1");
-  c.mu = 1.0;
-  check(c);
-}
-
-TEST(StabilityCases, KsOverKnOne) {
-  Case c = base("ks_kn_1");
-  check(c);
-}
-
-TEST(StabilityCases, KsOverKnTenth) {
-  Case c = base("ks_kn_0.1");
-  c.ks_over_kn = 0.1;
-  check(c);
-}
-
-TEST(StabilityCases, Cohesion) {
-  Case c = base("cohesion");
-  c.cohesion = 0.1 * 1e6 * 2.0 * kR;  // a tenth of sigma0 times a grain diameter, N/m
-  check(c);
-}
-
-TEST(StabilityCases, LowConfinement) {
-  Case c = base("sigma0_0.1MPa");
-  c.sigma0 = 1e5;
-  check(c);
-}
-
-TEST(StabilityCases, HighConfinement) {
-  Case c = base("sigma0_4MPa");
-  c.sigma0 = 4e6;
-  // Overlaps scale with the stress: 4x the base case's confinement (bound 0.05), peak axial stress
-  // ~2e7 Pa; a mean overlap of sigma d / kn ~ 1.6e-2 r at the peak, force chains a few times that.
-  c.overlap_bound = 0.1;
-  check(c);
-}
+TEST(StabilityCases, HighConfinement) { check("sigma0_4MPa"); }
 
 TEST(StabilityCases, LargeStrain) {
-  Case c = base("strain_40pct");
-  c.strain = 0.4;
-  check(c);
+  const Measured m = check("strain_40pct");
+  EXPECT_GE(m.eps_a, 0.4);
 }
 
+// I = 1e-2 is ten times the quasi-static limit: rearrangements come ten times as often (per unit
+// of the servo's response time) and carry ~ten times the momentum, so the lateral stress the servo
+// reads fluctuates far more than it can remove per step. Measured: mean 3.0e-3, 99th percentile
+// 5.0e-2, longest excursion above 5 % 6.2e-4 of axial strain, max 0.13. The mean bound stays 1 %;
+// the 99th percentile is held to 10 % (2x the measured, the fluctuation level of the packing at
+// this rate, not a servo fault) and the excursion to 2e-3.
 TEST(StabilityCases, FastStrainRate) {
-  Case c = base("fast_I_1e-2");
-  c.inertial = 1e-2;
-  check(c);
+  Bounds b;
+  b.servo_p99 = 0.10;
+  b.servo_excursion = 2e-3;
+  const Measured m = check("fast_I_1e-2", b);
+  EXPECT_NEAR(m.inertial, 1e-2, 1e-4) << "the case is meant to shear at I = 1e-2";
 }
 
 }  // namespace

@@ -56,6 +56,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -332,6 +334,49 @@ TEST(StabilityCases, FastStrainRate) {
   b.servo_excursion = 2e-3;
   const Measured m = check("fast_I_1e-2", b);
   EXPECT_NEAR(m.inertial, 1e-2, 1e-4) << "the case is meant to shear at I = 1e-2";
+}
+
+// The same ledger as the user sees it: `clump2d run`'s path (run_scene) on one case, the
+// energy_error column of series.csv within 1 % on every row once the boundary work exceeds 1e-6
+// of its final value, and the summary's servo record of the shear.
+TEST(StabilityCases, SeriesCsvOfARunClosesTheLedger) {
+  const fs::path out = fs::path(CLUMP2D_BINARY_DIR) / "test_stability_cases" / "fast_I_1e-2";
+  fs::remove_all(out);
+  LoadedScene l = read_scene_file(case_file("fast_I_1e-2"));
+  RunOptions opt;
+  opt.out_dir = out;
+  opt.quiet = true;
+  const RunResult r = run_scene(l, opt);
+  ASSERT_EQ(r.exit_code, 0) << r.message;
+  std::ifstream in(out / "series.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> head;
+  {
+    std::istringstream ls(line);
+    for (std::string f; std::getline(ls, f, ',');) head.push_back(f);
+  }
+  auto col = [&](const char* n) { return static_cast<std::size_t>(std::find(head.begin(), head.end(), n) - head.begin()); };
+  const std::size_t c_err = col("energy_error"), c_work = col("boundary_work");
+  ASSERT_LT(c_err, head.size());
+  ASSERT_LT(c_work, head.size());
+  std::vector<std::pair<double, double>> rows;  // (boundary work, energy_error)
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    rows.push_back({std::stod(f[c_work]), std::stod(f[c_err])});
+  }
+  ASSERT_GT(rows.size(), 10u);
+  double worst = 0.0;
+  for (const auto& [work, err] : rows)
+    if (std::fabs(work) > 1e-6 * std::fabs(rows.back().first)) worst = std::max(worst, std::fabs(err));
+  std::printf("series.csv: %zu rows, max |energy_error| %.3e, final %.3e\n", rows.size(), worst, rows.back().second);
+  EXPECT_LT(worst, 0.01);
+  std::ifstream js(out / "summary.json");
+  const auto j = nlohmann::json::parse(js);
+  EXPECT_LT(j["servo_mean_rel_error_shear"].get<double>(), 0.01);
+  EXPECT_EQ(j["stages"][2]["end_reason"], "sigma0 reached within tolerance");
 }
 
 }  // namespace

@@ -26,13 +26,19 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
 endif()
 
 # LIGGGHTS cross-check, assembly level, setup (a) (validation/liggghts/assembly_check.py): ~150
-# clumped grains prepared natively, sheared to 10 % natively and in LIGGGHTS 2-D fix rigid from the
-# same state; the issue's bounds on sin(phi) peak / RMS and eps_v. About 2.5 min.
+# clumped grains prepared natively; from that state one LIGGGHTS 2-D fix rigid shear to 10 % and
+# 5 native replicas differing only in round-off (dt moved by 0..4 ulps). LIGGGHTS is judged against
+# the native mean (clump2d compare --ensembles, validation/tolerances/assembly_ensemble.toml): the
+# issue's bounds on sin(phi) peak / RMS and eps_v, each widened by 2 native sd. A native mu = 0.3 run
+# must fail the same comparison (negative control). Two runs at a time (--jobs 2), so the test
+# reserves 2 processors. Measured: native sd of the peak 0.0002 (the peak comes before the replicas
+# separate), LIGGGHTS - mean -0.004 (limit 0.020), mu = 0.3 - mean -0.098; numbers in
+# validation/README.md (LIGGGHTS, assembly level). ~2.5-4 min (225 s under a load of 10).
 if(EXISTS /usr/bin/liggghts)
   add_test(NAME liggghts_assembly_biaxial
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/assembly_check.py
-                   --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly)
-  set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 300)
+                   --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly --jobs 2)
+  set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 900 PROCESSORS 2)
 endif()
 
 # Biaxial protocol: the default case parses and lists the protocol; its help prints the keys.
@@ -44,13 +50,18 @@ add_test(NAME biaxial_help COMMAND $<TARGET_FILE:clump2d> help biaxial_protocol)
 set_tests_properties(biaxial_help PROPERTIES LABELS biaxial PASS_REGULAR_EXPRESSION "servo_gain.*shear_rate|shear_rate.*servo_gain")
 
 # YADE cross-check, assembly level (validation/yade/compare_assembly.py): 150 clumps consolidated
-# once natively, then sheared to 10 % axial strain from that state in both engines; checks
-# |delta sin(phi)_peak| <= 0.02, RMS delta sin(phi) <= 0.03, |delta eps_v(10 %)| <= 0.005 and the
-# lateral stress within 1 % of sigma0 in both. ~1 min (YADE ~30 s of it).
+# once natively; from that state one YADE shear to 10 % axial strain and 5 native replicas that
+# differ only in round-off (dt moved by 0..4 ulps via critical_timestep safety). YADE is judged
+# against the native mean (clump2d compare --ensembles, validation/tolerances/assembly_ensemble.toml):
+# |delta sin(phi)_peak| <= 0.02, RMS delta sin(phi) <= 0.03, |delta eps_v(10 %)| <= 0.005, each
+# widened by 2 native sd; lateral stress within 1 % of sigma0 in every run. A native mu = 0.2 run
+# must fail the same comparison (negative control). Measured: native sd of the peak 0.018, YADE -
+# mean -0.020 (limit 0.057), mu = 0.2 - mean -0.154; numbers in validation/README.md (YADE,
+# assembly level). ~1-1.5 min (YADE ~30 s of it).
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   add_test(NAME yade_assembly_shear
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_assembly.py
-                   --out ${CMAKE_BINARY_DIR}/yade_assembly)
+                   --clump2d $<TARGET_FILE:clump2d> --out ${CMAKE_BINARY_DIR}/yade_assembly)
   set_tests_properties(yade_assembly_shear PROPERTIES LABELS yade TIMEOUT 400
                        ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
 endif()

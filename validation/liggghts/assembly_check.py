@@ -1,9 +1,19 @@
 #!/usr/bin/python3.11
-"""Assembly-level cross-check, setup (a) (ctest -L liggghts): prepares ~150 clumped grains natively
-(assembly_prep.toml: compaction, consolidation to sigma0 with mu = 0 so that no tangential spring is
-loaded), then shears the same starting state to eps_a = 10 % natively and in LIGGGHTS 2-D fix rigid
-(assembly_shear.toml) and compares: |d sin(phi)_peak| <= 0.02, RMS d sin(phi) <= 0.03,
-|d eps_v at 10 %| <= 0.005 (the issue's bounds). Writes WORK/comparison.json.
+"""Assembly-level cross-check, setup (a) (ctest -L liggghts), against a native self-scatter ensemble.
+
+Prepares ~150 clumped grains natively (assembly_prep.toml: compaction, consolidation to sigma0 with
+mu = 0 so that no tangential spring is loaded), then shears that state to eps_a = 10 %
+(assembly_shear.toml) natively as 5 replicas that differ only in round-off (dt = 1.5e-6 s moved by
+k = 0 .. 4 ulps), once in LIGGGHTS 2-D fix rigid, and once natively with mu = 0.3 (negative
+control). Design and helpers: validation/ensemble_check.py.
+
+Verdict by `clump2d compare --ensembles` with validation/tolerances/assembly_ensemble.toml on
+eps_a in [0, 10 %]: LIGGGHTS against the native mean, |d sin(phi)_peak| <= 0.02, RMS d sin(phi)
+<= 0.03, |d eps_v at 10 %| <= 0.005 (the issue's bounds), each widened by 2 x the native sd; 10 %
+reached by every run. The negative control must FAIL the same comparison. Writes
+WORK/comparison.json, WORK/compare (compare.md, sin_phi.png, eps_v.png), WORK/compare_negative.
+
+--jobs 2 runs LIGGGHTS and the native replicas two at a time (the ctest reserves 2 processors).
 """
 from __future__ import annotations
 
@@ -11,41 +21,93 @@ import argparse
 import json
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(HERE.parent))
 import compare_series  # noqa: E402
+import ensemble_check  # noqa: E402
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--clump2d", required=True)
     ap.add_argument("--work", type=Path, required=True)
-    ap.add_argument("--max-peak", type=float, default=0.02)
-    ap.add_argument("--max-rms", type=float, default=0.03)
-    ap.add_argument("--max-epsv", type=float, default=0.005)
+    ap.add_argument("--replicas", type=int, default=ensemble_check.REPLICAS,
+                    help="native replicas (time step moved by 0 .. n-1 ulps)")
+    ap.add_argument("--negative-mu", type=float, default=0.3, help="mu of the negative control (0: none)")
+    ap.add_argument("--jobs", type=int, default=1, help="runs at a time (LIGGGHTS and native replicas)")
+    ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--reuse", action="store_true",
+                    help="keep the runs already in WORK (summary.json present) and only judge again")
     args = ap.parse_args()
     w = args.work
     cases = HERE / "cases"
+    shear_scene = cases / "assembly_shear.toml"
     run = lambda cmd: subprocess.run([str(c) for c in cmd], check=True)
-    run([args.clump2d, "run", cases / "assembly_prep.toml", "--out", w / "prep", "--quiet"])
+    done = lambda d: args.reuse and (d / "summary.json").exists()
+    if not done(w / "prep"):
+        run([args.clump2d, "run", cases / "assembly_prep.toml", "--out", w / "prep", "--quiet"])
     state = w / "prep" / "state_2_consolidate.state"
-    run([args.clump2d, "run", cases / "assembly_shear.toml", "--from", state, "--out", w / "native", "--quiet"])
-    run([sys.executable, HERE / "run_case.py", cases / "assembly_shear.toml", "--from", state, "--out", w / "liggghts",
-         "--clump2d", args.clump2d])
-    r = compare_series.compare(w / "native", w / "liggghts", 0.1)
-    lig = json.loads((w / "liggghts" / "summary.json").read_text())
-    r.update({k: lig.get(k) for k in ("servo_interval_steps", "servo_gain_per_interval", "servo_max_error",
-                                       "servo_mean_error", "wall_time_s")})
+
+    def native(name: str, overrides: dict) -> Path:
+        # A shear from the common state with engine parameters set (validation/ensemble_check.py).
+        scene = ensemble_check.write_variant(shear_scene, w / "scenes" / (name + ".toml"), overrides)
+        if not done(w / name):
+            run([args.clump2d, "run", scene, "--from", state, "--out", w / name, "--quiet"])
+        return w / name
+
+    def liggghts() -> Path:
+        if not done(w / "liggghts"):
+            run([sys.executable, HERE / "run_case.py", shear_scene, "--from", state, "--out", w / "liggghts",
+                 "--clump2d", args.clump2d])
+        return w / "liggghts"
+
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        lig_f = pool.submit(liggghts)  # first: the longest run
+        rep_f = [pool.submit(native, "native_ulp%d" % k, ensemble_check.replica_overrides(shear_scene, k))
+                 for k in range(args.replicas)]
+        neg_f = (pool.submit(native, "negative_mu%g" % args.negative_mu,
+                             {"liggghts_hooke_stiffness": {"mu": args.negative_mu}})
+                 if args.negative_mu > 0 else None)
+        lig = lig_f.result()
+        replicas = [f.result() for f in rep_f]
+        negative = neg_f.result() if neg_f else None
+    dirs = replicas + ([negative] if negative else [])
+
+    code_l, cj_l = ensemble_check.compare(args.clump2d, w / "compare", replicas, ("liggghts", lig),
+                                          "/usr/bin/python3.11", plot=not args.no_plot)
+    r = {"replicas": args.replicas, "liggghts": ensemble_check.summary(cj_l, "liggghts")}
+    if negative:
+        code_n, cj_n = ensemble_check.compare(args.clump2d, w / "compare_negative", replicas,
+                                              ("negative", negative), "/usr/bin/python3.11", plot=False)
+        r["negative_control"] = dict(ensemble_check.summary(cj_n, "native mu=%g" % args.negative_mu),
+                                     mu=args.negative_mu)
+    # The single-run comparisons of before (LIGGGHTS against each replica), for information.
+    r["single_run"] = {d.name: {k: v for k, v in compare_series.compare(d, lig, 0.1).items()
+                                if k in ("d_sin_phi_peak", "rms_d_sin_phi", "d_eps_v_end")} for d in replicas}
+    summ = json.loads((lig / "summary.json").read_text())
+    r["liggghts_servo"] = {k: summ.get(k) for k in ("servo_interval_steps", "servo_gain_per_interval",
+                                                     "servo_max_error", "servo_mean_error")}
+    r["wall_time_s"] = {"liggghts": summ.get("wall_time_s"),
+                        "native": [json.loads((d / "summary.json").read_text()).get("wall_time_s") for d in dirs]}
+    ends = [compare_series.shear_rows(d)[0][-1] for d in replicas + [lig]]
+    crit = {"liggghts_within_widened_bounds": code_l == 0 and r["liggghts"]["verdict"] == "pass",
+            "end_strain_reached": bool(min(ends) >= 0.099)}
+    if negative:
+        crit["negative_control_fails"] = code_n == 1 and r["negative_control"]["verdict"] == "fail"
+    r["criteria"] = crit
+    r["pass"] = all(crit.values())
     (w / "comparison.json").write_text(json.dumps(r, indent=2) + "\n")
     print(json.dumps(r, indent=2))
-    ok = (abs(r["d_sin_phi_peak"]) <= args.max_peak and r["rms_d_sin_phi"] <= args.max_rms
-          and abs(r["d_eps_v_end"]) <= args.max_epsv and r["strain_compared"] >= 0.099)
-    print("assembly_check: %s (|d peak| %.4f <= %.3f, rms %.4f <= %.3f, |d eps_v| %.5f <= %.4f)" % (
-        "PASS" if ok else "FAIL", abs(r["d_sin_phi_peak"]), args.max_peak, r["rms_d_sin_phi"], args.max_rms,
-        abs(r["d_eps_v_end"]), args.max_epsv))
-    return 0 if ok else 1
+    print("assembly_check: " + ensemble_check.report_line(r["liggghts"]))
+    if negative:
+        print("assembly_check: negative control " + ensemble_check.report_line(r["negative_control"]))
+    print("assembly_check: %s (%s)" % ("PASS" if r["pass"] else "FAIL",
+                                       ", ".join("%s %s" % (k, "ok" if v else "FAILED") for k, v in crit.items())))
+    return 0 if r["pass"] else 1
 
 
 if __name__ == "__main__":

@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/input_error.hpp"
+#include "core/observables.hpp"
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
 
@@ -25,6 +27,10 @@ double optional_or(const ParamValues& p, const char* key, double fallback) {
 BiaxialProtocol::BiaxialProtocol(ParamValues p)
     : Engine(std::move(p)),
       periodic_(params_.string("boundary") == "periodic"),
+      circular_(params_.string("boundary") == "circular"),
+      circ_layer_(params_.number("circular_layer")),
+      circ_margin_(params_.number("circular_margin")),
+      circ_servo_time_(params_.number("circular_servo_time")),
       start_stage_(stage_of(params_.string("start_stage"))),
       check_interval_(params_.integer("check_interval")),
       stiffness_interval_(params_.integer("stiffness_interval")),
@@ -53,13 +59,17 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
   shear_max_rate_ = s.max_rate;
   servo_x_ = StressServo(s);
   servo_y_ = StressServo(s);
+  specimen_.layer = circ_layer_;
+  specimen_.margin = circ_margin_;
 }
 
 std::vector<ParamSpec> BiaxialProtocol::param_specs() {
   const double inf = 1e300;
   return {
-      choice("boundary", "periodic", {"periodic", "walls"},
-             "periodic cell driven by its velocity gradient, or the box of walls left/right/bottom/top"),
+      choice("boundary", "periodic", {"periodic", "walls", "circular"},
+             "periodic cell driven by its velocity gradient; the box of walls left/right/bottom/top; or circular: an "
+             "open disc of grains (no [cell], no [[wall]]; [assembly] region = \"circle\") whose outer layer moves with "
+             "v = L (x - c), the stress being the Love average over an interior measurement circle"),
       choice("start_stage", "compact", {"compact", "equilibrate", "consolidate", "shear"},
              "first stage to run (e.g. consolidate or shear when starting --from a saved state)"),
       integer("check_interval", 100, 1, 1e12, "steps between checks of the unbalanced-force criteria (O(N) each)"),
@@ -92,27 +102,95 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       boolean("kinetic_stress", false, "add the kinetic term (1/A) sum m v (x) v to the stress the servo reads"),
       choice("wall_stress", "wall_force", {"wall_force", "love"},
              "walls: the servo reads the wall force / length (default) or the Love stress of the box"),
+      number("circular_layer", "d_max", 1.0, 0.0, 20.0,
+             "circular: driven outer layer = grains whose centroid lies beyond R - circular_layer * d_max (R: outer "
+             "radius of the grains, d_max: largest area-equivalent diameter), selected when compaction ends",
+             true),
+      number("circular_margin", "d_max", 1.0, 0.0, 20.0,
+             "circular: measurement circle radius = R - (circular_layer + circular_margin) * d_max (grain centroids "
+             "inside it; the affine image of that circle once sheared)"),
+      positive("circular_servo_time", "-", 20.0,
+               "circular: servo response time in units of the specimen's wave transit time R / sqrt(E / rho) (the "
+               "interior stress answers the boundary only after the waves cross it)"),
   };
 }
 
 Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) const {
+  if (circular_) return interior_love_stress(scene, specimen_, kinetic_, Mat2{-rate_x_, 0.0, 0.0, -rate_y_});
   if (!periodic_ && wall_control_) return wall_stress(scene, box_);
   return love_stress(scene, area, kinetic_);
 }
 
 double BiaxialProtocol::solid_fraction(const Scene& scene, double area) const {
+  if (circular_) return measured_solid_fraction(scene, specimen_);
   double total = 0.0;
   for (double a : scene.grains.area) total += a;
   return area > 0.0 ? total / area : 0.0;
 }
 
+Vec2 BiaxialProtocol::domain(const Scene& scene) const {
+  if (!circular_) return biaxial_domain(scene, box_);
+  // The driven boundary's extent: the setup diameter stretched by F (diagonal: L has no shear).
+  return {2.0 * specimen_.setup_radius * specimen_.F.xx, 2.0 * specimen_.setup_radius * specimen_.F.yy};
+}
+
+bool BiaxialProtocol::refine_observation(const Scene& scene, Observation& o) const {
+  if (!circular_) return false;
+  const Vec2 size = domain(scene);
+  o.width = size.x;
+  o.height = size.y;
+  o.area = specimen_.measure_area();
+  const Stress2 s = interior_love_stress(scene, specimen_, false, Mat2::zero());
+  o.sxx = s.xx;
+  o.syy = s.yy;
+  o.sxy = s.xy;
+  // The wall columns hold the boundary-layer estimate (tractions of the driven layer).
+  const Stress2 b = boundary_layer_stress(scene, specimen_);
+  o.sxx_wall = b.xx;
+  o.syy_wall = b.yy;
+  o.solid_fraction = measured_solid_fraction(scene, specimen_);
+  return true;
+}
+
 void BiaxialProtocol::setup(Scene& scene) {
+  if (circular_) {
+    if (scene.cell.periodic)
+      throw InputError(scene.scene_file, "biaxial_protocol.boundary",
+                       "boundary = \"circular\" is an open specimen and cannot run in a periodic cell (drop [cell] or set "
+                       "[cell] periodic = false; generate with [assembly] region = \"circle\")");
+    if (!scene.walls.empty())
+      throw InputError(scene.scene_file, "biaxial_protocol.boundary",
+                       "boundary = \"circular\" drives its outer layer of grains: the scene must have no [[wall]]");
+    bounding_radius_.assign(scene.grains.size(), 0.0);
+    for (std::size_t g = 0; g < scene.grains.size(); ++g) {
+      const int e0 = scene.grains.first_element[g], e1 = e0 + scene.grains.element_count[g];
+      for (int e = e0; e < e1; ++e)
+        bounding_radius_[g] = std::max(bounding_radius_[g], std::hypot(scene.elements.wx[e] - scene.grains.x[g],
+                                                                       scene.elements.wy[e] - scene.grains.y[g]) +
+                                                                scene.elements.radius[e]);
+    }
+    if (stage_ < 0) {
+      init_specimen(scene, specimen_);
+      // Starting after compaction (e.g. --from a prep state): the layer exists from the start.
+      if (start_stage_ != Compact) select_layer(scene, specimen_);
+      const Vec2 size = domain(scene);
+      scene.strain_reference = size;
+      std::fprintf(stderr, "biaxial_protocol: circular specimen R = %.4g m, d_max = %.4g m, centre (%.4g, %.4g) m%s\n",
+                   specimen_.radius, specimen_.d_max, specimen_.centre.x, specimen_.centre.y,
+                   start_stage_ != Compact ? "" : " (outer layer selected when compaction ends)");
+      if (specimen_.measure_radius() <= 0.0)
+        throw InputError(scene.scene_file, "biaxial_protocol.circular_margin",
+                         "the measurement circle is empty: R - (circular_layer + circular_margin) d_max <= 0 (R = " +
+                             std::to_string(specimen_.radius) + " m, d_max = " + std::to_string(specimen_.d_max) +
+                             " m); use more grains or a thinner layer / margin");
+    }
+  }
   if (periodic_ && !scene.cell.periodic)
     throw std::runtime_error("biaxial_protocol: boundary = \"periodic\" needs a periodic [cell]");
-  if (!periodic_ && scene.cell.periodic)
+  if (!periodic_ && !circular_ && scene.cell.periodic)
     throw std::runtime_error("biaxial_protocol: boundary = \"walls\" cannot run in a periodic cell (set [cell] periodic = false or drop it)");
   box_ = find_wall_box(scene);
-  if (!periodic_ && !box_.complete()) {
+  if (!periodic_ && !circular_ && !box_.complete()) {
     if (box_.left >= 0 || box_.right >= 0 || box_.bottom >= 0 || box_.top >= 0)
       throw std::runtime_error("biaxial_protocol: walls named left, right, bottom and top are all needed (or none, to have them placed around the grains)");
     // No box in the scene: close the grains' bounding box with four frictionless walls.
@@ -138,7 +216,7 @@ void BiaxialProtocol::setup(Scene& scene) {
     box_ = find_wall_box(scene);
     scene.pairs_valid = false;
   }
-  if (!periodic_) {
+  if (!periodic_ && !circular_) {
     auto expect = [&](int i, Vec2 n, const char* name) {
       const Vec2 m = scene.walls[static_cast<std::size_t>(i)].normal;
       if (std::fabs(m.x - n.x) > 1e-9 || std::fabs(m.y - n.y) > 1e-9)
@@ -186,6 +264,12 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   records_[stage].start_step = scene.step;
   scene.stage = kStageNames[stage];
   scene.stage_index = stage;
+  if (circular_ && stage > Compact && !specimen_.selected) {
+    const int n = select_layer(scene, specimen_);
+    std::fprintf(stderr, "biaxial_protocol: circular: %d of %zu grains in the driven layer (R = %.4g m, d_max = %.4g m), "
+                 "measurement radius %.4g m\n", n, scene.grains.size(), specimen_.radius, specimen_.d_max,
+                 specimen_.measure_radius());
+  }
   if (stage == Consolidate) {
     servo_x_.reset();
     servo_y_.reset();
@@ -194,7 +278,7 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   }
   if (stage == Shear) {
     // Strains of the test count from here: eps_a and eps_v in series.csv and the summary.
-    const Vec2 size = biaxial_domain(scene, box_);
+    const Vec2 size = domain(scene);
     scene.strain_reference = size;
     shear_start_solid_fraction_ = solid_fraction(scene, size.x * size.y);
     servo_y_.reset();
@@ -205,6 +289,43 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
 }
 
 void BiaxialProtocol::apply_rates(Scene& scene) {
+  if (circular_) {
+    const Mat2 L{-rate_x_, 0.0, 0.0, -rate_y_};
+    const Mat2 inc = scene.dt * L;
+    if (specimen_.selected) {
+      drive_layer(scene, specimen_, L);
+    } else {
+      // Compaction before the layer exists: a frictionless circle of radius F R_setup moving with
+      // the field, as a velocity constraint. A grain whose bounding circle reaches it and whose
+      // radial velocity after this step's kick would exceed the circle's gets that radial velocity
+      // (its tangential velocity is kept); the kick is compensated so that after the integrator it
+      // moves exactly with the circle. The constraint's work is the kinetic energy it changes,
+      // booked as boundary work.
+      auto& g = scene.grains;
+      const Vec2 c = specimen_.centre;
+      const double rb_limit = specimen_.F.xx * specimen_.setup_radius;
+      double work = 0.0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const Vec2 d{g.x[i] - c.x, g.y[i] - c.y};
+        const double r = norm(d);
+        if (!(r > 0.0) || r + bounding_radius_[i] < rb_limit) continue;
+        const Vec2 n = (1.0 / r) * d;
+        const double target = dot(L * d, n);                              // m/s, the circle's radial velocity here
+        const double kick = dot(Vec2{g.fx[i], g.fy[i]}, n) * g.inv_mass[i] * scene.dt;  // this step's radial kick
+        const double vr = g.vx[i] * n.x + g.vy[i] * n.y;
+        if (vr + kick <= target) continue;
+        const double dv = (target - kick) - vr;
+        const double vx0 = g.vx[i], vy0 = g.vy[i];
+        g.vx[i] += dv * n.x;
+        g.vy[i] += dv * n.y;
+        work += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] - vx0 * vx0 - vy0 * vy0);
+      }
+      scene.energy.boundary_work += work;
+    }
+    // The boundary moves as the integrator will move it this step: x - c <- (I + L dt)(x - c).
+    specimen_.F = (Mat2::identity() + inc) * specimen_.F;
+    return;
+  }
   if (periodic_) {
     // Compression positive rates shrink the cell: L = diag(-rate_x, -rate_y), no rotation/shear.
     scene.cell.velocity_gradient = {-rate_x_, 0.0, 0.0, -rate_y_};
@@ -219,7 +340,7 @@ void BiaxialProtocol::apply_rates(Scene& scene) {
 }
 
 void BiaxialProtocol::step(Scene& scene) {
-  const Vec2 size = biaxial_domain(scene, box_);
+  const Vec2 size = domain(scene);
   const double area = periodic_ ? std::fabs(scene.cell.h.det()) : size.x * size.y;
   const Stress2 s = controlled_stress(scene, area);
   const bool check = (stage_steps_ % check_interval_) == 0 && stage_steps_ > 0;
@@ -282,8 +403,24 @@ void BiaxialProtocol::step(Scene& scene) {
   scene.friction_override = mu_[stage_];
 
   // Strain rates of this step for the (possibly new) stage.
-  if (stage_ >= Consolidate && (stage_steps_ % stiffness_interval_ == 0 || !(stiffness_.x > 0.0)))
-    stiffness_ = servo_stiffness(scene, box_, periodic_);
+  if (stage_ >= Consolidate && (stage_steps_ % stiffness_interval_ == 0 || !(stiffness_.x > 0.0))) {
+    if (circular_) {
+      // The interior stress answers a boundary increment only once the waves have crossed the
+      // specimen (transit time T = R / c, c = sqrt(E / rho_bulk)): the servo acts on a response
+      // time circular_servo_time * T instead of one step, i.e. it sees the affine stiffness times
+      // that many steps.
+      const Vec2 e = specimen_affine_stiffness(scene, specimen_);
+      double mass = 0.0;
+      for (double m : scene.grains.mass) mass += m;
+      const double r = specimen_.radius;
+      const double rho = mass / (M_PI * r * r * specimen_.since_selection().det());
+      const double e_mean = 0.5 * (e.x + e.y);
+      const double steps = e_mean > 0.0 && scene.dt > 0.0 ? circ_servo_time_ * r / std::sqrt(e_mean / rho) / scene.dt : 1.0;
+      stiffness_ = std::max(1.0, steps) * e;
+    } else {
+      stiffness_ = servo_stiffness(scene, box_, periodic_);
+    }
+  }
   switch (stage_) {
     case Compact:
       rate_x_ = rate_y_ = compact_rate_;
@@ -314,6 +451,7 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
   for (double v : {stiffness_.x, stiffness_.y, rate_x_, rate_y_, err_max_, err_max_settled_, err_sum_, err_sq_,
                    last_unbalanced_, shear_start_solid_fraction_})
     w.f64(v);
+  if (circular_) specimen_.save(w);
   w.i64(err_n_);
   for (const StageRecord& r : records_) {
     w.i64(r.start_step);
@@ -334,6 +472,7 @@ void BiaxialProtocol::load_state(StateReader& r) {
   for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_,
                     &err_sq_, &last_unbalanced_, &shear_start_solid_fraction_})
     *v = r.f64();
+  if (circular_) specimen_.load(r);
   err_n_ = r.i64();
   for (StageRecord& rec : records_) {
     rec.start_step = r.i64();
@@ -351,7 +490,13 @@ void BiaxialProtocol::load_state(StateReader& r) {
 
 std::string BiaxialProtocol::summary_json() const {
   nlohmann::ordered_json j;
-  j["boundary"] = periodic_ ? "periodic" : "walls";
+  j["boundary"] = periodic_ ? "periodic" : (circular_ ? "circular" : "walls");
+  if (circular_) {
+    j["circular_radius_m"] = specimen_.radius;
+    j["circular_d_max_m"] = specimen_.d_max;
+    j["circular_layer_grains"] = specimen_.layer_grains;
+    j["circular_measure_radius_m"] = specimen_.measure_radius();
+  }
   j["sigma0_Pa"] = sigma0_;
   j["shear_rate_per_s"] = shear_rate_;
   j["mean_grain_diameter_m"] = mean_diameter_;

@@ -9,7 +9,14 @@
 // Boundary "periodic": the engine sets the cell's velocity gradient L = diag(-rate_x, -rate_y)
 // (grains follow affinely, the integrator works on fluctuations). Boundary "walls": the four
 // frictionless walls left/right/bottom/top move symmetrically at rate * size / 2 (created around
-// the grains when the scene gives none). Friction may differ per stage (<stage>_mu overrides every
+// the grains when the scene gives none). Boundary "circular" (the seed paper's circular specimens;
+// open domain, no cell, no walls): the outer layer of grains (centroid beyond R - circular_layer
+// d_max) has x, y blocked and moves with v = L (x - c), L = diag(-rate_x, -rate_y); the interior is
+// free; the servo and the outputs read the Love average over an interior measurement circle
+// (standalone/biaxial/circular_specimen.hpp). The layer is selected when compaction ends: a layer
+// driven affinely from the loose state jams against itself (neighbours of the random packing
+// overlap without end), so compaction uses a frictionless circle shrinking with the field instead
+// (a velocity constraint on the grains that reach it), and the dense outer layer is driven after. Friction may differ per stage (<stage>_mu overrides every
 // law's mu through Scene::friction_override). List it after the contact law and before damping
 // and the integrator: it reads this step's contact forces and sets the motion of this step.
 // YADE: PeriTriaxController / TriaxialStressController + a Python stage script;
@@ -20,6 +27,7 @@
 #include <vector>
 
 #include "biaxial/biaxial_measure.hpp"
+#include "biaxial/circular_specimen.hpp"
 #include "biaxial/stress_servo.hpp"
 #include "core/engine.hpp"
 
@@ -38,6 +46,7 @@ class BiaxialProtocol final : public Engine {
   void save_state(StateWriter& w) const override;
   void load_state(StateReader& r) override;
   std::string summary_json() const override;
+  bool refine_observation(const Scene& scene, Observation& o) const override;
 
   // For tests and the summary.
   int stage() const { return stage_; }
@@ -46,6 +55,8 @@ class BiaxialProtocol final : public Engine {
   double servo_max_error_settled() const { return err_max_settled_; }  // same after the first 1 % of eps_a
   double servo_mean_error() const { return err_n_ > 0 ? err_sum_ / err_n_ : 0.0; }
   Vec2 strain_rates() const { return {rate_x_, rate_y_}; }  // 1/s, compression positive, this step
+  const CircularSpecimen& specimen() const { return specimen_; }  // boundary = "circular" only
+  bool circular() const { return circular_; }
 
  private:
   struct StageRecord {
@@ -57,9 +68,12 @@ class BiaxialProtocol final : public Engine {
   void apply_rates(Scene& scene);
   Stress2 controlled_stress(const Scene& scene, double area) const;
   double solid_fraction(const Scene& scene, double area) const;
+  Vec2 domain(const Scene& scene) const;  // width, height (m) of the cell, box or driven specimen
 
   // Settings.
   bool periodic_;
+  bool circular_;
+  double circ_layer_, circ_margin_, circ_servo_time_;
   int start_stage_;
   long long check_interval_, stiffness_interval_;
   double compact_rate_, compact_p_, compact_sf_;
@@ -86,6 +100,8 @@ class BiaxialProtocol final : public Engine {
   double last_unbalanced_ = 0.0;
   StageRecord records_[4];
   double shear_start_solid_fraction_ = 0.0;
+  CircularSpecimen specimen_;
+  std::vector<double> bounding_radius_;  // circular: per grain, m (derived at setup)
 
   // Derived at setup (not state).
   WallBox box_;

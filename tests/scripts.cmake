@@ -99,3 +99,13 @@ if(TARGET fuzz_scene_reader)
                    ${CMAKE_BINARY_DIR}/fuzz_corpus ${CMAKE_SOURCE_DIR}/fuzz/corpus)
   set_tests_properties(fuzz_scene_reader_smoke PROPERTIES LABELS fuzz TIMEOUT 120)
 endif()
+
+# Circular specimen (cases/biaxial/circular.toml): the scene parses with the circular boundary,
+# and a short run (a few thousand steps of compaction) writes its series with the specimen columns.
+add_test(NAME biaxial_circular_dry_run
+         COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/circular.toml --dry-run)
+set_tests_properties(biaxial_circular_dry_run PROPERTIES LABELS biaxial
+                     PASS_REGULAR_EXPRESSION "biaxial_protocol\\(boundary=\"circular\"")
+add_test(NAME biaxial_circular_short_run
+         COMMAND bash -c "sed 's/^steps = .*/steps = 3000/' ${CMAKE_SOURCE_DIR}/cases/biaxial/circular.toml > ${CMAKE_BINARY_DIR}/circular_short.toml && $<TARGET_FILE:clump2d> run ${CMAKE_BINARY_DIR}/circular_short.toml --out ${CMAKE_BINARY_DIR}/circular_short && grep -q 'circular_layer_grains' ${CMAKE_BINARY_DIR}/circular_short/summary.json && test $(wc -l < ${CMAKE_BINARY_DIR}/circular_short/series.csv) -ge 6")
+set_tests_properties(biaxial_circular_short_run PROPERTIES LABELS biaxial TIMEOUT 120)

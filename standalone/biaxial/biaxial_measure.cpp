@@ -114,9 +114,16 @@ double unbalanced_ratio(const Scene& scene) {
     }
   const auto& g = scene.grains;
   if (n == 0 || !(contact > 0.0) || g.size() == 0) return 0.0;
+  // Grains free to translate only (as observe()): a driven grain's net force is the driver's reaction.
   double net = 0.0;
-  for (std::size_t i = 0; i < g.size(); ++i) net += std::hypot(g.fx[i], g.fy[i]);
-  return (net / static_cast<double>(g.size())) / (contact / static_cast<double>(n));
+  long long free = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if ((g.blocked[i] & 3) == 3) continue;
+    net += std::hypot(g.fx[i], g.fy[i]);
+    ++free;
+  }
+  if (free == 0) return 0.0;
+  return (net / static_cast<double>(free)) / (contact / static_cast<double>(n));
 }
 
 }  // namespace clump2d

@@ -12,6 +12,7 @@
 namespace clump2d {
 
 struct Scene;
+struct Observation;
 class StateWriter;
 class StateReader;
 
@@ -33,6 +34,13 @@ class Engine {
 
   // Extra "key": value pairs for summary.json (e.g. a protocol's results), as JSON text fragments.
   virtual std::string summary_json() const { return {}; }
+
+  // A controller that defines its own specimen (biaxial_protocol's circular specimen: an open disc
+  // with no cell or walls) overwrites, after observe() has filled the defaults from the cell or
+  // the wall box, the fields it measures: width, height (the driven boundary's size, for the strain
+  // columns), area, sxx, syy, sxy, sxx_wall, syy_wall, solid_fraction. Returns true if it did;
+  // observe() then derives eps_*, p, q and sin_phi from them. Called per output row, not per step.
+  virtual bool refine_observation(const Scene&, Observation&) const { return false; }
 
   const ParamValues& params() const { return params_; }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/engine.hpp"
+
 namespace clump2d {
 
 void principal(double sxx, double syy, double sxy, double& s1, double& s3) {
@@ -38,15 +40,8 @@ bool domain_size(const Scene& s, double& width, double& height) {
 
 Observation observe(const Scene& s, std::vector<long long>& scratch) {
   Observation o;
-  const bool has_domain = domain_size(s, o.width, o.height);
+  bool has_domain = domain_size(s, o.width, o.height);
   o.area = s.cell.periodic ? std::fabs(s.cell.h.det()) : o.width * o.height;
-  const Vec2 ref = s.strain_reference;
-  if (has_domain && ref.x > 0 && ref.y > 0) {
-    o.eps_xx = -std::log(o.width / ref.x);
-    o.eps_yy = -std::log(o.height / ref.y);
-    o.eps_a = o.eps_yy;
-    o.eps_v = (o.area - ref.x * ref.y) / (ref.x * ref.y);
-  }
   if (o.area > 0.0) {
     // Love-Weber: sigma = (1/A) sum f (x) l with grain-centroid branch vectors, symmetrised (the
     // antisymmetric part is the unbalanced contact torque, zero at equilibrium).
@@ -54,11 +49,6 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
     o.sxx = v.xx / o.area;
     o.syy = v.yy / o.area;
     o.sxy = 0.5 * (v.xy + v.yx) / o.area;
-    double s1, s3;
-    principal(o.sxx, o.syy, o.sxy, s1, s3);
-    o.p = 0.5 * (s1 + s3);
-    o.q = 0.5 * (s1 - s3);
-    o.sin_phi = o.p > 0.0 ? o.q / o.p : 0.0;
     double total = 0.0;
     for (double a : s.grains.area) total += a;
     o.solid_fraction = total / o.area;
@@ -69,6 +59,29 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
     // of a pair: one wall alone differs from the other by the net force on the grains (inertia).
     if (o.height > 0) o.sxx_wall = -0.5 * (dot(l->force, l->normal) + dot(r->force, r->normal)) / o.height;
     if (o.width > 0) o.syy_wall = -0.5 * (dot(b->force, b->normal) + dot(t->force, t->normal)) / o.width;
+  }
+  // An engine that defines the specimen (circular) overrides the domain and the stresses.
+  for (const auto& e : s.engines)
+    if (e->refine_observation(s, o)) {
+      has_domain = o.width > 0.0 && o.height > 0.0;
+      break;
+    }
+  const Vec2 ref = s.strain_reference;
+  if (has_domain && ref.x > 0 && ref.y > 0) {
+    o.eps_xx = -std::log(o.width / ref.x);
+    o.eps_yy = -std::log(o.height / ref.y);
+    o.eps_a = o.eps_yy;
+    // Volumetric strain of the domain: the cell's area, else width x height (box, or the driven
+    // ellipse of a circular specimen, whose area is proportional to it).
+    const double domain_area = s.cell.periodic ? std::fabs(s.cell.h.det()) : o.width * o.height;
+    o.eps_v = (domain_area - ref.x * ref.y) / (ref.x * ref.y);
+  }
+  {
+    double s1, s3;
+    principal(o.sxx, o.syy, o.sxy, s1, s3);
+    o.p = 0.5 * (s1 + s3);
+    o.q = 0.5 * (s1 - s3);
+    o.sin_phi = o.p > 0.0 ? o.q / o.p : 0.0;
   }
 
   // Coordination: distinct touching grain pairs.
@@ -92,10 +105,17 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
     ++n_contacts;
   }
   o.coordination = ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
+  // Over grains free to translate: a blocked grain's net force is its driver's reaction, not an
+  // imbalance (the driven layer of a circular specimen carries the confining load).
   double sum_net = 0.0;
-  for (std::size_t g = 0; g < s.grains.size(); ++g) sum_net += std::hypot(s.grains.fx[g], s.grains.fy[g]);
-  o.unbalanced = (n_contacts > 0 && sum_contact > 0.0)
-                     ? (sum_net / static_cast<double>(ng)) / (sum_contact / static_cast<double>(n_contacts))
+  long long n_free = 0;
+  for (std::size_t g = 0; g < s.grains.size(); ++g) {
+    if ((s.grains.blocked[g] & 3) == 3) continue;
+    sum_net += std::hypot(s.grains.fx[g], s.grains.fy[g]);
+    ++n_free;
+  }
+  o.unbalanced = (n_contacts > 0 && sum_contact > 0.0 && n_free > 0)
+                     ? (sum_net / static_cast<double>(n_free)) / (sum_contact / static_cast<double>(n_contacts))
                      : 0.0;
   o.kinetic = s.kinetic_energy();
   return o;

@@ -17,7 +17,7 @@ struct Observation {
   double p = 0, q = 0, sin_phi = 0;  // (s1 + s3)/2, (s1 - s3)/2, q/p
   double sxx_wall = 0, syy_wall = 0;  // wall force / wall length, Pa (wall box only)
   double coordination = 0;         // grain-grain contacts per grain (distinct touching grain pairs x 2 / N)
-  double unbalanced = 0;           // mean |net force on grain| / mean |element contact force|
+  double unbalanced = 0;           // mean |net force| over grains free to translate / mean |element contact force|
   double kinetic = 0;              // J/m
   double solid_fraction = 0;       // sum of grain areas / domain area
   double area = 0;                 // domain area, m^2

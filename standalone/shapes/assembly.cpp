@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/input_error.hpp"
+#include "shapes/assembly_circle.hpp"
 #include "shapes/shape_library.hpp"
 
 namespace clump2d {
@@ -36,7 +37,10 @@ const std::vector<AssemblyKey>& assembly_keys() {
       {"solid_fraction", "float", "-", "0.40", "(0, 0.65]", "sum of grain areas / cell area of the loose assembly"},
       {"aspect", "float", "-", "1.0", "[0.1, 10]", "cell_y / cell_x"},
       {"boundary", "string", "-", "\"periodic\"", "periodic, walls",
-       "periodic cell, or wall box (grains entirely inside)"},
+       "periodic cell, or wall box (grains entirely inside); not with region = \"circle\""},
+      {"region", "string", "-", "\"box\"", "box, circle",
+       "box: the cell_x x cell_y rectangle; circle: a disc of area (grain area / solid_fraction), grains entirely "
+       "inside, open domain (no cell, no walls; for biaxial_protocol boundary = \"circular\"); no aspect, no boundary"},
       {"seed", "integer", "-", "1", ">= 0", "random seed (sizes, shape draw, positions, orientations)"},
       {"max_attempts", "integer", "-", "20000", "[1, 10000000]",
        "random placement trials per grain before giving up"},
@@ -55,7 +59,7 @@ const std::vector<AssemblyKey>& assembly_keys() {
 namespace {
 
 const char* kGenerationKeys[] = {"series", "shapes", "fidelity", "min_radius", "max_circles", "count", "gsd",
-                                 "sizing", "size_step", "solid_fraction", "aspect", "boundary", "seed",
+                                 "sizing", "size_step", "solid_fraction", "aspect", "boundary", "region", "seed",
                                  "max_attempts", "from", "overlap_rule", "shapes_dir"};
 
 struct Options {
@@ -71,6 +75,7 @@ struct Options {
   double solid_fraction = 0.40;
   double aspect = 1.0;
   std::string boundary = "periodic";
+  std::string region = "box";
   std::uint64_t seed = 1;
   long max_attempts = 20000;
   std::string overlap_rule = "expand";
@@ -569,6 +574,13 @@ Options read_options(const Context& ctx, const toml::table& t) {
   o.solid_fraction = get_double(ctx, t, "solid_fraction", 0.40, 0.0, 0.65, true);
   o.aspect = get_double(ctx, t, "aspect", 1.0, 0.1, 10.0);
   o.boundary = get_choice(ctx, t, "boundary", o.boundary, {"periodic", "walls"});
+  o.region = get_choice(ctx, t, "region", o.region, {"box", "circle"});
+  if (o.region == "circle") {
+    // A disc is an open domain: neither a periodic cell nor a wall box, and it has no aspect.
+    for (const char* k : {"boundary", "aspect"})
+      if (t.get(k)) throw ctx.error(k, "not allowed with region = \"circle\" (an open disc: no cell, no walls, no aspect)");
+    o.boundary = "circle";
+  }
   o.seed = static_cast<std::uint64_t>(get_int(ctx, t, "seed", 1, 0, std::numeric_limits<long>::max()));
   o.max_attempts = get_int(ctx, t, "max_attempts", 20000, 1, 10000000);
   o.overlap_rule = get_choice(ctx, t, "overlap_rule", o.overlap_rule, {"expand", "keep", "error"});
@@ -790,7 +802,8 @@ Assembly build_assembly(const toml::table& table, const std::filesystem::path& s
     a.series = o.series;
     TypeCache cache(ctx, o);
     if (table.get("from")) {
-      for (const char* k : {"count", "gsd", "sizing", "size_step", "solid_fraction", "aspect", "boundary", "seed", "max_attempts"})
+      for (const char* k : {"count", "gsd", "sizing", "size_step", "solid_fraction", "aspect", "boundary", "region", "seed",
+                            "max_attempts"})
         if (table.get(k)) throw ctx.error(k, "not allowed together with 'from' (sizes and positions come from the saved assembly)");
       std::filesystem::path f = resolve(ctx, "from", get_string(ctx, table, "from"), true);
       SavedGrains s = read_grains_file(f);
@@ -821,10 +834,20 @@ Assembly build_assembly(const toml::table& table, const std::filesystem::path& s
         a.grains.push_back({type, 0, 0, 0});
         area += a.types[type].area;
       }
-      double cell_area = area / o.solid_fraction;
-      a.cell_x = std::sqrt(cell_area / o.aspect);
-      a.cell_y = o.aspect * a.cell_x;
-      place_grains(ctx, o, a, rng);
+      if (o.region == "circle") {
+        // Same types, sizes and random stream as a box up to here; only the placement differs.
+        const int failed = place_grains_in_disc(a, disc_radius_for(area, o.solid_fraction), o.max_attempts, rng);
+        if (failed >= 0)
+          throw ctx.error("solid_fraction", "could not place grain " + std::to_string(failed + 1) + " of " +
+                                                std::to_string(n) + " inside the disc without overlap after " +
+                                                std::to_string(o.max_attempts) + " attempts at solid fraction " +
+                                                fmt(o.solid_fraction) + "; lower solid_fraction or raise max_attempts");
+      } else {
+        double cell_area = area / o.solid_fraction;
+        a.cell_x = std::sqrt(cell_area / o.aspect);
+        a.cell_y = o.aspect * a.cell_x;
+        place_grains(ctx, o, a, rng);
+      }
     }
   }
   a.report.solid_fraction = solid_fraction(a);

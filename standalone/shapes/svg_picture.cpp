@@ -60,6 +60,10 @@ void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, do
     << "<rect x=\"" << margin << "\" y=\"" << margin << "\" width=\"" << a.cell_x * s << "\" height=\"" << a.cell_y * s
     << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (a.boundary == "periodic" ? " stroke-dasharray=\"4 3\"" : "")
     << "/>\n";
+  // A circular specimen (region = "circle"): its disc, inscribed in the square drawn above.
+  if (a.boundary == "circle")
+    o << "<circle cx=\"" << margin + 0.5 * a.cell_x * s << "\" cy=\"" << margin + 0.5 * a.cell_y * s << "\" r=\""
+      << 0.5 * a.cell_x * s << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"/>\n";
   const double oy = margin + a.cell_y * s;
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     const PlacedGrain& g = a.grains[i];

@@ -109,3 +109,21 @@ set_tests_properties(biaxial_circular_dry_run PROPERTIES LABELS biaxial
 add_test(NAME biaxial_circular_short_run
          COMMAND bash -c "sed 's/^steps = .*/steps = 3000/' ${CMAKE_SOURCE_DIR}/cases/biaxial/circular.toml > ${CMAKE_BINARY_DIR}/circular_short.toml && $<TARGET_FILE:clump2d> run ${CMAKE_BINARY_DIR}/circular_short.toml --out ${CMAKE_BINARY_DIR}/circular_short && grep -q 'circular_layer_grains' ${CMAKE_BINARY_DIR}/circular_short/summary.json && test $(wc -l < ${CMAKE_BINARY_DIR}/circular_short/series.csv) -ge 6")
 set_tests_properties(biaxial_circular_short_run PROPERTIES LABELS biaxial TIMEOUT 120)
+
+# Benchmarks as smoke tests (label cli, so the default ctest run has them): `clump2d bench speed` on
+# a 100-grain prepared assembly (prepared once into the build tree, ~10 s; then tiled 2 x 2) and the
+# Google Benchmark kernels briefly on the same kind of state. They print their figures; nothing
+# about time is asserted, only that they run and print numbers.
+add_test(NAME cli_bench_speed_smoke
+         COMMAND $<TARGET_FILE:clump2d> bench speed --series high --grains 100 --tiles 1,2 --threads 1 --steps 200
+                 --warmup 20 --min-steps 20 --cache ${CMAKE_BINARY_DIR}/bench_smoke/speed
+                 --out ${CMAKE_BINARY_DIR}/bench_smoke/speed.csv)
+set_tests_properties(cli_bench_speed_smoke PROPERTIES LABELS cli TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "high +2 +400 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9.e+-]+ +1 +[0-9]+ +[0-9]+")
+if(TARGET bench_kernels)
+  add_test(NAME cli_bench_kernels_smoke
+           COMMAND $<TARGET_FILE:bench_kernels> --benchmark_min_time=0.01)
+  set_tests_properties(cli_bench_kernels_smoke PROPERTIES LABELS cli TIMEOUT 120
+                       ENVIRONMENT "CLUMP2D_BENCH_GRAINS=100;CLUMP2D_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench_smoke/kernels"
+                       PASS_REGULAR_EXPRESSION "BM_ContactLaw +[0-9.]+ us")
+endif()

@@ -8,6 +8,7 @@
 #include "core/registry.hpp"
 #include "core/runner.hpp"
 #include "core/scene_reader.hpp"
+#include "bench_command.hpp"
 #include "compare_command.hpp"
 #include "export_command.hpp"
 #include "plot_command.hpp"
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   register_export_command(app);
   register_compare_command(app);
   register_plot_command(app);
+  register_bench_command(app);
 
   CLI11_PARSE(app, argc, argv);
 

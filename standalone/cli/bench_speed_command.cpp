@@ -1,0 +1,217 @@
+// clump2d bench speed: time of the native step on the dense, quasi-static state a biaxial test's
+// shear stage runs on. Each series' assembly is prepared through biaxial_protocol to the end of
+// consolidation at sigma0 (cached under --cache), then K steps of the shear stage are timed; the
+// larger sizes tile the prepared periodic cell n x n (same contact statistics, no new preparation).
+// Figures are printed and written (--out), never asserted: timings belong to benchmarks, not tests.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bench_command.hpp"
+#include "biaxial/prepared_state.hpp"
+#include "core/runner.hpp"
+#include "core/state_io.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace clump2d {
+
+double bench_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double bench_peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+std::string bench_provenance() {
+  std::string commit = "unknown";
+  const std::string cmd = std::string("git -C '") + CLUMP2D_SOURCE_DIR + "' rev-parse --short HEAD 2>/dev/null";
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
+    char buf[64] = {0};
+    if (std::fgets(buf, sizeof buf, p)) {
+      commit = buf;
+      while (!commit.empty() && (commit.back() == '\n' || commit.back() == '\r')) commit.pop_back();
+    }
+    ::pclose(p);
+  }
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M", std::localtime(&now));
+  char host[64] = {0};
+  ::gethostname(host, sizeof host - 1);
+  return "commit " + commit + ", " + date + ", " + host + ", " + std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)) + " cpus";
+}
+
+int bench_set_threads(int n) {
+#ifdef _OPENMP
+  if (n > 0) omp_set_num_threads(n);
+  return omp_get_max_threads();
+#else
+  (void)n;
+  return 1;
+#endif
+}
+
+namespace {
+
+struct SpeedArgs {
+  std::vector<std::string> series{"high", "medium", "round"};
+  int grains = 1000;
+  std::vector<int> tiles{1, 2, 4, 8};
+  std::vector<int> threads{1};
+  long long steps = 2000;   // timed steps at tiles = 1; larger tilings take steps / tiles^2 (at least min_steps)
+  long long min_steps = 50;
+  long long warmup = 100;
+  std::string cache = "bench_cache";
+  std::string out;
+  std::string damping = "paper";
+  double fidelity = 0.02, min_radius = 0.03;
+  int max_circles = 0;
+};
+
+struct SpeedRow {
+  std::string series;
+  int tiles = 1, threads = 1;
+  std::size_t grains = 0, elements = 0, contacts = 0, candidates = 0;
+  double dt = 0, wall = 0, cpu = 0, rss = 0;
+  long long steps = 0;
+};
+
+void run_speed(const SpeedArgs& a) {
+  const std::string prov = bench_provenance();
+  std::printf("clump2d bench speed: %s\n", prov.c_str());
+  std::printf("state: %d grains prepared through biaxial_protocol to the end of consolidation (cache %s), "
+              "timed in the shear stage; damping %s\n",
+              a.grains, a.cache.c_str(), a.damping.c_str());
+  std::fflush(stdout);
+  auto log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
+  std::vector<SpeedRow> rows;
+  const char* header = "%-7s %6s %8s %9s %9s %9s %10s %3s %7s %11s %11s %9s %9s %9s %10s %9s\n";
+  bool header_done = false;
+  for (const std::string& series : a.series) {
+    BenchCase c;
+    c.series = series;
+    c.grains = a.grains;
+    c.damping = a.damping;
+    c.fidelity = a.fidelity;
+    c.min_radius = a.min_radius;
+    c.max_circles = a.max_circles;
+    const std::filesystem::path state = prepared_state(c, a.cache, log);
+    for (int tiles : a.tiles)
+      for (int threads : a.threads) {
+        const int in_force = bench_set_threads(threads);
+        LoadedScene loaded = shear_scene(c, state, tiles);
+        Scene& s = loaded.scene;
+        advance(s, a.warmup);  // first collider build, caches warm
+        const long long steps = std::max(a.min_steps, a.steps / (static_cast<long long>(tiles) * tiles));
+        const double c0 = bench_cpu_seconds();
+        const auto t0 = std::chrono::steady_clock::now();
+        advance(s, steps);
+        SpeedRow r;
+        r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        r.cpu = bench_cpu_seconds() - c0;
+        r.series = series;
+        r.tiles = tiles;
+        r.threads = in_force;
+        r.grains = s.grains.size();
+        r.elements = s.elements.size();
+        r.candidates = s.pairs.size();
+        for (const ElementPair& p : s.pairs) r.contacts += p.touching ? 1 : 0;
+        r.dt = s.dt;
+        r.steps = steps;
+        r.rss = bench_peak_rss_mib();
+        rows.push_back(r);
+        if (!header_done) {
+          std::printf(header, "series", "tiles", "grains", "elements", "contacts", "cand.", "dt_s", "thr", "steps",
+                      "ns/step_cpu", "ns/step_wal", "ns/el_cpu", "ns/el_wal", "ns/ct_cpu", "steps/s", "peak_MiB");
+          header_done = true;
+        }
+        const double ns_cpu = 1e9 * r.cpu / steps, ns_wall = 1e9 * r.wall / steps;
+        std::printf("%-7s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
+                    series.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, ns_cpu,
+                    ns_wall, ns_cpu / r.elements, ns_wall / r.elements, r.contacts ? ns_cpu / r.contacts : 0.0,
+                    steps / r.wall, r.rss);
+        std::fflush(stdout);
+      }
+  }
+  if (a.out.empty()) return;
+  std::ostringstream csv;
+  csv << "series,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,wall_s,cpu_s,ns_per_step_wall,"
+         "ns_per_step_cpu,ns_per_element_step_wall,ns_per_element_step_cpu,ns_per_contact_step_wall,"
+         "ns_per_contact_step_cpu,steps_per_s_wall,peak_rss_MiB\n";
+  nlohmann::ordered_json j;
+  j["provenance"] = prov;
+  j["prepared_grains"] = a.grains;
+  j["damping"] = a.damping;
+  j["rows"] = nlohmann::ordered_json::array();
+  for (const SpeedRow& r : rows) {
+    const double nw = 1e9 * r.wall / r.steps, nc = 1e9 * r.cpu / r.steps;
+    const double ct = r.contacts ? static_cast<double>(r.contacts) : 1.0;
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
+                  r.series.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
+                  r.wall, r.cpu, nw, nc, nw / r.elements, nc / r.elements, nw / ct, nc / ct, r.steps / r.wall, r.rss);
+    csv << line;
+    j["rows"].push_back({{"series", r.series}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
+                         {"contacts", r.contacts}, {"candidate_pairs", r.candidates}, {"dt_s", r.dt},
+                         {"threads", r.threads}, {"steps", r.steps}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
+                         {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / r.elements},
+                         {"ns_per_element_step_cpu", nc / r.elements}, {"ns_per_contact_step_cpu", nc / ct},
+                         {"steps_per_s_wall", r.steps / r.wall}, {"peak_rss_MiB", r.rss}});
+  }
+  std::filesystem::path out = a.out;
+  if (out.extension() == ".json") out.replace_extension(".csv");
+  write_file_atomic(out, csv.str());
+  std::filesystem::path js = out;
+  js.replace_extension(".json");
+  write_file_atomic(js, j.dump(2) + "\n");
+  std::printf("wrote %s and %s\n", out.string().c_str(), js.string().c_str());
+}
+
+}  // namespace
+
+void register_bench_command(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "benchmarks: speed (time per step on dense biaxial states), accuracy (fidelity and timestep ladders)");
+  bench->require_subcommand(1);
+  auto a = std::make_shared<SpeedArgs>();
+  CLI::App* sp = bench->add_subcommand("speed", "ns per element-step and per contact-step, steps/s, peak memory on the dense state of a biaxial shear stage");
+  sp->add_option("--series", a->series, "shape series (high, medium, round, disc)")->delimiter(',');
+  sp->add_option("--grains", a->grains, "grains of the prepared assembly (paper: 1000)");
+  sp->add_option("--tiles", a->tiles, "tilings n of the prepared cell (n x n copies: 1,2,4,8 = 1k, 4k, 16k, 64k grains)")->delimiter(',');
+  sp->add_option("--threads", a->threads, "OpenMP thread counts to time (omp_set_num_threads)")->delimiter(',');
+  sp->add_option("--steps", a->steps, "timed steps at tiles = 1 (steps / tiles^2 for larger tilings)");
+  sp->add_option("--min-steps", a->min_steps, "fewest timed steps of any tiling");
+  sp->add_option("--warmup", a->warmup, "untimed steps before timing (first collider build)");
+  sp->add_option("--cache", a->cache, "directory of prepared states (reused by later benches)");
+  sp->add_option("--out", a->out, "write the table as CSV (and JSON beside it)");
+  sp->add_option("--damping", a->damping, "paper (global 5 1/s + dashpots 0.01, cases/paper) or local (local_damping 0.3)");
+  sp->add_option("--fidelity", a->fidelity, "[assembly] fidelity of the decomposition");
+  sp->add_option("--min-radius", a->min_radius, "[assembly] min_radius");
+  sp->add_option("--max-circles", a->max_circles, "[assembly] max_circles (0 = none)");
+  sp->callback([a] {
+    try {
+      run_speed(*a);
+    } catch (const std::exception& e) {
+      std::cerr << "clump2d: error: " << e.what() << "\n";
+      throw CLI::RuntimeError(1);
+    }
+  });
+  register_bench_accuracy(*bench);
+}
+
+}  // namespace clump2d

@@ -1,0 +1,205 @@
+#!/usr/bin/python3.11
+"""Native vs YADE (-j1) vs LIGGGHTS (2-D fix rigid) time per step on the same dense scene, as ratios.
+
+    /usr/bin/python3.11 validation/speed/side_by_side.py [--clump2d build/bin/clump2d] [--series high]
+        [--grains 1000] [--steps 2000] [--cache bench_cache] [--work side_by_side] [--out FILE.json]
+
+The scene is the shear stage of a biaxial test on the state `clump2d bench speed` prepares and caches
+(--grains grains of --series, consolidated at 1 MPa through biaxial_protocol, paper damping). The
+same state is stepped for --steps steps at the same fixed dt (the native critical_timestep x 0.5 of
+the prepared state) by the three engines, through the repository's drivers:
+  native    `clump2d run SCENE --from STATE` (OMP_NUM_THREADS=1); summary.json wall_time_s is the
+            stepping loop only (after setup);
+  YADE      `yade -n -j1 -x validation/yade/run_case.py SCENE --state STATE` (the driver's clump
+            mapping); its wall_time_s covers O.run only (the scene is built before);
+  LIGGGHTS  `validation/liggghts/run_case.py SCENE --from STATE --approximate` (setup a: true 2-D
+            fix rigid; `clump2d export` converts the scene); timed from the "Loop time of" lines of
+            log.liggghts (stepping only, summed over the servo's run segments).
+Pipeline: verlet_collider, linear_spring (kn = ks = 2.45e9 N/m, mu = 0.5), biaxial_protocol (shear,
+lateral servo at 1 MPa), local_damping 0.3, leapfrog. YADE maps it term by term (Cundall-Strack law,
+NewtonIntegrator damping); LIGGGHTS runs hooke/stiffness with tangential history and no local damping
+(`--approximate`: it has none), and servoes the lateral stress from the script every 40 steps.
+Figures are printed, not asserted. YADE's and LIGGGHTS' times include their output (the drivers'
+recorders, every --steps/10 steps for YADE, the servo's thermo every 40 steps for LIGGGHTS).
+"""
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent.parent
+
+
+def shear_scene(dt: float, steps: int, interval: int) -> str:
+    # One placeholder grain: --from / --state replaces grains, elements, cell and contacts.
+    return f"""[scene]
+name = "side-by-side"
+seed = 1
+density = 2000.0
+thickness = 0.1          # m: YADE slab z-size (> largest element diameter, 40 mm)
+dt = {dt!r}
+steps = {steps}
+output_interval = {interval}
+snapshots = false
+
+[cell]
+periodic = true
+size = [1.0, 1.0]
+
+[[grain]]
+elements = [[0.5, 0.5, 0.01]]
+
+[[engine]]
+type = "verlet_collider"
+
+[[engine]]
+type = "linear_spring"
+kn = 2.45e9
+ks = 2.45e9
+mu = 0.5
+
+[[engine]]
+type = "biaxial_protocol"
+boundary = "periodic"
+start_stage = "shear"
+sigma0 = 1e6
+shear_rate = 0.5
+shear_strain = 2.0
+
+[[engine]]
+type = "local_damping"
+lambda = 0.3
+velocity = "predicted"
+
+[[engine]]
+type = "leapfrog"
+"""
+
+
+def find_clump2d(explicit: str | None) -> str:
+    for c in [explicit, os.environ.get("CLUMP2D_BIN")] + [str(REPO / d / "bin" / "clump2d") for d in ("build", "build-release")]:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    raise SystemExit("side_by_side: clump2d binary not found (--clump2d)")
+
+
+def module_dir(clump2d: str) -> str:
+    d = Path(clump2d).resolve().parent.parent / "python"
+    return str(d)
+
+
+def children_cpu() -> float:
+    import resource
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run(cmd, env=None, log=None):
+    t0, c0 = time.time(), children_cpu()
+    r = subprocess.run([str(c) for c in cmd], env=env, capture_output=True, text=True)
+    if log:
+        Path(log).write_text(r.stdout + r.stderr)
+    if r.returncode != 0:
+        sys.stderr.write((r.stdout + r.stderr)[-4000:])
+        raise SystemExit("side_by_side: failed: " + " ".join(map(str, cmd)))
+    return time.time() - t0, children_cpu() - c0
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--clump2d")
+    ap.add_argument("--series", default="high")
+    ap.add_argument("--grains", type=int, default=1000)
+    ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--cache", default="bench_cache")
+    ap.add_argument("--work", default="side_by_side")
+    ap.add_argument("--out", help="write the figures as JSON")
+    ap.add_argument("--skip", default="", help="comma list of engines to skip: yade, liggghts")
+    a = ap.parse_args()
+    clump2d = find_clump2d(a.clump2d)
+    work = Path(a.work).resolve()
+    work.mkdir(parents=True, exist_ok=True)
+    skip = set(x for x in a.skip.split(",") if x)
+
+    # The prepared dense state (cached by `clump2d bench speed`; prepared here if absent).
+    pattern = os.path.join(a.cache, f"{a.series}_n{a.grains}_seed1_f0.02_rmin0.03_mc0_*_paper_*", "consolidated.state")
+    found = sorted(glob.glob(pattern))
+    if not found:
+        print("side_by_side: preparing the state with clump2d bench speed (minutes)", flush=True)
+        run([clump2d, "bench", "speed", "--series", a.series, "--grains", str(a.grains), "--tiles", "1", "--steps", "10",
+             "--warmup", "0", "--cache", a.cache])
+        found = sorted(glob.glob(pattern))
+    state = Path(found[0]).resolve()
+    prep = json.loads((state.parent / "prepared.json").read_text())
+    dt = float(prep["dt_s"])
+    print(f"side_by_side: state {state} ({prep['grains']} grains, {prep['elements']} elements), dt {dt:.4g} s, "
+          f"{a.steps} steps", flush=True)
+
+    interval = max(1, a.steps // 10)
+    scene = work / "scene.toml"
+    scene.write_text(shear_scene(dt, a.steps, interval))
+    res = {"grains": prep["grains"], "elements": prep["elements"], "dt_s": dt, "steps": a.steps, "state": str(state),
+           "date": time.strftime("%Y-%m-%d %H:%M"), "engines": {}}
+    try:
+        res["commit"] = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                                       text=True).stdout.strip()
+    except OSError:
+        pass
+
+    # Native, one thread.
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    out = work / "native"
+    wall, cpu = run([clump2d, "run", scene, "--from", state, "--out", out, "--quiet"], env=env)
+    s = json.loads((out / "summary.json").read_text())
+    res["engines"]["native"] = {"stepping_s": s["wall_time_s"], "steps": s["steps"], "process_wall_s": wall,
+                                "process_cpu_s": cpu}
+    # YADE -j1.
+    if "yade" not in skip and shutil.which("yade"):
+        out = work / "yade"
+        env = dict(os.environ, CLUMP2D_PYTHON=module_dir(clump2d))
+        wall, cpu = run(["yade", "-n", "-j1", "-x", REPO / "validation" / "yade" / "run_case.py", scene, "--state", state,
+                         "--out", out, "--interval", str(interval)], env=env, log=work / "yade.log")
+        s = json.loads((out / "summary.json").read_text())
+        res["engines"]["yade"] = {"stepping_s": s["wall_time_s"], "steps": s["steps"], "process_wall_s": wall,
+                                  "process_cpu_s": cpu}
+    # LIGGGHTS 2-D fix rigid.
+    if "liggghts" not in skip and shutil.which("liggghts"):
+        out = work / "liggghts"
+        wall, cpu = run([sys.executable, REPO / "validation" / "liggghts" / "run_case.py", scene, "--from", state, "--out",
+                         out, "--clump2d", clump2d, "--steps", str(a.steps), "--approximate"], log=work / "liggghts.log")
+        loop_s, loop_steps = 0.0, 0
+        for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps",
+                             (out / "liggghts" / "log.liggghts").read_text()):
+            loop_s += float(m.group(1))
+            loop_steps += int(m.group(2))
+        res["engines"]["liggghts"] = {"stepping_s": loop_s, "steps": loop_steps, "process_wall_s": wall,
+                                      "process_cpu_s": cpu}
+
+    el = prep["elements"]
+    base = res["engines"]["native"]["stepping_s"] / res["engines"]["native"]["steps"]
+    print(f"\n{'engine':9s} {'steps':>6s} {'stepping s':>11s} {'ms/step':>9s} {'ns/elem-step':>13s} {'vs native':>10s}"
+          f" {'process wall s':>15s} {'process CPU s':>14s}")
+    for name, e in res["engines"].items():
+        per = e["stepping_s"] / max(1, e["steps"])
+        e["ns_per_step"] = 1e9 * per
+        e["ns_per_element_step"] = 1e9 * per / el
+        e["ratio_to_native"] = per / base
+        print(f"{name:9s} {e['steps']:6d} {e['stepping_s']:11.3f} {1e3 * per:9.3f} {e['ns_per_element_step']:13.1f} "
+              f"{e['ratio_to_native']:9.2f}x {e['process_wall_s']:15.1f} {e['process_cpu_s']:14.1f}")
+    if a.out:
+        Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
+        print("side_by_side: wrote", a.out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

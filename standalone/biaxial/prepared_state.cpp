@@ -148,6 +148,8 @@ std::filesystem::path prepared_state(const BenchCase& c, const std::filesystem::
 
 void tile_periodic(Scene& s, int n) {
   if (n <= 1) return;
+  bool scalar_shear = false;
+  for (const auto& e : s.engines) scalar_shear = scalar_shear || std::string(e->type()) == "linear_spring";
   if (!s.cell.periodic) throw std::invalid_argument("tile_periodic needs a periodic cell");
   const std::size_t G = s.grains.size(), E = s.elements.size();
   const int copies = n * n;
@@ -197,13 +199,16 @@ void tile_periodic(Scene& s, int n) {
         q.image_x = static_cast<std::int16_t>(floor_div(ti, n));
         q.image_y = static_cast<std::int16_t>(floor_div(tj, n));
         if (q.a > q.b) {
-          // Seen from the other element: the image, the normal and the shear history change sign
-          // (the shear force along perp(n) keeps its sign: both the force on b and t flip).
+          // Seen from the other element the image and the normal change sign. A shear history kept
+          // as a vector (force on b) changes sign too; one kept as a scalar along t = perp(n)
+          // (linear_spring) does not: the force on the new b and t both flip. So does shear_force.
           std::swap(q.a, q.b);
           q.image_x = static_cast<std::int16_t>(-q.image_x);
           q.image_y = static_cast<std::int16_t>(-q.image_y);
-          q.shear_x = -q.shear_x;
-          q.shear_y = -q.shear_y;
+          if (!scalar_shear) {
+            q.shear_x = -q.shear_x;
+            q.shear_y = -q.shear_y;
+          }
           q.normal_x = -q.normal_x;
           q.normal_y = -q.normal_y;
         }

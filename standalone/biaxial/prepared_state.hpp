@@ -70,7 +70,9 @@ std::string shear_scene_toml(const BenchCase& c, double shear_strain, long long 
 
 // Replicates the periodic cell's grains, elements and element pairs (with their tangential history)
 // n x n times: an exact state of the n^2 larger cell (every contact of the original is present in
-// every copy, across copy boundaries through the neighbouring copy).
+// every copy, across copy boundaries through the neighbouring copy). Pairs are kept with a < b: a
+// pair turned round keeps a scalar shear history (linear_spring, read from the scene's engines) and
+// negates a vector one (yade_cundall_strack, liggghts_hooke_stiffness).
 void tile_periodic(Scene& s, int n);
 
 }  // namespace clump2d

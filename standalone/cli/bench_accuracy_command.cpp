@@ -54,7 +54,7 @@ struct AccuracyArgs {
   std::vector<double> safeties{0.1, 0.25, 0.5, 0.75, 1.0};
   std::string safety_series = "high";
   int safety_rung = 8;
-  bool no_disc = false, no_fidelity = false, no_timestep = false, plot = false;
+  bool no_disc = false, no_fidelity = false, no_timestep = false, plot = false, no_run = false;
   long long output_interval = 200;
   int threads = 1;
   std::string work = "bench_accuracy";
@@ -144,6 +144,44 @@ void energy_columns(const fs::path& series_csv, double& final_err, double& max_a
   }
 }
 
+// Peak of sin(phi) averaged over a window of +-half_window of axial strain (the shear rows of
+// series.csv), in degrees: the raw peak of a small assembly is one force-chain event; the smoothed
+// one is less sensitive to where exactly that event falls. NaN when the file is missing.
+double smoothed_phi_max(const fs::path& series_csv, double half_window) {
+  std::ifstream in(series_csv);
+  std::string line;
+  if (!std::getline(in, line)) return NAN;
+  std::vector<std::string> head;
+  {
+    std::istringstream ls(line);
+    std::string f;
+    while (std::getline(ls, f, ',')) head.push_back(f);
+  }
+  auto index = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  const std::size_t ce = index("eps_a"), cs = index("sin_phi"), cst = index("stage");
+  std::vector<double> e, sp;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string f;
+    std::vector<std::string> v;
+    while (std::getline(ls, f, ',')) v.push_back(f);
+    if (v.size() <= std::max({ce, cs, cst}) || v[cst] != "shear") continue;
+    e.push_back(std::stod(v[ce]));
+    sp.push_back(std::stod(v[cs]));
+  }
+  double best = -1.0;
+  std::size_t lo = 0, hi = 0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    while (hi < e.size() && e[hi] <= e[i] + half_window) sum += sp[hi++];
+    while (lo < hi && e[lo] < e[i] - half_window) sum -= sp[lo++];
+    if (hi > lo) best = std::max(best, sum / static_cast<double>(hi - lo));
+  }
+  return best < -0.5 ? NAN : std::asin(std::clamp(best, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
 struct Runner {
   const AccuracyArgs& a;
   fs::path cache, runs, results;
@@ -166,10 +204,12 @@ struct Runner {
     return c;
   }
 
-  // Runs (or reads from the cache) one case: prepare, then shear at `safety`.
+  // Runs (or reads from the cache) one case: prepare, then shear at `safety`. With --no-run a case
+  // not in the cache is left out (null).
   json run(const std::string& label, const BenchCase& c, double safety) {
     const fs::path rfile = results / (label + ".json");
     if (fs::exists(rfile)) return read_json(rfile);
+    if (a.no_run) return nullptr;
     auto log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
     const fs::path shape_file = cache / c.key() / "shape.json";
     auto on_assembly = [&](const Assembly& as) {
@@ -197,6 +237,8 @@ struct Runner {
     const double cpu0 = bench_cpu_seconds();
     const RunResult rr = run_scene(loaded, opt);
     const double cpu = bench_cpu_seconds() - cpu0;
+    // Interrupted (SIGINT/SIGTERM): not a result, keep nothing in the cache.
+    if (rr.exit_code == 130) throw std::runtime_error("interrupted during " + label + " (" + rr.message + ")");
     json j;
     j["case"] = label;
     j["series"] = c.series;
@@ -257,28 +299,37 @@ void run_accuracy(const AccuracyArgs& a) {
   std::fflush(stdout);
   Runner r(a);
   std::vector<json> fid, dts;
-  if (!a.no_disc) fid.push_back(r.run("disc", r.base("disc", 1), 0.5));
+  auto keep = [](std::vector<json>& v, json j) {
+    if (!j.is_null()) v.push_back(std::move(j));
+  };
+  if (!a.no_disc) keep(fid, r.run("disc", r.base("disc", 1), 0.5));
   if (!a.no_fidelity)
     for (const std::string& s : a.series)
-      for (int k : a.rungs) fid.push_back(r.run("fid_" + s + "_c" + std::to_string(k), r.base(s, k), 0.5));
+      for (int k : a.rungs) keep(fid, r.run("fid_" + s + "_c" + std::to_string(k), r.base(s, k), 0.5));
   if (!a.no_timestep)
     for (double sf : a.safeties) {
       const std::string label = sf == 0.5 ? "fid_" + a.safety_series + "_c" + std::to_string(a.safety_rung)
                                           : "dt_" + a.safety_series + "_c" + std::to_string(a.safety_rung) + "_s" +
                                                 fmt("%g", sf);
-      dts.push_back(r.run(label, r.base(a.safety_series, a.safety_rung), sf));
+      keep(dts, r.run(label, r.base(a.safety_series, a.safety_rung), sf));
     }
+
+  // Smoothed peak (window +-0.25 % of axial strain), from each run's series.csv.
+  for (auto* v : {&fid, &dts})
+    for (json& j : *v) j["phi_max_smooth_deg"] = smoothed_phi_max(r.runs / j["case"].get<std::string>() / "series.csv", 0.0025);
 
   // Tables.
   std::ostringstream csv, md, tcsv;
   csv << "series,rung,circles_per_grain,grains,elements,area_ratio,hausdorff_rel,hausdorff_rel_max,roundness_outline,"
          "roundness_clump,roundness_error,dt_crit_s,dt_s,shear_steps,ns_per_step_cpu,cpu_s_per_pct_strain,cost_rel_first,"
-         "phi_max_deg,delta_phi_prev_deg,eps_a_final,dilation_final,phi_residual_deg,energy_error_final,converged_rung\n";
+         "phi_max_deg,delta_phi_prev_deg,phi_max_smooth_deg,eps_a_final,dilation_final,phi_residual_deg,energy_error_final,"
+         "converged_rung\n";
   md << "Fixed assembly: " << a.grains << " grains, sigma0 = 1 MPa, shear to eps_a = " << a.shear_strain << " at "
      << a.shear_rate << " 1/s, safety 0.5, " << threads << " thread(s); " << prov << ".\n\n";
   md << "| series | circles/grain (budget) | area ratio | Hausdorff / d_eq | roundness err | dt_crit (µs) | ns/step (CPU) | "
-        "CPU s per % strain | cost vs first | φ_max (°) | Δφ vs previous (°) | dilation at ε_a,final (%) |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "CPU s per % strain | cost vs first | φ_max (°) | Δφ vs previous (°) | φ_max smoothed (°) | φ_residual (°) | "
+        "dilation at ε_a,final (%) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::map<std::string, std::vector<json>> by_series;
   for (const json& j : fid) by_series[j["series"].get<std::string>()].push_back(j);
   std::vector<std::string> order;
@@ -289,12 +340,15 @@ void run_accuracy(const AccuracyArgs& a) {
     auto& v = by_series[s];
     if (v.empty()) continue;
     // Converged rung: the first whose phi_max every later rung matches within 0.5 degrees.
-    int conv = -1;
-    for (std::size_t k = 0; k < v.size() && conv < 0 && v.size() > 1; ++k) {
-      bool ok = true;
-      for (std::size_t m = k + 1; m < v.size(); ++m) ok = ok && std::fabs(num(v[m], "phi_max_deg") - num(v[k], "phi_max_deg")) <= 0.5;
-      if (ok && k + 1 < v.size()) conv = static_cast<int>(k);
-    }
+    auto converged = [&](const char* key) {
+      for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+        bool ok = true;
+        for (std::size_t m = k + 1; m < v.size(); ++m) ok = ok && std::fabs(num(v[m], key) - num(v[k], key)) <= 0.5;
+        if (ok) return static_cast<int>(k);
+      }
+      return -1;
+    };
+    const int conv = converged("phi_max_deg"), conv_smooth = converged("phi_max_smooth_deg");
     const double first_cost = num(v.front(), "cpu_s_per_pct_strain");
     for (std::size_t k = 0; k < v.size(); ++k) {
       const json& j = v[k];
@@ -306,7 +360,7 @@ void run_accuracy(const AccuracyArgs& a) {
           << num(j, "roundness_outline") << "," << num(j, "roundness_clump") << "," << num(j, "roundness_error") << ","
           << num(j, "dt_crit_s") << "," << num(j, "dt_s") << "," << j.value("shear_steps", 0LL) << ","
           << num(j, "ns_per_step_cpu") << "," << num(j, "cpu_s_per_pct_strain") << "," << rel << ","
-          << num(j, "phi_max_deg") << "," << dphi << "," << num(j, "eps_a_final") << "," << num(j, "dilation_final") << ","
+          << num(j, "phi_max_deg") << "," << dphi << "," << num(j, "phi_max_smooth_deg") << "," << num(j, "eps_a_final") << "," << num(j, "dilation_final") << ","
           << num(j, "phi_residual_deg") << "," << num(j, "energy_error_final") << "," << (mark ? 1 : 0) << "\n";
       auto cell = [](double x, const char* f) { return std::isfinite(x) ? fmt(f, x) : std::string("–"); };
       md << "| " << s << " | " << cell(num(j, "circles_per_grain"), "%.2f") << " (" << (s == "disc" ? std::string("disc")
@@ -315,7 +369,8 @@ void run_accuracy(const AccuracyArgs& a) {
          << cell(num(j, "roundness_error"), "%.3f") << " | " << cell(1e6 * num(j, "dt_crit_s"), "%.3g") << " | "
          << cell(num(j, "ns_per_step_cpu"), "%.0f") << " | " << cell(num(j, "cpu_s_per_pct_strain"), "%.3g") << " | "
          << cell(rel, "%.2f×") << " | " << (mark ? "**" : "") << cell(num(j, "phi_max_deg"), "%.2f") << (mark ? "** ◀" : "")
-         << " | " << cell(dphi, "%+.2f") << " | " << cell(100 * num(j, "dilation_final"), "%.2f") << " |\n";
+         << " | " << cell(dphi, "%+.2f") << " | " << cell(num(j, "phi_max_smooth_deg"), "%.2f") << " | "
+         << cell(num(j, "phi_residual_deg"), "%.2f") << " | " << cell(100 * num(j, "dilation_final"), "%.2f") << " |\n";
     }
     if (s != "disc") {
       if (conv >= 0)
@@ -326,17 +381,23 @@ void run_accuracy(const AccuracyArgs& a) {
                  << "× the first rung per % of axial strain.\n";
       else
         verdicts << "- " << s << ": φ_max still changes by more than 0.5° between the last two rungs (not converged within the ladder).\n";
+      if (conv_smooth >= 0)
+        verdicts << "  smoothed φ_max: within 0.5° from rung " << v[static_cast<std::size_t>(conv_smooth)]["rung"] << " ("
+                 << fmt("%.2f", num(v[static_cast<std::size_t>(conv_smooth)], "cpu_s_per_pct_strain") / first_cost)
+                 << "× the first rung's cost).\n";
+      else
+        verdicts << "  smoothed φ_max: not within 0.5° either.\n";
     }
   }
   md << "\n" << verdicts.str();
 
   tcsv << "series,rung,safety,dt_s,dt_crit_s,shear_steps,shear_cpu_s,cpu_s_per_pct_strain,cost_rel_ref,energy_error_final,"
-          "energy_error_max_abs,phi_max_deg,delta_phi_vs_smallest_deg,dilation_final,exit_code\n";
+          "energy_error_max_abs,phi_max_deg,delta_phi_vs_smallest_deg,phi_max_smooth_deg,dilation_final,exit_code\n";
   if (!dts.empty()) {
     md << "\nTimestep ladder (" << a.safety_series << ", budget " << a.safety_rung
        << " circles/grain, same consolidated state; reference for Δφ: the smallest safety factor; cost relative to safety 0.5):\n\n"
-       << "| safety | dt (µs) | steps | CPU s per % strain | cost vs 0.5 | energy error (final) | max |energy error| | φ_max (°) | Δφ vs smallest (°) | dilation (%) |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|\n";
+       << "| safety | dt (µs) | steps | CPU s per % strain | cost vs 0.5 | energy error (final) | max |energy error| | φ_max (°) | Δφ vs smallest (°) | φ_max smoothed (°) | dilation (%) |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     const json* ref = &dts.front();
     const json* half = nullptr;
     for (const json& j : dts) {
@@ -350,12 +411,13 @@ void run_accuracy(const AccuracyArgs& a) {
            << num(j, "dt_crit_s") << "," << j.value("shear_steps", 0LL) << "," << num(j, "shear_cpu_s") << ","
            << num(j, "cpu_s_per_pct_strain") << "," << rel << "," << num(j, "energy_error_final") << ","
            << num(j, "energy_error_max_abs") << "," << num(j, "phi_max_deg") << "," << dphi << ","
-           << num(j, "dilation_final") << "," << j["exit_code"] << "\n";
+           << num(j, "phi_max_smooth_deg") << "," << num(j, "dilation_final") << "," << j["exit_code"] << "\n";
       md << "| " << fmt("%g", num(j, "safety")) << " | " << fmt("%.3g", 1e6 * num(j, "dt_s")) << " | "
          << j.value("shear_steps", 0LL) << " | " << fmt("%.3g", num(j, "cpu_s_per_pct_strain")) << " | "
          << fmt("%.2f×", rel) << " | " << fmt("%.2e", num(j, "energy_error_final")) << " | "
          << fmt("%.2e", num(j, "energy_error_max_abs")) << " | " << fmt("%.2f", num(j, "phi_max_deg")) << " | "
-         << fmt("%+.2f", dphi) << " | " << fmt("%.2f", 100 * num(j, "dilation_final")) << " |\n";
+         << fmt("%+.2f", dphi) << " | " << fmt("%.2f", num(j, "phi_max_smooth_deg")) << " | "
+         << fmt("%.2f", 100 * num(j, "dilation_final")) << " |\n";
     }
   }
   std::cout << "\n" << md.str();
@@ -401,6 +463,7 @@ void register_bench_accuracy(CLI::App& bench) {
   ac->add_flag("--no-disc", a->no_disc, "skip the pure-disc baseline");
   ac->add_flag("--no-fidelity", a->no_fidelity, "skip the fidelity ladder");
   ac->add_flag("--no-timestep", a->no_timestep, "skip the timestep ladder");
+  ac->add_flag("--no-run", a->no_run, "only tabulate the cases already in --work (leave out the others)");
   ac->add_option("--output-interval", a->output_interval, "steps between series rows of the shear runs");
   ac->add_option("--threads", a->threads, "OpenMP threads");
   ac->add_option("--work", a->work, "cache of prepared states, run directories and per-case results (resumable)");

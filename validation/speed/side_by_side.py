@@ -19,8 +19,10 @@ Pipeline: verlet_collider, linear_spring (kn = ks = 2.45e9 N/m, mu = 0.5), biaxi
 lateral servo at 1 MPa), local_damping 0.3, leapfrog. YADE maps it term by term (Cundall-Strack law,
 NewtonIntegrator damping); LIGGGHTS runs hooke/stiffness with tangential history and no local damping
 (`--approximate`: it has none), and servoes the lateral stress from the script every 40 steps.
-Figures are printed, not asserted. YADE's and LIGGGHTS' times include their output (the drivers'
-recorders, every --steps/10 steps for YADE, the servo's thermo every 40 steps for LIGGGHTS).
+Each engine runs --steps and --steps/4 steps: CPU per step = difference of the process CPU times /
+difference of the steps (setup removed, robust on a shared machine); the stepping wall time of the
+long run is printed too. Figures are printed, not asserted. YADE's and LIGGGHTS' times include their
+output (the drivers' recorders every --steps/10 steps; LIGGGHTS' servo thermo every 40 steps).
 """
 from __future__ import annotations
 
@@ -144,9 +146,6 @@ def main() -> int:
     print(f"side_by_side: state {state} ({prep['grains']} grains, {prep['elements']} elements), dt {dt:.4g} s, "
           f"{a.steps} steps", flush=True)
 
-    interval = max(1, a.steps // 10)
-    scene = work / "scene.toml"
-    scene.write_text(shear_scene(dt, a.steps, interval))
     res = {"grains": prep["grains"], "elements": prep["elements"], "dt_s": dt, "steps": a.steps, "state": str(state),
            "date": time.strftime("%Y-%m-%d %H:%M"), "engines": {}}
     try:
@@ -155,46 +154,71 @@ def main() -> int:
     except OSError:
         pass
 
-    # Native, one thread.
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    out = work / "native"
-    wall, cpu = run([clump2d, "run", scene, "--from", state, "--out", out, "--quiet"], env=env)
-    s = json.loads((out / "summary.json").read_text())
-    res["engines"]["native"] = {"stepping_s": s["wall_time_s"], "steps": s["steps"], "process_wall_s": wall,
-                                "process_cpu_s": cpu}
-    # YADE -j1.
-    if "yade" not in skip and shutil.which("yade"):
-        out = work / "yade"
-        env = dict(os.environ, CLUMP2D_PYTHON=module_dir(clump2d))
-        wall, cpu = run(["yade", "-n", "-j1", "-x", REPO / "validation" / "yade" / "run_case.py", scene, "--state", state,
-                         "--out", out, "--interval", str(interval)], env=env, log=work / "yade.log")
+    # Each engine runs twice, for --steps and --steps/4 steps: the difference of the process CPU
+    # times over the difference of the steps is CPU per step with every setup cost removed (robust
+    # on a shared machine, where wall time is not); the stepping wall time of the long run is the
+    # drivers' own (native and YADE: their loop only; LIGGGHTS: the "Loop time of" lines).
+    def native(steps, tag):
+        out = work / ("native" + tag)
+        scene_n = work / ("scene%s.toml" % tag)
+        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet"], env=env)
         s = json.loads((out / "summary.json").read_text())
-        res["engines"]["yade"] = {"stepping_s": s["wall_time_s"], "steps": s["steps"], "process_wall_s": wall,
-                                  "process_cpu_s": cpu}
-    # LIGGGHTS 2-D fix rigid.
-    if "liggghts" not in skip and shutil.which("liggghts"):
-        out = work / "liggghts"
-        wall, cpu = run([sys.executable, REPO / "validation" / "liggghts" / "run_case.py", scene, "--from", state, "--out",
-                         out, "--clump2d", clump2d, "--steps", str(a.steps), "--approximate"], log=work / "liggghts.log")
+        return s["wall_time_s"], s["steps"], wall, cpu
+
+    def yade(steps, tag):
+        out = work / ("yade" + tag)
+        scene_n = work / ("scene%s.toml" % tag)
+        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+        env = dict(os.environ, CLUMP2D_PYTHON=module_dir(clump2d))
+        wall, cpu = run(["yade", "-n", "-j1", "-x", REPO / "validation" / "yade" / "run_case.py", scene_n, "--state", state,
+                         "--out", out, "--interval", str(max(1, steps // 10))], env=env, log=work / ("yade%s.log" % tag))
+        s = json.loads((out / "summary.json").read_text())
+        return s["wall_time_s"], s["steps"], wall, cpu
+
+    def liggghts(steps, tag):
+        out = work / ("liggghts" + tag)
+        scene_n = work / ("scene%s.toml" % tag)
+        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+        wall, cpu = run([sys.executable, REPO / "validation" / "liggghts" / "run_case.py", scene_n, "--from", state,
+                         "--out", out, "--clump2d", clump2d, "--steps", str(steps), "--approximate"],
+                        log=work / ("liggghts%s.log" % tag))
         loop_s, loop_steps = 0.0, 0
         for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps",
                              (out / "liggghts" / "log.liggghts").read_text()):
             loop_s += float(m.group(1))
             loop_steps += int(m.group(2))
-        res["engines"]["liggghts"] = {"stepping_s": loop_s, "steps": loop_steps, "process_wall_s": wall,
-                                      "process_cpu_s": cpu}
+        return loop_s, loop_steps, wall, cpu
+
+    engines = [("native", native)]
+    if "yade" not in skip and shutil.which("yade"):
+        engines.append(("yade", yade))
+    if "liggghts" not in skip and shutil.which("liggghts"):
+        engines.append(("liggghts", liggghts))
+    for name, fn in engines:
+        print(f"side_by_side: {name} ...", flush=True)
+        st, n, wall, cpu = fn(a.steps, "")
+        st_s, n_s, wall_s, cpu_s = fn(max(1, a.steps // 4), "_short")
+        res["engines"][name] = {"stepping_s": st, "steps": n, "process_wall_s": wall, "process_cpu_s": cpu,
+                                "short_steps": n_s, "short_process_cpu_s": cpu_s,
+                                "cpu_per_step_s": (cpu - cpu_s) / max(1, n - n_s)}
 
     el = prep["elements"]
     base = res["engines"]["native"]["stepping_s"] / res["engines"]["native"]["steps"]
-    print(f"\n{'engine':9s} {'steps':>6s} {'stepping s':>11s} {'ms/step':>9s} {'ns/elem-step':>13s} {'vs native':>10s}"
-          f" {'process wall s':>15s} {'process CPU s':>14s}")
+    base_cpu = res["engines"]["native"]["cpu_per_step_s"]
+    print(f"\n{'engine':9s} {'steps':>6s} {'ms/step wall':>13s} {'ns/el-step wall':>16s} {'vs native':>10s}"
+          f" {'ms/step CPU':>12s} {'ns/el-step CPU':>15s} {'vs native':>10s}")
     for name, e in res["engines"].items():
         per = e["stepping_s"] / max(1, e["steps"])
-        e["ns_per_step"] = 1e9 * per
-        e["ns_per_element_step"] = 1e9 * per / el
-        e["ratio_to_native"] = per / base
-        print(f"{name:9s} {e['steps']:6d} {e['stepping_s']:11.3f} {1e3 * per:9.3f} {e['ns_per_element_step']:13.1f} "
-              f"{e['ratio_to_native']:9.2f}x {e['process_wall_s']:15.1f} {e['process_cpu_s']:14.1f}")
+        e["ns_per_step_wall"] = 1e9 * per
+        e["ns_per_element_step_wall"] = 1e9 * per / el
+        e["ratio_to_native_wall"] = per / base
+        e["ns_per_element_step_cpu"] = 1e9 * e["cpu_per_step_s"] / el
+        e["ratio_to_native_cpu"] = e["cpu_per_step_s"] / base_cpu
+        print(f"{name:9s} {e['steps']:6d} {1e3 * per:13.3f} {e['ns_per_element_step_wall']:16.1f} "
+              f"{e['ratio_to_native_wall']:9.2f}x {1e3 * e['cpu_per_step_s']:12.3f} {e['ns_per_element_step_cpu']:15.1f} "
+              f"{e['ratio_to_native_cpu']:9.2f}x")
     if a.out:
         Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
         print("side_by_side: wrote", a.out)

@@ -340,11 +340,17 @@ void run_accuracy(const AccuracyArgs& a) {
     auto& v = by_series[s];
     if (v.empty()) continue;
     // Converged rung: the first whose phi_max every later rung matches within 0.5 degrees.
+    // Only distinct decompositions count: once the fidelity knob is met before the budget, larger
+    // budgets give the same circles (and, deterministically, the same run), which proves nothing.
+    std::vector<std::size_t> distinct;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (distinct.empty() || v[k]["elements"] != v[distinct.back()]["elements"]) distinct.push_back(k);
     auto converged = [&](const char* key) {
-      for (std::size_t k = 0; k + 1 < v.size(); ++k) {
+      for (std::size_t i = 0; i + 1 < distinct.size(); ++i) {
         bool ok = true;
-        for (std::size_t m = k + 1; m < v.size(); ++m) ok = ok && std::fabs(num(v[m], key) - num(v[k], key)) <= 0.5;
-        if (ok) return static_cast<int>(k);
+        for (std::size_t m = i + 1; m < distinct.size(); ++m)
+          ok = ok && std::fabs(num(v[distinct[m]], key) - num(v[distinct[i]], key)) <= 0.5;
+        if (ok) return static_cast<int>(distinct[i]);
       }
       return -1;
     };
@@ -380,7 +386,11 @@ void run_accuracy(const AccuracyArgs& a) {
                  << fmt("%.2f", num(v[static_cast<std::size_t>(conv)], "cpu_s_per_pct_strain") / first_cost)
                  << "× the first rung per % of axial strain.\n";
       else
-        verdicts << "- " << s << ": φ_max still changes by more than 0.5° between the last two rungs (not converged within the ladder).\n";
+        verdicts << "- " << s << ": φ_max still changes by more than 0.5° between the last two distinct decompositions"
+                 << " (not converged within the ladder; the budget stops binding at "
+                 << fmt("%.2f", num(v[distinct.back()], "circles_per_grain")) << " circles/grain, rung "
+                 << v[distinct.back()]["rung"] << ", whose cost is "
+                 << fmt("%.2f", num(v[distinct.back()], "cpu_s_per_pct_strain") / first_cost) << "× the first rung).\n";
       if (conv_smooth >= 0)
         verdicts << "  smoothed φ_max: within 0.5° from rung " << v[static_cast<std::size_t>(conv_smooth)]["rung"] << " ("
                  << fmt("%.2f", num(v[static_cast<std::size_t>(conv_smooth)], "cpu_s_per_pct_strain") / first_cost)

@@ -89,7 +89,7 @@ struct SpeedRow {
   int tiles = 1, threads = 1;
   std::size_t grains = 0, elements = 0, contacts = 0, candidates = 0;
   double dt = 0, wall = 0, cpu = 0, rss = 0;
-  long long steps = 0;
+  long long steps = 0, rebuilds = 0;
 };
 
 void run_speed(const SpeedArgs& a) {
@@ -101,7 +101,7 @@ void run_speed(const SpeedArgs& a) {
   std::fflush(stdout);
   auto log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
   std::vector<SpeedRow> rows;
-  const char* header = "%-7s %6s %8s %9s %9s %9s %10s %3s %7s %11s %11s %9s %9s %9s %10s %9s\n";
+  const char* header = "%-7s %6s %8s %9s %9s %9s %10s %3s %7s %5s %11s %11s %9s %9s %9s %10s %9s\n";
   bool header_done = false;
   for (const std::string& series : a.series) {
     BenchCase c;
@@ -119,10 +119,22 @@ void run_speed(const SpeedArgs& a) {
         Scene& s = loaded.scene;
         advance(s, a.warmup);  // first collider build, caches warm
         const long long steps = std::max(a.min_steps, a.steps / (static_cast<long long>(tiles) * tiles));
+        // Step one at a time to count collider rebuilds (the collider swaps in a new pair vector
+        // when it rebuilds): a rebuild costs tens of steps, so the count explains most of the
+        // spread between runs of different lengths.
+        long long rebuilds = 0;
+        const ElementPair* list = s.pairs.data();
         const double c0 = bench_cpu_seconds();
         const auto t0 = std::chrono::steady_clock::now();
-        advance(s, steps);
+        for (long long i = 0; i < steps; ++i) {
+          advance(s, 1);
+          if (s.pairs.data() != list) {
+            ++rebuilds;
+            list = s.pairs.data();
+          }
+        }
         SpeedRow r;
+        r.rebuilds = rebuilds;
         r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         r.cpu = bench_cpu_seconds() - c0;
         r.series = series;
@@ -138,12 +150,12 @@ void run_speed(const SpeedArgs& a) {
         rows.push_back(r);
         if (!header_done) {
           std::printf(header, "series", "tiles", "grains", "elements", "contacts", "cand.", "dt_s", "thr", "steps",
-                      "ns/step_cpu", "ns/step_wal", "ns/el_cpu", "ns/el_wal", "ns/ct_cpu", "steps/s", "peak_MiB");
+                      "rebld", "ns/step_cpu", "ns/step_wal", "ns/el_cpu", "ns/el_wal", "ns/ct_cpu", "steps/s", "peak_MiB");
           header_done = true;
         }
         const double ns_cpu = 1e9 * r.cpu / steps, ns_wall = 1e9 * r.wall / steps;
-        std::printf("%-7s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
-                    series.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, ns_cpu,
+        std::printf("%-7s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %5lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
+                    series.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, r.rebuilds, ns_cpu,
                     ns_wall, ns_cpu / r.elements, ns_wall / r.elements, r.contacts ? ns_cpu / r.contacts : 0.0,
                     steps / r.wall, r.rss);
         std::fflush(stdout);
@@ -151,7 +163,7 @@ void run_speed(const SpeedArgs& a) {
   }
   if (a.out.empty()) return;
   std::ostringstream csv;
-  csv << "series,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,wall_s,cpu_s,ns_per_step_wall,"
+  csv << "series,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,collider_rebuilds,wall_s,cpu_s,ns_per_step_wall,"
          "ns_per_step_cpu,ns_per_element_step_wall,ns_per_element_step_cpu,ns_per_contact_step_wall,"
          "ns_per_contact_step_cpu,steps_per_s_wall,peak_rss_MiB\n";
   nlohmann::ordered_json j;
@@ -163,13 +175,13 @@ void run_speed(const SpeedArgs& a) {
     const double nw = 1e9 * r.wall / r.steps, nc = 1e9 * r.cpu / r.steps;
     const double ct = r.contacts ? static_cast<double>(r.contacts) : 1.0;
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
+    std::snprintf(line, sizeof line, "%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
                   r.series.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
-                  r.wall, r.cpu, nw, nc, nw / r.elements, nc / r.elements, nw / ct, nc / ct, r.steps / r.wall, r.rss);
+                  r.rebuilds, r.wall, r.cpu, nw, nc, nw / r.elements, nc / r.elements, nw / ct, nc / ct, r.steps / r.wall, r.rss);
     csv << line;
     j["rows"].push_back({{"series", r.series}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
                          {"contacts", r.contacts}, {"candidate_pairs", r.candidates}, {"dt_s", r.dt},
-                         {"threads", r.threads}, {"steps", r.steps}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
+                         {"threads", r.threads}, {"steps", r.steps}, {"collider_rebuilds", r.rebuilds}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
                          {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / r.elements},
                          {"ns_per_element_step_cpu", nc / r.elements}, {"ns_per_contact_step_cpu", nc / ct},
                          {"steps_per_s_wall", r.steps / r.wall}, {"peak_rss_MiB", r.rss}});

@@ -120,7 +120,9 @@ add_test(NAME cli_bench_speed_smoke
                  --out ${CMAKE_BINARY_DIR}/bench_smoke/speed.csv)
 set_tests_properties(cli_bench_speed_smoke PROPERTIES LABELS cli TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "high +2 +400 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9.e+-]+ +1 +[0-9]+ +[0-9]+ +[0-9]+")
-if(TARGET bench_kernels)
+# (The bench targets are defined after this file is included: test for what creates them.)
+find_package(benchmark QUIET)
+if(CLUMP2D_BUILD_BENCH AND benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/bench_kernels.cpp)
   add_test(NAME cli_bench_kernels_smoke
            COMMAND $<TARGET_FILE:bench_kernels> --benchmark_min_time=0.01)
   set_tests_properties(cli_bench_kernels_smoke PROPERTIES LABELS cli TIMEOUT 120

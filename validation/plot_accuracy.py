@@ -73,7 +73,7 @@ def main():
         ax[1, 1].set_visible(False)
     fig.tight_layout()
     out = os.path.join(d, "accuracy.png")
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=80)
     print("plot_accuracy: wrote", out)
 
 

@@ -83,7 +83,9 @@ if(CLUMP2D_BUILD_TESTS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE clump2d_lib GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE CLUMP2D_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+    # Passive OpenMP waiting: ctest runs tests side by side, and spinning threads of a threaded test
+    # would starve the others (results do not depend on it, only the time).
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
   endforeach()
   # Script-driven tests (CLI end to end, cross-engine drivers) register themselves here.
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/scripts.cmake)

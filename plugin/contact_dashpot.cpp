@@ -5,6 +5,7 @@
 
 #include "core/scene.hpp"
 #include "plugin/contact_kinematics.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -28,21 +29,27 @@ void ContactDashpot::step(Scene& scene) {
   // A grain whose translation is blocked cannot take part in the contact oscillator: it counts as
   // infinite mass (as a wall), so the damping ratio is that of the free grain's oscillator.
   const auto inv_mass = [&](int i) { return (g.blocked[i] & 3) == 3 ? 0.0 : g.inv_mass[i]; };
-  for (const ElementPair& p : scene.pairs) {
-    if (!p.touching) continue;
+  PairTotals totals;
+  const double zeta_n = zeta_n_, zeta_t = zeta_t_;
+  const bool no_tension = no_tension_;
+  // One pair; may run on several threads (pair_loop.hpp): reads only, the contribution carries
+  // the force.
+  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
+    if (!p.touching) return;
     Vec2 image;
     const Vec2 sep = pair_separation(scene, p, image);
     const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
     const double inv_sum = inv_mass(f.grain_a) + inv_mass(f.grain_b);
-    if (inv_sum <= 0.0) continue;
+    if (inv_sum <= 0.0) return;
     const double m_eff = 1.0 / inv_sum;
     const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
-    double dn = -2.0 * zeta_n_ * std::sqrt(m_eff * kn) * vn;
-    if (no_tension_) dn = std::max(dn, -p.normal_force);
-    const double dtf = -2.0 * zeta_t_ * std::sqrt(m_eff * ks) * vt;
-    work -= (dn * vn + dtf * vt) * dt;
-    apply_pair_force(scene, f, dn * f.n + dtf * f.t);
-  }
+    double dn = -2.0 * zeta_n * std::sqrt(m_eff * kn) * vn;
+    if (no_tension) dn = std::max(dn, -p.normal_force);
+    const double dtf = -2.0 * zeta_t * std::sqrt(m_eff * ks) * vt;
+    c.damped = -((dn * vn + dtf * vt) * dt);
+    set_pair_force(c, f, dn * f.n + dtf * f.t);
+  });
+  work = totals.damped;
   for (const WallPair& p : scene.wall_pairs) {
     if (!p.touching) continue;
     const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/engine.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -22,6 +23,7 @@ class ContactDashpot final : public Engine {
  private:
   double zeta_n_, zeta_t_;
   bool no_tension_;
+  std::vector<PairContribution> scratch_;  // the threaded pass's contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

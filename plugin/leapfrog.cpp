@@ -1,7 +1,9 @@
 #include "plugin/leapfrog.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "core/parallel.hpp"
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
 
@@ -48,40 +50,66 @@ void Leapfrog::step(Scene& scene) {
   // time-centred 1/2 m v(n-1/2) . v(n+1/2). Then initial + gravity_work = kinetic + elastic holds
   // exactly in free fall and to O(dt^2) in contact (with m g . v(n+1/2) dt and 1/2 m v(n+1/2)^2 it
   // was off by O(dt) every step).
+  // Per grain in parallel (each grain writes only its own state and its elements); the four sums
+  // go through fixed blocks of kReductionBlock grains combined in block order, so the ledger has
+  // the same bits for any thread count.
+  const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  block_sums_.assign(4 * blocks, 0.0);
+  const bool has_prev = has_prev_;
+  double* prev = prev_.data();
+  const int threads = scene.elements.size() >= kMinParallelItems ? step_threads() : 1;
+  const std::ptrdiff_t block_count = static_cast<std::ptrdiff_t>(blocks);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::ptrdiff_t k = 0; k < block_count; ++k) {
+    double gw = 0.0, bw = 0.0, aw = 0.0, ke = 0.0;
+    const std::size_t i0 = static_cast<std::size_t>(k) * kReductionBlock;
+    const std::size_t i1 = std::min(n, i0 + kReductionBlock);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::uint8_t blocked = g.blocked[i];
+      const double vx0 = g.vx[i], vy0 = g.vy[i], w0 = g.omega[i];
+      // Gravity works only on free DOFs. A blocked DOF moves at its prescribed velocity and, like a
+      // wall, works on the grains it touches with minus the force it receives (its gravity, which
+      // the integrator ignores, taken out).
+      const double gx = (blocked & 1) ? 0.0 : scene.gravity.x, gy = (blocked & 2) ? 0.0 : scene.gravity.y;
+      if (scene.step > 0) gw += g.mass[i] * (gx * vx0 + gy * vy0) * dt;
+      if (blocked) {
+        const double fbx = g.fx[i] - g.mass[i] * scene.gravity.x, fby = g.fy[i] - g.mass[i] * scene.gravity.y;
+        double* d = &prev[4 + 2 * nw + 3 * i];
+        if (has_prev) bw -= 0.5 * (fbx * d[0] + fby * d[1] + g.torque[i] * d[2]);
+        d[0] = (blocked & 1) ? vx0 * dt : 0.0;
+        d[1] = (blocked & 2) ? vy0 * dt : 0.0;
+        d[2] = (blocked & 4) ? w0 * dt : 0.0;
+        aw -= fbx * d[0] + fby * d[1] + g.torque[i] * d[2];
+      }
+      if (!(blocked & 1)) g.vx[i] += g.fx[i] * g.inv_mass[i] * dt;
+      if (!(blocked & 2)) g.vy[i] += g.fy[i] * g.inv_mass[i] * dt;
+      if (!(blocked & 4)) g.omega[i] += g.torque[i] * g.inv_inertia[i] * dt;
+      double dx = g.vx[i] * dt, dy = g.vy[i] * dt;
+      if (periodic) {
+        dx += (l.xx * g.x[i] + l.xy * g.y[i]) * dt;
+        dy += (l.yx * g.x[i] + l.yy * g.y[i]) * dt;
+      }
+      g.x[i] += dx;
+      g.y[i] += dy;
+      g.theta[i] += g.omega[i] * dt;
+      // Free DOFs only, as kinetic_energy(): prescribed motion is the driver's, not the grains'.
+      const double mx = (blocked & 1) ? 0.0 : g.mass[i], my = (blocked & 2) ? 0.0 : g.mass[i];
+      const double j = (blocked & 4) ? 0.0 : g.inertia[i];
+      ke += 0.5 * (mx * vx0 * g.vx[i] + my * vy0 * g.vy[i] + j * w0 * g.omega[i]);
+      scene.update_element_positions(i);
+    }
+    double* sums = &block_sums_[4 * static_cast<std::size_t>(k)];
+    sums[0] = gw;
+    sums[1] = bw;
+    sums[2] = aw;
+    sums[3] = ke;
+  }
   double gravity_work = 0.0, kinetic = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint8_t blocked = g.blocked[i];
-    const double vx0 = g.vx[i], vy0 = g.vy[i], w0 = g.omega[i];
-    // Gravity works only on free DOFs. A blocked DOF moves at its prescribed velocity and, like a
-    // wall, works on the grains it touches with minus the force it receives (its gravity, which
-    // the integrator ignores, taken out).
-    const double gx = (blocked & 1) ? 0.0 : scene.gravity.x, gy = (blocked & 2) ? 0.0 : scene.gravity.y;
-    if (scene.step > 0) gravity_work += g.mass[i] * (gx * vx0 + gy * vy0) * dt;
-    if (blocked) {
-      const double fbx = g.fx[i] - g.mass[i] * scene.gravity.x, fby = g.fy[i] - g.mass[i] * scene.gravity.y;
-      double* d = &prev_[4 + 2 * nw + 3 * i];
-      if (has_prev_) boundary -= 0.5 * (fbx * d[0] + fby * d[1] + g.torque[i] * d[2]);
-      d[0] = (blocked & 1) ? vx0 * dt : 0.0;
-      d[1] = (blocked & 2) ? vy0 * dt : 0.0;
-      d[2] = (blocked & 4) ? w0 * dt : 0.0;
-      ahead -= fbx * d[0] + fby * d[1] + g.torque[i] * d[2];
-    }
-    if (!(blocked & 1)) g.vx[i] += g.fx[i] * g.inv_mass[i] * dt;
-    if (!(blocked & 2)) g.vy[i] += g.fy[i] * g.inv_mass[i] * dt;
-    if (!(blocked & 4)) g.omega[i] += g.torque[i] * g.inv_inertia[i] * dt;
-    double dx = g.vx[i] * dt, dy = g.vy[i] * dt;
-    if (periodic) {
-      dx += (l.xx * g.x[i] + l.xy * g.y[i]) * dt;
-      dy += (l.yx * g.x[i] + l.yy * g.y[i]) * dt;
-    }
-    g.x[i] += dx;
-    g.y[i] += dy;
-    g.theta[i] += g.omega[i] * dt;
-    // Free DOFs only, as kinetic_energy(): prescribed motion is the driver's, not the grains'.
-    const double mx = (blocked & 1) ? 0.0 : g.mass[i], my = (blocked & 2) ? 0.0 : g.mass[i];
-    const double j = (blocked & 4) ? 0.0 : g.inertia[i];
-    kinetic += 0.5 * (mx * vx0 * g.vx[i] + my * vy0 * g.vy[i] + j * w0 * g.omega[i]);
-    scene.update_element_positions(i);
+  for (std::size_t k = 0; k < blocks; ++k) {
+    gravity_work += block_sums_[4 * k];
+    boundary += block_sums_[4 * k + 1];
+    ahead += block_sums_[4 * k + 2];
+    kinetic += block_sums_[4 * k + 3];
   }
   scene.energy.gravity_work += gravity_work;
   scene.energy.boundary_work += boundary;

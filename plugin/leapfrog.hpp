@@ -29,6 +29,7 @@ class Leapfrog final : public Engine {
   bool has_prev_ = false;
   double pending_ = 0.0;       // J/m
   std::vector<double> prev_;   // [L dt (4)] [wall dx, dy per wall] [dx, dy, dtheta per grain]
+  std::vector<double> block_sums_;  // per block of grains: gravity, boundary, ahead, kinetic (J/m); scratch
 };
 
 }  // namespace clump2d

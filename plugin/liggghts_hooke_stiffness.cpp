@@ -5,6 +5,7 @@
 
 #include "core/scene.hpp"
 #include "plugin/contact_kinematics.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -96,9 +97,13 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
   const double mu = scene.friction_override >= 0.0 ? scene.friction_override : mu_;
   const double wall_mu = scene.friction_override >= 0.0 ? scene.friction_override : wall_mu_;
   const bool remove_affine = scene.cell.periodic && !affine_velocity_;
-  double slip = 0.0, elastic = 0.0, dashpot = 0.0, max_overlap = scene.max_overlap_ratio;
+  PairTotals totals;
+  totals.max_overlap = scene.max_overlap_ratio;
+  const double kn = kn_, kt = kt_, gamma_n = gamma_n_;
+  const bool limit_force = limit_force_;
 
-  for (ElementPair& p : scene.pairs) {
+  // One pair; may run on several threads (pair_loop.hpp): writes only its own history.
+  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
     const Vec2 sep = pair_separation(scene, p, image);
     const double reach = radius[p.a] + radius[p.b];
@@ -106,7 +111,7 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
     if (!(d2 < reach * reach)) {  // pair_gran_base: rsq < radsum^2, else surfacesClose zeroes the history
       p.touching = 0;
       p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
-      continue;
+      return;
     }
     const PairFrame f = pair_frame(scene, p, sep, image, std::sqrt(d2));
     Vec2 v_rel = f.v_rel;
@@ -115,18 +120,22 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
     const double m_eff = ma * mb / (ma + mb);
     Vec2 shear{p.shear_x, p.shear_y};
     const ContactResult r =
-        hooke_stiffness(f.n, f.overlap, v_rel, m_eff, shear, kn_, kt_, gamma_n_, mu, limit_force_, dt);
+        hooke_stiffness(f.n, f.overlap, v_rel, m_eff, shear, kn, kt, gamma_n, mu, limit_force, dt);
     p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;
     p.normal_force = r.fn;
     p.shear_force = r.ft;
-    elastic += r.elastic;
-    slip += r.slip;
-    dashpot += r.dashpot_work;
+    c.elastic = r.elastic;
+    c.dissipated = r.slip;
+    c.damped = r.dashpot_work;
     max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
-    apply_pair_force(scene, f, r.force);
-  }
+    c.stiffness = pair_axis_stiffness(f, kn, kt);
+    set_pair_force(c, f, r.force);
+  });
+  double slip = totals.dissipated, elastic = totals.elastic, dashpot = totals.damped, max_overlap = totals.max_overlap;
+  scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+
 
   for (WallPair& p : scene.wall_pairs) {
     const double distance = wall_gap(scene, p);

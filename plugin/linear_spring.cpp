@@ -5,6 +5,7 @@
 
 #include "core/scene.hpp"
 #include "plugin/contact_kinematics.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -59,10 +60,14 @@ template <bool Cohesive>
 void LinearSpring::run(Scene& scene) {
   const double dt = scene.dt;
   const auto& radius = scene.elements.radius;
-  double friction_work = 0.0, elastic = 0.0, max_overlap = scene.max_overlap_ratio;
   const double mu = scene.friction_override >= 0.0 ? scene.friction_override : mu_;
+  const double kn = kn_, ks = ks_, cohesion = cohesion_;
+  PairTotals totals;
+  totals.max_overlap = scene.max_overlap_ratio;
 
-  for (ElementPair& p : scene.pairs) {
+  // One pair: reads grains and elements, writes only its own history (run_pair_pass may call it
+  // from several threads).
+  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
     const Vec2 sep = pair_separation(scene, p, image);
     const double reach = radius[p.a] + radius[p.b];
@@ -73,33 +78,36 @@ void LinearSpring::run(Scene& scene) {
       // Verlet list stays read-only for them (no dirty cache lines).
       if (p.touching) {
         // The shear spring's energy goes with the contact, no force doing work on it: dissipated.
-        friction_work += 0.5 * p.shear_x * p.shear_x / ks_;
+        c.dissipated = 0.5 * p.shear_x * p.shear_x / ks;
         p.touching = 0;
         p.shear_x = p.normal_force = p.shear_force = 0.0;
       }
-      continue;
+      return;
     }
     const double distance = std::sqrt(d2);
     const PairFrame f = pair_frame(scene, p, sep, image, distance);
-    double fn = kn_ * f.overlap;
-    if (Cohesive && fn < -cohesion_) {  // the bond breaks: no force from now until it re-forms
+    double fn = kn * f.overlap;
+    if (Cohesive && fn < -cohesion) {  // the bond breaks: no force from now until it re-forms
       // The springs' energy at this separation (>= c^2 / 2 kn) is released without work: dissipated.
-      friction_work += 0.5 * fn * fn / kn_ + 0.5 * p.shear_x * p.shear_x / ks_;
+      c.dissipated = 0.5 * fn * fn / kn + 0.5 * p.shear_x * p.shear_x / ks;
       p.touching = 0;
       p.shear_x = p.normal_force = p.shear_force = 0.0;
-      continue;
+      return;
     }
-    double fs = p.shear_x - ks_ * dot(f.v_rel, f.t) * dt;
-    const double limit = mu * std::max(fn, 0.0) + cohesion_;
-    friction_work += coulomb_cap(fs, p.shear_x, limit, ks_);
+    double fs = p.shear_x - ks * dot(f.v_rel, f.t) * dt;
+    const double limit = mu * std::max(fn, 0.0) + cohesion;
+    c.dissipated = coulomb_cap(fs, p.shear_x, limit, ks);
     p.touching = 1;
     p.shear_x = fs;
     p.normal_force = fn;
     p.shear_force = fs;
-    elastic += 0.5 * fn * fn / kn_ + 0.5 * fs * fs / ks_;
+    c.elastic = 0.5 * fn * fn / kn + 0.5 * fs * fs / ks;
     max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
-    apply_pair_force(scene, f, fn * f.n + fs * f.t);
-  }
+    c.stiffness = pair_axis_stiffness(f, kn, ks);
+    set_pair_force(c, f, fn * f.n + fs * f.t);
+  });
+  double friction_work = totals.dissipated, elastic = totals.elastic, max_overlap = totals.max_overlap;
+  scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
 
   for (WallPair& p : scene.wall_pairs) {
     const double distance = wall_gap(scene, p);

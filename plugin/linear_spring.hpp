@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -41,6 +42,7 @@ class LinearSpring final : public Engine {
 
   double kn_, ks_, mu_, wall_mu_, cohesion_;
   bool cohesive_;
+  std::vector<PairContribution> scratch_;  // the threaded pass's contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/parallel.hpp"
+
 namespace clump2d {
 
 VerletCollider::VerletCollider(ParamValues p) : Engine(std::move(p)) {}
@@ -13,7 +15,11 @@ std::vector<ParamSpec> VerletCollider::param_specs() {
   return {
       number("skin", "m", 0.0, 0.0, 1e9,
              "Verlet distance added to the contact range; 0 = skin_factor times the largest element radius"),
-      number("skin_factor", "-", 0.3, 0.0, 10.0,
+      // 0.05: on 1000 dense high-angular clumps (9563 elements) the candidate list holds 7.7 pairs
+      // per element at 0.3, 2.8 at 0.1, 1.5 at 0.05, 0.7 at 0.02 (0.16 touch); the quasi-static
+      // shear step cost 49 / 23 / 17 / 13 ns per element-step, a fast compaction 7.7 / 3.8 / 3.2 /
+      // 3.6 s per 30k steps (rebuilds every few steps at 0.02). The list is exact at any skin.
+      number("skin_factor", "-", 0.05, 0.0, 10.0,
              "skin as a fraction of the largest element radius when skin = 0", true),
   };
 }
@@ -35,20 +41,32 @@ void VerletCollider::step(Scene& scene) {
 // shrink by the two elements' non-affine displacements plus the cell's affine stretch of the
 // separation, (F - I) sep with F = H H0^-1 and |sep| >= the range; a rebuild before their sum
 // reaches the skin keeps every contact in the list (the Verlet condition).
+//
+// The element displacements are bounded per grain, not computed per element (10x fewer terms on
+// ~10-element clumps): an element at body offset o moves non-affinely by
+//   x_e - F x_e0 = (X - F X0) + (R(theta) - R(theta0)) o + (I - F) R(theta0) o,
+// so |x_e - F x_e0| <= |X - F X0| + (|theta - theta0| + |F - I|_F) rho, with rho the grain's largest
+// element offset |o| (|R(a) - R(b)| = 2 |sin((a - b)/2)| <= |a - b|; the Frobenius norm bounds the
+// spectral one). Slightly conservative (a rebuild a little earlier), never late.
 bool VerletCollider::needs_rebuild(const Scene& scene) const {
-  const auto& el = scene.elements;
-  const std::size_t n = el.size();
+  const auto& gr = scene.grains;
+  const std::size_t n = gr.size();
   const Mat2 f = scene.cell.periodic ? scene.cell.h * ref_h_inverse_ : Mat2::identity();
   const Mat2 strain = f - Mat2::identity();
-  double max_d2 = 0.0;
-  for (std::size_t e = 0; e < n; ++e) {
-    const Vec2 mapped = f * Vec2{ref_x_[e], ref_y_[e]};
-    const double dx = el.wx[e] - mapped.x, dy = el.wy[e] - mapped.y;
-    max_d2 = std::max(max_d2, dx * dx + dy * dy);
-  }
-  const double max_d = std::sqrt(max_d2);
   const double frob = std::sqrt(strain.xx * strain.xx + strain.xy * strain.xy + strain.yx * strain.yx +
                                 strain.yy * strain.yy);
+  double max_d = 0.0;
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+  const int threads = scene.elements.size() >= kMinParallelItems ? step_threads() : 1;
+  // max is exact in any order: the result does not depend on the thread count.
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d) if (threads > 1)
+  for (std::ptrdiff_t i = 0; i < count; ++i) {
+    const std::size_t g = static_cast<std::size_t>(i);
+    const Vec2 mapped = f * Vec2{ref_gx_[g], ref_gy_[g]};
+    const double dx = gr.x[g] - mapped.x, dy = gr.y[g] - mapped.y;
+    const double d = std::sqrt(dx * dx + dy * dy) + (std::fabs(gr.theta[g] - ref_theta_[g]) + frob) * grain_reach_[g];
+    max_d = std::max(max_d, d);
+  }
   if (2.0 * max_d + frob * (2.0 * max_radius_ + skin_) >= skin_) return true;
   double max_wall = 0.0;
   for (std::size_t w = 0; w < scene.walls.size(); ++w) {
@@ -241,9 +259,18 @@ void VerletCollider::rebuild(Scene& scene) {
   }
   scene.wall_pairs.swap(new_wall_pairs_);
 
-  // Reference state for the next Verlet test.
-  ref_x_.assign(el.wx.begin(), el.wx.end());
-  ref_y_.assign(el.wy.begin(), el.wy.end());
+  // Reference state for the next Verlet test (after the wrap: the grains' current positions).
+  // Recomputed at each rebuild (O(elements), as the reference copy): a test or a restart may have
+  // changed the grains since setup.
+  const auto& gr = scene.grains;
+  grain_reach_.assign(gr.size(), 0.0);
+  for (std::size_t g = 0; g < gr.size(); ++g) {
+    const int e0 = gr.first_element[g], e1 = e0 + gr.element_count[g];
+    for (int e = e0; e < e1; ++e) grain_reach_[g] = std::max(grain_reach_[g], std::hypot(el.ox[e], el.oy[e]));
+  }
+  ref_gx_.assign(gr.x.begin(), gr.x.end());
+  ref_gy_.assign(gr.y.begin(), gr.y.end());
+  ref_theta_.assign(gr.theta.begin(), gr.theta.end());
   ref_wall_points_.clear();
   for (const Wall& w : scene.walls) ref_wall_points_.push_back(w.point);
   ref_h_inverse_ = periodic ? scene.cell.h.inverse() : Mat2::identity();

@@ -33,8 +33,11 @@ class VerletCollider final : public Engine {
   double max_radius_ = 0.0;
   long long rebuilds_ = 0;
 
-  // Reference state at the last rebuild.
-  std::vector<double> ref_x_, ref_y_;  // element world positions, m
+  // Reference state at the last rebuild, per grain (the Verlet test bounds element motion by its
+  // grain's; see needs_rebuild).
+  std::vector<double> ref_gx_, ref_gy_;  // centroids after the wrap, m
+  std::vector<double> ref_theta_;        // rad
+  std::vector<double> grain_reach_;      // largest |body offset| of the grain's elements, m
   std::vector<Vec2> ref_wall_points_;
   Mat2 ref_h_inverse_ = Mat2::identity();
 

@@ -5,6 +5,7 @@
 
 #include "core/scene.hpp"
 #include "plugin/contact_kinematics.hpp"
+#include "plugin/pair_loop.hpp"
 
 namespace clump2d {
 
@@ -55,12 +56,16 @@ void YadeCundallStrack::step(Scene& scene) {
   const auto& el = scene.elements;
   const auto& gr = scene.grains;
   const auto& radius = el.radius;
-  double friction_work = 0.0, elastic = 0.0, max_overlap = scene.max_overlap_ratio;
+  PairTotals totals;
+  totals.max_overlap = scene.max_overlap_ratio;
+  const double kn = kn_, ks = ks_;
+  const bool avoid_ratcheting = avoid_ratcheting_;
   // A protocol stage may override friction (e.g. low-friction compaction), as for linear_spring.
   const double mu = scene.friction_override >= 0.0 ? scene.friction_override : mu_;
   const double wall_mu = scene.friction_override >= 0.0 ? scene.friction_override : wall_mu_;
 
-  for (ElementPair& p : scene.pairs) {
+  // One pair; may run on several threads (pair_loop.hpp): writes only its own history.
+  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
     const Vec2 sep = pair_separation(scene, p, image);
     const double reach = radius[p.a] + radius[p.b];
@@ -69,7 +74,7 @@ void YadeCundallStrack::step(Scene& scene) {
     if (d2 > reach * reach) {
       p.touching = 0;
       p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
-      continue;
+      return;
     }
     const double distance = std::sqrt(d2);
     const PairFrame f = pair_frame(scene, p, sep, image, distance);
@@ -85,7 +90,7 @@ void YadeCundallStrack::step(Scene& scene) {
     }
 
     Vec2 v_rel;
-    if (avoid_ratcheting_) {
+    if (avoid_ratcheting) {
       const int ga = f.grain_a, gb = f.grain_b;
       const Vec2 oa{el.wx[p.a] - gr.x[ga], el.wy[p.a] - gr.y[ga]};
       const Vec2 ob{el.wx[p.b] - gr.x[gb], el.wy[p.b] - gr.y[gb]};
@@ -99,11 +104,11 @@ void YadeCundallStrack::step(Scene& scene) {
       v_rel = f.v_rel;
     }
     const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
-    shear = shear - (ks_ * dt) * vt;
+    shear = shear - (ks * dt) * vt;
 
-    const double fn = kn_ * std::max(f.overlap, 0.0);
+    const double fn = kn * std::max(f.overlap, 0.0);
     const double max_fs = mu * fn;
-    friction_work += coulomb_rescale(shear, max_fs, ks_);
+    c.dissipated = coulomb_rescale(shear, max_fs, ks);
     p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;
@@ -111,10 +116,14 @@ void YadeCundallStrack::step(Scene& scene) {
     p.normal_y = f.n.y;
     p.normal_force = fn;
     p.shear_force = dot(shear, f.t);
-    elastic += 0.5 * fn * fn / kn_ + 0.5 * dot(shear, shear) / ks_;
+    c.elastic = 0.5 * fn * fn / kn + 0.5 * dot(shear, shear) / ks;
     max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
-    apply_pair_force(scene, f, fn * f.n + shear);
-  }
+    c.stiffness = pair_axis_stiffness(f, kn, ks);
+    set_pair_force(c, f, fn * f.n + shear);
+  });
+  double friction_work = totals.dissipated, elastic = totals.elastic, max_overlap = totals.max_overlap;
+  scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+
 
   for (WallPair& p : scene.wall_pairs) {
     const double distance = wall_gap(scene, p);

@@ -65,28 +65,16 @@ Stress2 wall_stress(const Scene& scene, const WallBox& box) {
 }
 
 Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic) {
-  const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
   if (periodic) {
+    // The spring laws sum (kn n_x^2 + ks n_y^2) l_x^2 and the y twin over their touching pairs in
+    // their own pass (Scene::axis_stiffness_sum, each law with its own kn, ks): a second pass over
+    // the contacts here cost 15 % of a shear step at 1000 grains.
     const double area = std::fabs(scene.cell.h.det());
     if (!(area > 0.0)) return {0.0, 0.0};
-    double exx = 0.0, eyy = 0.0;
-    const auto& gr = scene.grains;
-    const auto& el = scene.elements;
-    for (const ElementPair& p : scene.pairs) {
-      if (!p.touching) continue;
-      Vec2 image;
-      const Vec2 sep = pair_separation(scene, p, image);
-      const double d = norm(sep);
-      if (!(d > 0.0)) continue;
-      const double nx = sep.x / d, ny = sep.y / d;
-      const int ga = el.grain[p.a], gb = el.grain[p.b];
-      const double lx = gr.x[gb] + image.x - gr.x[ga], ly = gr.y[gb] + image.y - gr.y[ga];
-      exx += (kn * nx * nx + ks * ny * ny) * lx * lx;
-      eyy += (kn * ny * ny + ks * nx * nx) * ly * ly;
-    }
-    return {exx / area, eyy / area};
+    return {scene.axis_stiffness_sum.x / area, scene.axis_stiffness_sum.y / area};
   }
   if (!box.complete()) return {0.0, 0.0};
+  const double kn = scene.stiffness.kn;
   int count[4] = {0, 0, 0, 0};
   const int ids[4] = {box.left, box.right, box.bottom, box.top};
   for (const WallPair& p : scene.wall_pairs) {

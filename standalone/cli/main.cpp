@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/input_error.hpp"
+#include "core/parallel.hpp"
 #include "core/registry.hpp"
 #include "core/runner.hpp"
 #include "core/scene_reader.hpp"
@@ -62,6 +63,11 @@ int main(int argc, char** argv) {
   run->add_flag("--resume", resume, "continue from the checkpoint in --out");
   run->add_flag("--quiet", quiet, "no progress output");
   run->add_flag("--no-bar", no_bar, "plain progress lines even on a terminal");
+  int threads = 0;
+  run->add_option("--threads", threads,
+                  "threads for the step (OpenMP; results are bit-identical for any count; default 1 or "
+                  "$CLUMP2D_THREADS)")
+      ->check(CLI::Range(1, 1024));
 
   auto* help = app.add_subcommand("help", "list engines, or print one engine's parameters");
   std::string help_engine;
@@ -87,6 +93,7 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < loaded.pipeline.size(); ++i) std::cout << "  " << i + 1 << ". " << loaded.pipeline[i] << "\n";
         return 0;
       }
+      if (threads > 0) set_step_threads(threads);
       RunOptions opt;
       opt.out_dir = out_dir;
       if (!from_state.empty()) opt.from_state = from_state;

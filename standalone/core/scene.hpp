@@ -147,6 +147,12 @@ struct Scene {
   // the cell's work, plus -f (x) arm (arm = contact point - centroid) for element-wall contacts so
   // that a wall box's Love stress is complete; reset with the forces.
   Mat2 contact_virial = Mat2::zero();
+  // The stress servo's stiffness estimate, summed by the spring laws over touching element pairs
+  // in the same pass (no second pass over the contacts): (kn n_x^2 + ks n_y^2) l_x^2 and
+  // (kn n_y^2 + ks n_x^2) l_y^2 with l the branch vector, N/m per unit thickness; divided by the
+  // cell area it is d(sigma_ii)/d(eps_ii) of an affine strain (biaxial_measure.hpp). Reset with
+  // the forces.
+  Vec2 axis_stiffness_sum{0.0, 0.0};
   StiffnessHint stiffness;
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
   EnergyLedger energy;

@@ -1,0 +1,112 @@
+// Determinism across thread counts (issue 9, with issue 8's threads): the same scene run on 1, 2
+// and 3 threads must give bit-identical grains, contact histories and energy ledger. Every
+// threaded loop writes disjoint data and leaves its sums to a fixed order (core/parallel.hpp,
+// plugin/pair_loop.hpp); a loop that summed in thread order (an OpenMP `reduction(+)`, an atomic
+// add into the grain forces) would fail here within a few hundred steps, because the round-off
+// differences grow chaotically in a dense assembly.
+//
+// Each scene is large enough (400 clumps, ~3800 elements, > 2048 candidate pairs) for the threaded
+// paths to run (below kMinParallelItems they run serially, which would make the test vacuous: it
+// asserts the sizes), and goes through the stages that matter: a fast compaction into a jammed
+// packing (300 1/s, jammed within the 2500 steps: the test asserts the contact count) with
+// friction, dashpots, cohesion, both dampings and the protocol.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/parallel.hpp"
+#include "engine_test_util.hpp"
+
+namespace clump2d {
+namespace {
+
+std::string scene_text(const std::string& law) {
+  return "[scene]\nsteps = 1000000\nseed = 3\ndensity = 2000.0\n"
+         "[assembly]\nseries = \"high\"\ncount = 400\nsolid_fraction = 0.6\nseed = 3\n"
+         "[cell]\nperiodic = true\n"
+         "[[engine]]\ntype = \"verlet_collider\"\n" +
+         law +
+         "[[engine]]\ntype = \"contact_dashpot\"\nzeta_n = 0.05\nzeta_t = 0.05\n"
+         "[[engine]]\ntype = \"biaxial_protocol\"\ncompact_rate = 300.0\ncompact_p = 1e8\nsigma0 = 1e6\n"
+         "shear_rate = 2.0\n"
+         "[[engine]]\ntype = \"global_damping\"\nalpha = 5.0\n"
+         "[[engine]]\ntype = \"local_damping\"\nlambda = 0.2\n"
+         "[[engine]]\ntype = \"leapfrog\"\n"
+         "[[engine]]\ntype = \"critical_timestep\"\nsafety = 0.5\ninterval = 500\n";
+}
+
+const char* kLinearSpring = "[[engine]]\ntype = \"linear_spring\"\nkn = 2.45e9\nks = 2.45e9\nmu = 0.5\ncohesion = 50.0\n";
+const char* kYade = "[[engine]]\ntype = \"yade_cundall_strack\"\nkn = 2.45e9\nks = 1.0e9\nmu = 0.5\n";
+const char* kLiggghts = "[[engine]]\ntype = \"liggghts_hooke_stiffness\"\nkn = 2.45e9\nkt = 1.0e9\nmu = 0.5\ngamma_n = 100.0\n";
+
+// Everything a run produces that later steps or outputs depend on, as raw bits.
+struct Fingerprint {
+  std::uint64_t grains = 0;
+  std::vector<std::uint64_t> pairs;   // history of every candidate pair
+  std::vector<std::uint64_t> ledger;  // energy ledger, stress virial, servo stiffness
+  std::size_t pair_count = 0, element_count = 0, touching = 0;
+  long long step = 0;
+};
+
+std::uint64_t bits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+Fingerprint run(const std::string& law, int threads, long long steps) {
+  set_step_threads(threads);
+  LoadedScene loaded = test::load(scene_text(law));
+  Scene& s = loaded.scene;
+  setup_engines(s);
+  advance(s, steps);
+  set_step_threads(1);
+  Fingerprint f;
+  f.grains = test::state_hash(s);
+  for (const ElementPair& p : s.pairs)
+    for (double v : {p.shear_x, p.shear_y, p.normal_force, p.shear_force, p.normal_x, p.normal_y})
+      f.pairs.push_back(bits(v));
+  const EnergyLedger& e = s.energy;
+  for (double v : {e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation,
+                   e.local_damping_dissipation, e.dashpot_dissipation, e.initial, s.elastic_energy, s.kinetic_centred,
+                   s.contact_virial.xx, s.contact_virial.xy, s.contact_virial.yx, s.contact_virial.yy,
+                   s.axis_stiffness_sum.x, s.axis_stiffness_sum.y, s.cell.h.xx, s.cell.h.yy, s.dt})
+    f.ledger.push_back(bits(v));
+  f.pair_count = s.pairs.size();
+  for (const ElementPair& p : s.pairs) f.touching += p.touching ? 1 : 0;
+  f.element_count = s.elements.size();
+  f.step = s.step;
+  return f;
+}
+
+void expect_thread_independent(const std::string& law) {
+  ASSERT_TRUE(openmp_available()) << "built without OpenMP: the threaded paths do not exist";
+  const long long steps = 2500;
+  const Fingerprint one = run(law, 1, steps);
+  // The threaded paths only run above the size threshold: a smaller scene would test nothing.
+  ASSERT_GE(one.pair_count, kMinParallelItems);
+  ASSERT_GE(one.element_count, kMinParallelItems);
+  // ... and a gas would exercise little: the fast compaction (300 1/s) jams the packing (~1800
+  // touching pairs on ~3800 elements, 4+ contacts per grain).
+  ASSERT_GE(one.touching, one.element_count / 3) << "too few contacts for a meaningful check";
+  std::printf("%zu elements, %zu candidate pairs, %zu touching after %lld steps\n", one.element_count, one.pair_count,
+              one.touching, one.step);
+  for (int threads : {2, 3}) {
+    const Fingerprint many = run(law, threads, steps);
+    EXPECT_EQ(many.step, one.step);
+    EXPECT_EQ(many.grains, one.grains) << threads << " threads: grain state differs";
+    EXPECT_EQ(many.pairs, one.pairs) << threads << " threads: contact histories differ";
+    EXPECT_EQ(many.ledger, one.ledger) << threads << " threads: energy ledger or virial differs";
+  }
+}
+
+TEST(EngineThreads, LinearSpringWithCohesionAndDampingIsThreadIndependent) { expect_thread_independent(kLinearSpring); }
+TEST(EngineThreads, YadeCundallStrackIsThreadIndependent) { expect_thread_independent(kYade); }
+TEST(EngineThreads, LiggghtsHookeStiffnessIsThreadIndependent) { expect_thread_independent(kLiggghts); }
+
+}  // namespace
+}  // namespace clump2d

@@ -30,8 +30,8 @@ namespace {
 
 using test::num;
 
-std::string engines() {
-  return "[[engine]]\ntype = \"verlet_collider\"\n[[engine]]\ntype = \"linear_spring\"\nkn = 1e6\nks = 1e6\nmu = 0.0\n"
+std::string engines(const std::string& collider_keys = "") {
+  return "[[engine]]\ntype = \"verlet_collider\"\n" + collider_keys + "[[engine]]\ntype = \"linear_spring\"\nkn = 1e6\nks = 1e6\nmu = 0.0\n"
          "[[engine]]\ntype = \"leapfrog\"\n";
 }
 
@@ -45,7 +45,7 @@ TEST(EngineCollider, PairTwoCellsApartWithinRangeIsListed) {
   // (0.9 R = 2.07 cm > 2 r) but within range, so they must be a listed pair.
   const double r = 0.01, range = 2.3 * r;
   const std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\n" + disc(0.0, 1.0, r) + disc(0.8 * range, 0.0, r) +
-                           disc(1.7 * range, 0.0, r) + disc(2.5 * range, 1.0, r) + engines();
+                           disc(1.7 * range, 0.0, r) + disc(2.5 * range, 1.0, r) + engines("skin_factor = 0.3\n");
   LoadedScene l = test::load(toml);
   setup_engines(l.scene);
   ASSERT_EQ(l.scene.pairs.size(), 1u);

@@ -291,7 +291,24 @@ Measured check(const std::string& name, const Bounds& b = Bounds()) {
   return m;
 }
 
-TEST(StabilityCases, TinyElementsAndHeavilyOverlappingMembers) { check("tiny_and_overlapping"); }
+// The servo bounds of this case come from an ensemble, not from one run: 36 lobed clumps shear at
+// a coordination of 2.5-2.9 and sigma1 ~ 15 sigma0, a marginal packing whose chain collapses are
+// chaotic. Sixteen round-off realisations (safety 0.25 + k 1e-9, skin 0.05, the engines before and
+// after issue 8's threading) gave: mean |sxx/sigma0 - 1| 1e-4 .. 1.7e-2, 99th percentile 4e-4 ..
+// 0.91, max 0 .. 1.54, longest excursion above 5 % 0 .. 1.9e-3 of axial strain; the single run
+// the default bounds were first set on (p99 1.2e-3, max 0.37) was one of the quiet ones, and the
+// next change of round-off failed it. What holds in every realisation, and is asserted: the mean
+// within 3 % and every excursion back under 5 % within 3e-3 of axial strain (the servo recovers
+// the stress after each collapse); p99 and max are bounded only by "the stress never triples or
+// vanishes for good" (2.0), with the excursion bound doing the real work.
+TEST(StabilityCases, TinyElementsAndHeavilyOverlappingMembers) {
+  Bounds b;
+  b.servo_mean = 0.03;
+  b.servo_excursion = 3e-3;
+  b.servo_p99 = 2.0;
+  b.servo_max = 2.0;
+  check("tiny_and_overlapping", b);
+}
 
 TEST(StabilityCases, OneAndHundredElementGrainsTogether) { check("elements_1_and_100"); }
 

@@ -1,6 +1,7 @@
 #include "plugin/local_damping.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/scene.hpp"
 
@@ -31,9 +32,12 @@ void LocalDamping::step(Scene& scene) {
   const double dt = scene.dt;
   double work = 0.0;
   for (std::size_t i = 0; i < g.size(); ++i) {
-    const double rx = reduction(g.fx[i], g.vx[i], g.inv_mass[i], dt, lambda_, predicted_);
-    const double ry = reduction(g.fy[i], g.vy[i], g.inv_mass[i], dt, lambda_, predicted_);
-    const double rt = reduction(g.torque[i], g.omega[i], g.inv_inertia[i], dt, lambda_, predicted_);
+    // Blocked DOFs move at their prescribed velocity: no damping (as global_damping), else the
+    // dissipation is booked at a predicted velocity the DOF never has and the ledger does not close.
+    const std::uint8_t blocked = g.blocked[i];
+    const double rx = (blocked & 1) ? 0.0 : reduction(g.fx[i], g.vx[i], g.inv_mass[i], dt, lambda_, predicted_);
+    const double ry = (blocked & 2) ? 0.0 : reduction(g.fy[i], g.vy[i], g.inv_mass[i], dt, lambda_, predicted_);
+    const double rt = (blocked & 4) ? 0.0 : reduction(g.torque[i], g.omega[i], g.inv_inertia[i], dt, lambda_, predicted_);
     g.fx[i] -= rx;
     g.fy[i] -= ry;
     g.torque[i] -= rt;

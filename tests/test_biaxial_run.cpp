@@ -117,8 +117,12 @@ void check_summary_matches_series(const fs::path& dir) {
   EXPECT_NEAR(j["dilation_at_18"].get<double>(), dil, 1e-8);
   EXPECT_NEAR(j["phi_residual_deg"].get<double>(), std::asin(sum / n) * 180 / M_PI, 1e-6);
   // Provenance the issue asks for.
-  for (const char* key : {"case_sha256", "seed", "steps", "wall_time_s", "version", "dt_s", "inertial_number"})
+  for (const char* key : {"case_sha256", "seed", "steps", "version", "dt_s", "inertial_number"})
     EXPECT_TRUE(j.contains(key)) << key;
+  // The wall time goes beside it (timing.json), so that summary.json is reproducible bit for bit.
+  const nlohmann::json t = read_json(dir / "timing.json");
+  for (const char* key : {"wall_time_s", "cpu_time_s", "threads"}) EXPECT_TRUE(t.contains(key)) << key;
+  EXPECT_GT(t["wall_time_s"].get<double>(), 0.0);
   EXPECT_LT(j["inertial_number"].get<double>(), 1e-3);
   EXPECT_NEAR(last, 0.2, 0.002);  // stopped at the target strain (one output interval at most)
 }

@@ -1,8 +1,8 @@
 // Interruption and restart of the real `clump2d run` process (label cli):
 //   - kill -9 mid-run (after at least one checkpoint exists), then `--resume`: series.csv is
-//     byte-identical to an uninterrupted run of the same scene, and so is summary.json except its
-//     wall_time_s line (the wall-clock time of the process, which differs run to run; the summary
-//     keeps it on purpose, so the comparison drops that one line and nothing else);
+//     byte-identical to an uninterrupted run of the same scene, and so is summary.json, whole (the
+//     wall and CPU times, which differ run to run, are in timing.json beside it, which records
+//     that the run was resumed);
 //   - after the kill nothing half-written is left: no series.csv, no summary.json, only the
 //     .series.csv.partial the rows accumulate in and the checkpoint (and at most the temporary
 //     file of a checkpoint the kill interrupted, which is never read);
@@ -36,22 +36,6 @@ std::string slurp(const fs::path& p) {
   std::ostringstream o;
   o << in.rdbuf();
   return o.str();
-}
-
-// summary.json without its wall_time_s line (see the header).
-std::string without_wall_time(const std::string& json) {
-  std::istringstream in(json);
-  std::string out, line;
-  int dropped = 0;
-  while (std::getline(in, line)) {
-    if (line.find("\"wall_time_s\"") != std::string::npos) {
-      ++dropped;
-      continue;
-    }
-    out += line + "\n";
-  }
-  EXPECT_EQ(dropped, 1) << "summary.json should have exactly one wall_time_s line";
-  return out;
 }
 
 std::string scene_text() {
@@ -196,7 +180,9 @@ void interrupt_and_resume(int sig, const std::string& name) {
   const std::string series = slurp(out / "series.csv");
   EXPECT_EQ(series, full) << name << ": resumed series.csv differs from the uninterrupted run";
   EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 2 + kSteps / 1000);
-  EXPECT_EQ(without_wall_time(slurp(out / "summary.json")), without_wall_time(slurp(ref / "summary.json")));
+  EXPECT_EQ(slurp(out / "summary.json"), slurp(ref / "summary.json")) << name << ": resumed summary.json differs";
+  EXPECT_EQ(slurp(out / "summary.json").find("wall_time"), std::string::npos) << "timings belong in timing.json";
+  EXPECT_NE(slurp(out / "timing.json").find("\"resumed\": true"), std::string::npos);
   EXPECT_FALSE(fs::exists(checkpoint)) << "a finished run removes its checkpoint";
   EXPECT_FALSE(fs::exists(out / ".series.csv.partial"));
   std::printf("%s: interrupted with %zu of %zu series bytes written, then resumed and compared\n", name.c_str(),

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -15,6 +16,7 @@
 
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
+#include "core/parallel.hpp"
 #include "core/observables.hpp"
 #include "core/state_io.hpp"
 #include "core/vtk_writer.hpp"
@@ -245,6 +247,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  const long long first_step = s.step;
   Progress progress(s.max_steps, opt.progress, set.progress_interval, opt.quiet);
   std::vector<long long> scratch;
   std::ofstream series_out;
@@ -327,7 +331,9 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
   j["steps"] = s.step;
   j["time_s"] = s.time;
   j["dt_s"] = s.dt;
-  j["wall_time_s"] = wall;
+  // Timings are not part of the reproducible record (issue 9: summary.json is byte-identical to an
+  // uninterrupted run's, on any thread count): they go to timing.json beside it.
+  j["timing"] = "timing.json";
   j["grains"] = s.grains.size();
   j["elements"] = s.elements.size();
   j["stop_reason"] = s.stop_reason.empty() ? "step limit" : s.stop_reason;
@@ -350,6 +356,19 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     for (auto it = parsed.begin(); it != parsed.end(); ++it) j[it.key()] = it.value();
   }
   write_file_atomic(opt.out_dir / "summary.json", j.dump(2) + "\n");
+  {
+    const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+    const long long stepped = s.step - first_step;
+    nlohmann::ordered_json t;
+    t["wall_time_s"] = wall;  // this process only: a resumed run counts from its restart
+    t["cpu_time_s"] = cpu;    // all threads of this process
+    t["threads"] = step_threads();
+    t["resumed"] = opt.resume;
+    t["steps_this_process"] = stepped;
+    t["ns_per_element_step_wall"] =
+        stepped > 0 && s.elements.size() > 0 ? 1e9 * wall / (static_cast<double>(stepped) * static_cast<double>(s.elements.size())) : 0.0;
+    write_file_atomic(opt.out_dir / "timing.json", t.dump(2) + "\n");
+  }
   fs::remove(checkpoint);
 
   std::ostringstream msg;

@@ -8,7 +8,8 @@ k = 0 .. 4 ulps), once in LIGGGHTS 2-D fix rigid, and once natively with mu = 0.
 control). Design and helpers: validation/ensemble_check.py.
 
 Verdict by `clump2d compare --ensembles` with validation/tolerances/assembly_ensemble.toml on
-eps_a in [0, 10 %]: LIGGGHTS against the native mean, |d sin(phi)_peak| <= 0.02, RMS d sin(phi)
+eps_a in [0, W], W = 10 % or, if LIGGGHTS' servo loses the lateral stress before that (mean error
+over 0.5 % of strain above 10 %), the strain where it does (W must pass the native peak by 1 %): LIGGGHTS against the native mean, |d sin(phi)_peak| <= 0.02, RMS d sin(phi)
 <= 0.03, |d eps_v at 10 %| <= 0.005 (the issue's bounds), each widened by 2 x the native sd; 10 %
 reached by every run. The negative control must FAIL the same comparison. Writes
 WORK/comparison.json, WORK/compare (compare.md, sin_phi.png, eps_v.png), WORK/compare_negative.
@@ -23,6 +24,8 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+
+import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
@@ -77,12 +80,32 @@ def main() -> int:
         negative = neg_f.result() if neg_f else None
     dirs = replicas + ([negative] if negative else [])
 
+    # Compare where both engines run the same test: sigma3 held at sigma0. The LIGGGHTS servo
+    # (fix deform re-issued every few dozen steps) fluctuates by a few % (mean 3.6 %) and can lose
+    # the lateral stress altogether in a post-peak stress drop (seen: sxx 1.06 -> 1.26 -> 1.50
+    # sigma0 from eps_a = 5.8 %, with sin(phi) spikes up to 0.76 that are not a strength); past
+    # that point sin(phi) is no longer the same quantity. The window ends where the mean
+    # |sxx/sigma0 - 1| over the last 0.5 % of axial strain first exceeds 10 % (at 10 % strain if
+    # never), and it must extend past the native peak by 1 % of strain, or the check fails (it
+    # cannot become vacuous).
+    lig_ea, _, _, lig_sxx = compare_series.shear_rows(lig)
+    sigma0 = float(np.median(compare_series.shear_rows(replicas[0])[3]))
+    lig_err = np.abs(lig_sxx / sigma0 - 1.0)
+    window = 0.1
+    for i in range(len(lig_ea)):
+        recent = (lig_ea > lig_ea[i] - 0.005) & (lig_ea <= lig_ea[i])
+        if lig_ea[i] > 0.005 and float(lig_err[recent].mean()) > 0.10:
+            window = float(min(0.1, lig_ea[i] - 0.005))
+            break
+    native_peak_strain = max(float(ea[np.argmax(sp)]) for ea, sp, _, _ in (compare_series.shear_rows(d) for d in replicas))
     code_l, cj_l = ensemble_check.compare(args.clump2d, w / "compare", replicas, ("liggghts", lig),
-                                          "/usr/bin/python3.11", plot=not args.no_plot)
-    r = {"replicas": args.replicas, "liggghts": ensemble_check.summary(cj_l, "liggghts")}
+                                          "/usr/bin/python3.11", max_strain=window, plot=not args.no_plot)
+    r = {"replicas": args.replicas, "liggghts": ensemble_check.summary(cj_l, "liggghts"),
+         "window_eps_a": window, "native_peak_eps_a": native_peak_strain}
     if negative:
         code_n, cj_n = ensemble_check.compare(args.clump2d, w / "compare_negative", replicas,
-                                              ("negative", negative), "/usr/bin/python3.11", plot=False)
+                                              ("negative", negative), "/usr/bin/python3.11", max_strain=window,
+                                              plot=False)
         r["negative_control"] = dict(ensemble_check.summary(cj_n, "native mu=%g" % args.negative_mu),
                                      mu=args.negative_mu)
     # The single-run comparisons of before (LIGGGHTS against each replica), for information.
@@ -92,10 +115,12 @@ def main() -> int:
     r["liggghts_servo"] = {k: summ.get(k) for k in ("servo_interval_steps", "servo_gain_per_interval",
                                                      "servo_max_error", "servo_mean_error")}
     r["wall_time_s"] = {"liggghts": summ.get("wall_time_s"),
-                        "native": [json.loads((d / "summary.json").read_text()).get("wall_time_s") for d in dirs]}
+                        "native": [json.loads((d / "timing.json").read_text()).get("wall_time_s")
+                                   if (d / "timing.json").exists() else None for d in dirs]}
     ends = [compare_series.shear_rows(d)[0][-1] for d in replicas + [lig]]
     crit = {"liggghts_within_widened_bounds": code_l == 0 and r["liggghts"]["verdict"] == "pass",
-            "end_strain_reached": bool(min(ends) >= 0.099)}
+            "end_strain_reached": bool(min(ends) >= 0.099),
+            "window_past_native_peak": bool(window >= native_peak_strain + 0.01)}
     if negative:
         crit["negative_control_fails"] = code_n == 1 and r["negative_control"]["verdict"] == "fail"
     r["criteria"] = crit

@@ -138,7 +138,7 @@ def main():
     res["runs"] = lateral
     ysum = json.load(open(os.path.join(out, "yade", "summary.json")))
     res["yade_mapping"] = ysum.get("yade_mapping", {})
-    res["wall_time_s"] = {"native": [json.load(open(os.path.join(d, "summary.json")))["wall_time_s"] for d in replicas],
+    res["wall_time_s"] = {"native": [json.load(open(os.path.join(d, "timing.json")))["wall_time_s"] for d in replicas],
                           "yade": ysum["wall_time_s"]}
     crit = {
         "yade_within_widened_bounds": code_y == 0 and res["yade"]["verdict"] == "pass",

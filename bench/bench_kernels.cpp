@@ -16,11 +16,9 @@
 
 #include "biaxial/prepared_state.hpp"
 #include "core/engine.hpp"
+#include "core/parallel.hpp"
 #include "core/runner.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 using namespace clump2d;
 
@@ -139,18 +137,9 @@ BENCHMARK(BM_ElementPositions)->Unit(benchmark::kMicrosecond);
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-#ifdef _OPENMP
-  std::printf("bench_kernels: %d OpenMP thread(s)\n", omp_get_max_threads());
-#else
-  std::printf("bench_kernels: built without OpenMP (1 thread)\n");
-#endif
-  benchmark::AddCustomContext("threads",
-#ifdef _OPENMP
-                              std::to_string(omp_get_max_threads())
-#else
-                              "1"
-#endif
-  );
+  // The step's threads: CLUMP2D_THREADS (core/parallel.hpp), default 1.
+  std::printf("bench_kernels: %d step thread(s)\n", step_threads());
+  benchmark::AddCustomContext("threads", std::to_string(step_threads()));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

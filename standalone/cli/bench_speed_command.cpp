@@ -17,12 +17,10 @@
 
 #include "bench_command.hpp"
 #include "biaxial/prepared_state.hpp"
+#include "core/parallel.hpp"
 #include "core/runner.hpp"
 #include "core/state_io.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace clump2d {
 
@@ -57,14 +55,10 @@ std::string bench_provenance() {
   return "commit " + commit + ", " + date + ", " + host + ", " + std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)) + " cpus";
 }
 
+// The step's threads are the engine's setting (core/parallel.hpp), not OpenMP's global count.
 int bench_set_threads(int n) {
-#ifdef _OPENMP
-  if (n > 0) omp_set_num_threads(n);
-  return omp_get_max_threads();
-#else
-  (void)n;
-  return 1;
-#endif
+  if (n > 0) set_step_threads(n);
+  return step_threads();
 }
 
 namespace {
@@ -205,7 +199,7 @@ void register_bench_command(CLI::App& app) {
   sp->add_option("--series", a->series, "shape series (high, medium, round, disc)")->delimiter(',');
   sp->add_option("--grains", a->grains, "grains of the prepared assembly (paper: 1000)");
   sp->add_option("--tiles", a->tiles, "tilings n of the prepared cell (n x n copies: 1,2,4,8 = 1k, 4k, 16k, 64k grains)")->delimiter(',');
-  sp->add_option("--threads", a->threads, "OpenMP thread counts to time (omp_set_num_threads)")->delimiter(',');
+  sp->add_option("--threads", a->threads, "thread counts of the step to time (results are identical for any count)")->delimiter(',');
   sp->add_option("--steps", a->steps, "timed steps at tiles = 1 (steps / tiles^2 for larger tilings)");
   sp->add_option("--min-steps", a->min_steps, "fewest timed steps of any tiling");
   sp->add_option("--warmup", a->warmup, "untimed steps before timing (first collider build)");

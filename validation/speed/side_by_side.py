@@ -8,7 +8,7 @@ The scene is the shear stage of a biaxial test on the state `clump2d bench speed
 (--grains grains of --series, consolidated at 1 MPa through biaxial_protocol, paper damping). The
 same state is stepped for --steps steps at the same fixed dt (the native critical_timestep x 0.5 of
 the prepared state) by the three engines, through the repository's drivers:
-  native    `clump2d run SCENE --from STATE` (OMP_NUM_THREADS=1); summary.json wall_time_s is the
+  native    `clump2d run SCENE --from STATE --threads 1`; timing.json wall_time_s is the
             stepping loop only (after setup);
   YADE      `yade -n -j1 -x validation/yade/run_case.py SCENE --state STATE` (the driver's clump
             mapping); its wall_time_s covers O.run only (the scene is built before);
@@ -162,10 +162,10 @@ def main() -> int:
         out = work / ("native" + tag)
         scene_n = work / ("scene%s.toml" % tag)
         scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        env = dict(os.environ, OMP_NUM_THREADS="1")
-        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet"], env=env)
+        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet", "--threads", "1"])
         s = json.loads((out / "summary.json").read_text())
-        return s["wall_time_s"], s["steps"], wall, cpu
+        t = json.loads((out / "timing.json").read_text())
+        return t["wall_time_s"], s["steps"], wall, cpu
 
     def yade(steps, tag):
         out = work / ("yade" + tag)

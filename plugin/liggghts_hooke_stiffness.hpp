@@ -43,7 +43,7 @@ class LiggghtsHookeStiffness final : public Engine {
  private:
   double kn_, kt_, gamma_n_, mu_, wall_mu_;
   bool limit_force_, affine_velocity_;
-  std::vector<PairContribution> scratch_;  // the threaded pass's contributions (pair_loop.hpp)
+  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

@@ -6,7 +6,7 @@
 // pair gives the grains in a PairContribution. The contributions are then added to the grains'
 // forces and torques, the contact virial and the energy sums in pair order, on one thread. On one
 // thread the two halves run fused, pair by pair (no scratch traffic); on several the kernels run
-// in parallel into a scratch array and the same additions follow in the same order: the same
+// in parallel into per-thread buffers and the same additions follow in the same order: the same
 // floating-point operations in the same order, hence the same bits for 1, 2 or N threads.
 //
 // Cost: the serial half is ~10 additions per touching pair, against ~60-100 flops, a square root
@@ -15,6 +15,10 @@
 
 #include <cstddef>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "core/math2.hpp"
 #include "core/parallel.hpp"
@@ -97,10 +101,18 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 #endif
 
 // Runs kernel(ElementPair&, PairContribution&, double& max_overlap) over scene.pairs and adds the
-// contributions in pair order. `scratch` is the law's own buffer (kept between steps: no
-// allocation per step once it has grown).
+// contributions in pair order. On several threads each takes one contiguous range of the pairs
+// (thread t of T: [n t / T, n (t+1) / T)) and keeps only the contributions that add something
+// (a force, or energy), in order, in its own buffer; the buffers are then added in thread order,
+// which is pair order. Skipping the empty ones changes no bit: they would add +0.0 to the energy
+// sums and nothing else. The first version kept one contribution per candidate pair in one shared
+// array: the serial pass then streamed 1.5 MB written by the other core every step, and two
+// threads ran 3x slower than one (1000 grains, 14.6k candidates, 1.5k touching).
+// `buffers` is the law's own scratch (capacity kept between steps: no allocation per step once
+// grown).
 template <class Kernel>
-void run_pair_pass(Scene& s, std::vector<PairContribution>& scratch, PairTotals& totals, Kernel&& kernel) {
+void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers, PairTotals& totals,
+                   Kernel&& kernel) {
   auto& pairs = s.pairs;
   const std::size_t n = pairs.size();
   const int threads = step_threads();
@@ -112,17 +124,29 @@ void run_pair_pass(Scene& s, std::vector<PairContribution>& scratch, PairTotals&
     }
     return;
   }
-  if (scratch.size() < n) scratch.resize(n);
+#ifdef _OPENMP
+  if (buffers.size() < static_cast<std::size_t>(threads)) buffers.resize(static_cast<std::size_t>(threads));
   double max_overlap = totals.max_overlap;
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_overlap)
-  for (std::ptrdiff_t i = 0; i < count; ++i) {
-    PairContribution& c = scratch[static_cast<std::size_t>(i)];
-    c = PairContribution{};
-    kernel(pairs[static_cast<std::size_t>(i)], c, max_overlap);
+  int team = 1;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    team = static_cast<int>(nt);
+    std::vector<PairContribution>& mine = buffers[t];
+    mine.clear();
+    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    for (std::size_t i = lo; i < hi; ++i) {
+      PairContribution c;
+      kernel(pairs[i], c, max_overlap);
+      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+    }
   }
   totals.max_overlap = max_overlap;
-  for (std::size_t i = 0; i < n; ++i) add_contribution(s, scratch[i], totals);
+  for (int t = 0; t < team; ++t)
+    for (const PairContribution& c : buffers[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
+#endif
 }
 
 }  // namespace clump2d

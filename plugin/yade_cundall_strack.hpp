@@ -44,7 +44,7 @@ class YadeCundallStrack final : public Engine {
  private:
   double kn_, ks_, mu_, wall_mu_;
   bool avoid_ratcheting_;
-  std::vector<PairContribution> scratch_;  // the threaded pass's contributions (pair_loop.hpp)
+  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

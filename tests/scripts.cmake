@@ -129,3 +129,16 @@ if(CLUMP2D_BUILD_BENCH AND benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/
                        ENVIRONMENT "CLUMP2D_BENCH_GRAINS=100;CLUMP2D_BENCH_CACHE=${CMAKE_BINARY_DIR}/bench_smoke/kernels"
                        PASS_REGULAR_EXPRESSION "BM_ContactLaw +[0-9.]+ us")
 endif()
+
+# `clump2d report` (issue 7) on a directory that is not a campaign's: exit 2 and one line naming the
+# path (the report itself is checked end to end by cli_campaign_tiny).
+add_test(NAME cli_report_bad_dir
+         COMMAND bash -c "out=$($<TARGET_FILE:clump2d> report ${CMAKE_BINARY_DIR}/no-such-campaign 2>&1); code=$?; echo \"$out\"; [ $code -eq 2 ] && echo \"$out\" | grep -q 'no-such-campaign: not a directory'")
+set_tests_properties(cli_report_bad_dir PROPERTIES LABELS cli)
+
+# Determinism for 1 vs 2 threads through the CLI (issue 9): the same scene run with --threads 1 and
+# --threads 2 writes byte-identical series.csv, summary.json and state snapshots (timing.json, the
+# only file that may differ, holds the wall time and the thread count).
+add_test(NAME cli_threads_byte_identical
+         COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtk); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
+set_tests_properties(cli_threads_byte_identical PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "byte-identical: [3-9] files")

@@ -13,6 +13,7 @@
 #include "compare_command.hpp"
 #include "export_command.hpp"
 #include "plot_command.hpp"
+#include "report_command.hpp"
 #include "shapes_command.hpp"
 
 using namespace clump2d;
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   register_export_command(app);
   register_compare_command(app);
   register_plot_command(app);
+  register_report_command(app);
   register_bench_command(app);
 
   CLI11_PARSE(app, argc, argv);

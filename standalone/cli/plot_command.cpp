@@ -1,14 +1,10 @@
 #include "plot_command.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "python_script.hpp"
 
 namespace clump2d {
 
@@ -27,33 +23,12 @@ void register_plot_command(CLI::App& app) {
   pl->add_option("--out", args->out, "directory for the PNGs (default: the first run directory)");
   pl->add_option("--python", args->python, "interpreter with matplotlib");
   pl->callback([args] {
-    // The script sits in the source tree (CLUMP2D_SOURCE_DIR); CLUMP2D_PLOT_SCRIPT overrides it
-    // for an installed binary.
-    const char* env = std::getenv("CLUMP2D_PLOT_SCRIPT");
-    const std::string script = env ? env : std::string(CLUMP2D_SOURCE_DIR) + "/validation/plot_run.py";
-    if (!std::filesystem::exists(script)) {
-      std::cerr << "clump2d: error: plot script not found: " << script << " (set CLUMP2D_PLOT_SCRIPT)\n";
-      throw CLI::RuntimeError(1);
-    }
-    std::vector<std::string> argv_s = {args->python, script};
-    for (const std::string& r : args->runs) argv_s.push_back(r);
+    std::vector<std::string> rest = args->runs;
     if (!args->out.empty()) {
-      argv_s.push_back("--out");
-      argv_s.push_back(args->out);
+      rest.push_back("--out");
+      rest.push_back(args->out);
     }
-    // fork/exec rather than system(): no shell, so run paths need no quoting.
-    std::vector<char*> argv;
-    for (std::string& s : argv_s) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      ::execv(argv[0], argv.data());
-      std::cerr << "clump2d: error: cannot run " << argv[0] << "\n";
-      ::_exit(127);
-    }
-    int status = 0;
-    if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      throw CLI::RuntimeError(1);
+    run_python_script(args->python, repository_script("plot_run.py", "CLUMP2D_PLOT_SCRIPT"), rest);
   });
 }
 

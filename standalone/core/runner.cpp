@@ -25,6 +25,15 @@
 namespace clump2d {
 
 namespace {
+// 3.4e-07, not std::to_string's 0.000000.
+std::string format_seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", t);
+  return b;
+}
+}  // namespace
+
+namespace {
 
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
@@ -291,7 +300,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
       if (const std::string why = blow_up_reason(s, o.kinetic); !why.empty()) {
         result.exit_code = 3;
         result.message = "numerical blow-up at step " + std::to_string(s.step) + ": " + why +
-                         "; the timestep is too large for the stiffness and masses (dt = " + std::to_string(s.dt) +
+                         "; the timestep is too large for the stiffness and masses (dt = " + format_seconds(s.dt) +
                          " s); no results written";
         break;
       }

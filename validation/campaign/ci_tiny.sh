@@ -1,6 +1,7 @@
 #!/bin/bash
 # CI end to end of the campaign workflow in its tiny configuration (40 grains, 2 % strain):
 # cases -> assemblies -> preps -> 25 runs -> comparisons -> report, then checks that
+#   * `clump2d report` writes the same report from the results directory;
 #   * every run wrote summary.json with phi_max_deg, the report has Tables 2-5 and Figures 7-14;
 #   * a second invocation has nothing to do (finished runs are not redone);
 #   * a deleted run is the only job redone;
@@ -51,6 +52,11 @@ for cond in ("p0.1", "p0.5", "p1", "p2", "p4", "mu0", "mu0.25", "mu0.75", "dampi
     assert (r / "compare" / cond / "pairs.csv").exists(), cond
 print("ci_tiny: outputs ok")
 PYEOF
+
+# The same report through the CLI (`clump2d report`, the issue's command), into another directory.
+"$CLUMP2D" report "$WORK/results" --out "$WORK/report_cli" > "$WORK/report_cli.log" 2>&1 || { cat "$WORK/report_cli.log"; fail "clump2d report failed"; }
+grep -q "Table 5" "$WORK/report_cli/report.md" || fail "clump2d report wrote no Table 5"
+[ -s "$WORK/report_cli/report.html" ] || fail "clump2d report wrote no HTML"
 
 "${SM[@]}" --cores 2 -n > "$WORK/run2.log" 2>&1 || fail "second dry run failed"
 grep -q "Nothing to be done" "$WORK/run2.log" || { cat "$WORK/run2.log"; fail "a finished workflow was planned again"; }

@@ -1,0 +1,40 @@
+#include "python_script.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace clump2d {
+
+std::string repository_script(const std::string& relative, const char* env_override) {
+  const char* env = std::getenv(env_override);
+  const std::string script = env ? env : std::string(CLUMP2D_SOURCE_DIR) + "/validation/" + relative;
+  if (!std::filesystem::exists(script)) {
+    std::cerr << "clump2d: error: script not found: " << script << " (set " << env_override << ")\n";
+    throw CLI::RuntimeError(1);
+  }
+  return script;
+}
+
+void run_python_script(const std::string& python, const std::string& script, const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s = {python, script};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : argv_s) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execv(argv[0], argv.data());
+    std::cerr << "clump2d: error: cannot run " << argv[0] << "\n";
+    ::_exit(127);
+  }
+  int status = 0;
+  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw CLI::RuntimeError(1);
+}
+
+}  // namespace clump2d

@@ -1,0 +1,19 @@
+// Runs one of the repository's Python scripts (plots, the campaign report) under Debian's
+// /usr/bin/python3.11 (the interpreter YADE and matplotlib live in), for the CLI's plot and report
+// subcommands.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace clump2d {
+
+// Path of validation/<relative> in the source tree, or $<env_override> when set (an installed
+// binary); throws CLI::RuntimeError(1) with a message when the script is missing.
+std::string repository_script(const std::string& relative, const char* env_override);
+
+// fork/exec (no shell, so paths need no quoting); throws CLI::RuntimeError(1) unless the script
+// exits 0.
+void run_python_script(const std::string& python, const std::string& script, const std::vector<std::string>& args);
+
+}  // namespace clump2d

@@ -45,11 +45,16 @@ void ContactDashpot::step(Scene& scene) {
     const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
     double dn = -2.0 * zeta_n * std::sqrt(m_eff * kn) * vn;
     if (no_tension) dn = std::max(dn, -p.normal_force);
-    const double dtf = -2.0 * zeta_t * std::sqrt(m_eff * ks) * vt;
+    const double ct = 2.0 * zeta_t * std::sqrt(m_eff * ks);
+    const double dtf = -ct * vt;
     c.damped = -((dn * vn + dtf * vt) * dt);
+    // The viscous stress answers the cell's strain rate within the same step: the stress servo
+    // needs it beside the elastic stiffness (Scene::axis_viscosity_sum).
+    c.viscosity = pair_axis_stiffness(f, 2.0 * zeta_n * std::sqrt(m_eff * kn), ct);
     set_pair_force(c, f, dn * f.n + dtf * f.t);
   });
   work = totals.damped;
+  scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
   for (const WallPair& p : scene.wall_pairs) {
     if (!p.touching) continue;
     const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));

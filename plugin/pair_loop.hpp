@@ -34,6 +34,7 @@ struct PairContribution {
   double torque_b = 0.0;    // arm_b x force, N m/m (grain b receives +torque_b)
   Vec2 branch{};            // centroid of b's image minus centroid of a, m (contact virial)
   Vec2 stiffness{};         // servo stiffness terms (kn nx^2 + ks ny^2) lx^2, (kn ny^2 + ks nx^2) ly^2, N/m
+  Vec2 viscosity{};         // the same with the dashpot coefficients cn, ct (N s/m^2): (cn nx^2 + ct ny^2) lx^2, ..., N s/m
   double elastic = 0.0;     // energy stored in the pair's springs now, J/m
   double dissipated = 0.0;  // energy the pair dissipated this step by slip or a broken bond, J/m
   double damped = 0.0;      // energy the pair's dashpot dissipated this step, J/m
@@ -48,6 +49,7 @@ struct PairTotals {
   double damped = 0.0;
   double max_overlap = 0.0;  // largest overlap / smaller radius
   Vec2 stiffness{};
+  Vec2 viscosity{};
 };
 
 // Records force f (N/m) on grain b at the frame's contact point (-f on a).
@@ -89,6 +91,8 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
   v.yy += c.force.y * c.branch.y;
   t.stiffness.x += c.stiffness.x;
   t.stiffness.y += c.stiffness.y;
+  t.viscosity.x += c.viscosity.x;
+  t.viscosity.y += c.viscosity.y;
 }
 
 // Kernels are lambdas called from two loops (serial and threaded): GCC then keeps them out of

@@ -123,3 +123,46 @@ TEST(BiaxialServo, WallBoxConsolidatesOnWallStress) {
   EXPECT_LT(sum / n, 0.005);
   EXPECT_LT(worst, 0.05);
 }
+
+// The paper pipeline (contact dashpots zeta = 0.01, global damping) at a small safety factor
+// (0.2): the stress the servo reads holds the dashpots' viscous part, which answers the rate the
+// servo sets within the same step. Sized on the elastic stiffness alone, the servo's loop gain
+// grew as 1/dt and the lateral rate alternated sign every step (found by the timestep ladder of
+// `clump2d bench accuracy`: energy error -0.097, sigma_xx stuck at 0.990 sigma0 on 1000 grains at
+// safety 0.25). With the viscous response in the servo's step (Scene::axis_viscosity_sum) the
+// lateral stress holds and the ledger closes.
+TEST(BiaxialServo, DashpotsAtSmallTimestepDoNotDriveTheServoUnstable) {
+  std::string t = case_text("small_mu05.toml");
+  replace(t, "shear_strain = 0.2", "shear_strain = 0.02");
+  replace(t, "safety = 0.5", "safety = 0.2");
+  replace(t, "[[engine]]\ntype = \"biaxial_protocol\"",
+          "[[engine]]\ntype = \"contact_dashpot\"\nzeta_n = 0.01\nzeta_t = 0.01\n\n[[engine]]\ntype = \"biaxial_protocol\"");
+  replace(t, "type = \"local_damping\"\nlambda = 0.3", "type = \"global_damping\"\nalpha = 5.0");
+  LoadedScene ls = read_scene_text(t, "<servo-dashpot>", fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "biaxial");
+  Scene& s = ls.scene;
+  setup_engines(s);
+  std::vector<long long> scratch;
+  double worst = 0.0, sum = 0.0;
+  long long shear_steps = 0;
+  while (!s.stop_requested && s.step < s.max_steps) {
+    advance(s, 1);
+    if (s.stage_index != BiaxialProtocol::Shear) continue;
+    const Observation o = observe(s, scratch);
+    if (++shear_steps <= 200) continue;  // the first steps of the stage set the rate
+    worst = std::max(worst, std::fabs(o.sxx / kSigma0 - 1.0));
+    sum += std::fabs(o.sxx / kSigma0 - 1.0);
+  }
+  ASSERT_GT(shear_steps, 1000) << "the shear stage did not run";
+  const EnergyLedger& e = s.energy;
+  const double dissipated = e.friction_dissipation + e.viscous_dissipation + e.local_damping_dissipation + e.dashpot_dissipation;
+  const double imbalance = e.initial + e.boundary_work + e.gravity_work - s.elastic_energy - s.kinetic_centred - dissipated;
+  const double scale = std::fabs(e.boundary_work) + std::fabs(s.elastic_energy) + dissipated;
+  std::printf("dashpots at safety 0.2: lateral error mean %.2e max %.2e over %lld shear steps; ledger %.2e (dashpot %.3g J/m)\n",
+              sum / static_cast<double>(shear_steps - 200), worst, shear_steps, imbalance / scale, e.dashpot_dissipation);
+  // Bounds: with the elastic-only step (checked by zeroing the viscous term) this case ran at a
+  // mean lateral error of 1.2e-2, max 3.4e-2, and the ledger was off by 2.5e-2; with the viscous
+  // response 3.9e-5, 5.6e-4 and 2.9e-5.
+  EXPECT_LT(sum / static_cast<double>(shear_steps - 200), 2e-3);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_LT(std::fabs(imbalance / scale), 1e-3);
+}

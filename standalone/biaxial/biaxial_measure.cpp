@@ -71,7 +71,11 @@ Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic) {
     // the contacts here cost 15 % of a shear step at 1000 grains.
     const double area = std::fabs(scene.cell.h.det());
     if (!(area > 0.0)) return {0.0, 0.0};
-    return {scene.axis_stiffness_sum.x / area, scene.axis_stiffness_sum.y / area};
+    // The stress change per unit strain increment over one step is elastic k plus viscous c / dt
+    // (the dashpots answer the new rate at once; Scene::axis_viscosity_sum).
+    const double inv_dt = scene.dt > 0.0 ? 1.0 / scene.dt : 0.0;
+    return {(scene.axis_stiffness_sum.x + scene.axis_viscosity_sum.x * inv_dt) / area,
+            (scene.axis_stiffness_sum.y + scene.axis_viscosity_sum.y * inv_dt) / area};
   }
   if (!box.complete()) return {0.0, 0.0};
   const double kn = scene.stiffness.kn;

@@ -69,6 +69,7 @@ void Scene::reset_forces() {
   for (Wall& w : walls) w.force = {};
   contact_virial = Mat2::zero();
   axis_stiffness_sum = {0.0, 0.0};
+  axis_viscosity_sum = {0.0, 0.0};
   elastic_energy = 0.0;
   max_overlap_ratio = 0.0;
 }

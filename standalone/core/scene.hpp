@@ -153,6 +153,12 @@ struct Scene {
   // cell area it is d(sigma_ii)/d(eps_ii) of an affine strain (biaxial_measure.hpp). Reset with
   // the forces.
   Vec2 axis_stiffness_sum{0.0, 0.0};
+  // The same sums with the contact dashpots' coefficients cn, ct (N s/m^2) in place of kn, ks, added
+  // by contact_dashpot: the viscous stress per unit strain rate of each axis times the area, N s/m.
+  // The servo sizes its step on the elastic plus this viscous response (biaxial_measure.hpp): with
+  // the elastic one alone its loop gain grew as 1/dt and the lateral rate alternated sign each step
+  // at small safety factors. Reset with the forces.
+  Vec2 axis_viscosity_sum{0.0, 0.0};
   StiffnessHint stiffness;
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
   EnergyLedger energy;

@@ -8,4 +8,4 @@ tiny: false                    # true: 40 grains, 2 % axial strain (CI); false: 
 count: 0                       # > 0: grains per assembly (scene files generated into RESULTS/cases)
 shear_strain: 0                # > 0: axial strain of the shear stage (generated scene files)
 generate_cases: false          # true: generate the scene files into RESULTS/cases even at full size
-threads_per_run: 1             # OMP_NUM_THREADS of each clump2d run (runs are also run side by side)
+threads_per_run: 1             # CLUMP2D_THREADS of each clump2d run (runs are also run side by side; results do not depend on it)

@@ -1,5 +1,7 @@
 #include "cli/compare_command.hpp"
 
+#include "cli/cli_errors.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -828,17 +830,7 @@ void register_compare_command(CLI::App& app) {
   c->add_option("--plot-script", args->plot_script, "plot script (default validation/plot_compare.py of the source tree)");
   c->callback([args] {
     int rc = 0;
-    try {
-      rc = run_compare(*args);
-    } catch (const InputError& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(2);
-    } catch (const CLI::Error&) {
-      throw;
-    } catch (const std::exception& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(2);
-    }
+    guarded([&] { rc = run_compare(*args); }, 2);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -1,5 +1,7 @@
 #include "cli/export_command.hpp"
 
+#include "cli/cli_errors.hpp"
+
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -110,7 +112,7 @@ void register_export_command(CLI::App& app) {
   ex->add_option("--out", args->out, "output JSON file (- = standard output)");
   ex->add_flag("--no-setup", args->no_setup, "do not set up the engines (dt stays as the scene gives it)");
   ex->callback([args] {
-    try {
+    guarded([&] {
       LoadedScene loaded = read_scene_file(args->scene);
       if (!args->from.empty()) load_state_file(loaded.scene, args->from, false);
       if (!args->no_setup) setup_engines(loaded.scene);
@@ -120,15 +122,7 @@ void register_export_command(CLI::App& app) {
       } else {
         write_file_atomic(args->out, text);
       }
-    } catch (const InputError& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(2);
-    } catch (const CLI::Error&) {
-      throw;
-    } catch (const std::exception& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(1);
-    }
+    });
   });
 }
 

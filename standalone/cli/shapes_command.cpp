@@ -1,5 +1,7 @@
 #include "cli/shapes_command.hpp"
 
+#include "cli/cli_errors.hpp"
+
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -30,22 +32,6 @@ struct ShapesArgs {
   std::string assembly_out;
   std::string assembly_in;
 };
-
-// Runs a subcommand body; our errors become "clump2d: error: ..." and exit code 2 (input) or 1.
-template <class F>
-void guarded(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    std::cerr << "clump2d: error: " << e.what() << "\n";
-    throw CLI::RuntimeError(2);
-  } catch (const CLI::Error&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::cerr << "clump2d: error: " << e.what() << "\n";
-    throw CLI::RuntimeError(1);
-  }
-}
 
 std::vector<std::filesystem::path> outline_list(const ShapesArgs& a) {
   std::vector<std::filesystem::path> files;

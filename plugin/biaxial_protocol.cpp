@@ -172,7 +172,7 @@ void BiaxialProtocol::setup(Scene& scene) {
     if (stage_ < 0) {
       init_specimen(scene, specimen_);
       // Starting after compaction (e.g. --from a prep state): the layer exists from the start.
-      if (start_stage_ != Compact) select_layer(scene, specimen_);
+      if (start_stage_ != Compact) select_layer(scene, specimen_, false);
       const Vec2 size = domain(scene);
       scene.strain_reference = size;
       std::fprintf(stderr, "biaxial_protocol: circular specimen R = %.4g m, d_max = %.4g m, centre (%.4g, %.4g) m%s\n",
@@ -265,7 +265,7 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   scene.stage = kStageNames[stage];
   scene.stage_index = stage;
   if (circular_ && stage > Compact && !specimen_.selected) {
-    const int n = select_layer(scene, specimen_);
+    const int n = select_layer(scene, specimen_, true);
     std::fprintf(stderr, "biaxial_protocol: circular: %d of %zu grains in the driven layer (R = %.4g m, d_max = %.4g m), "
                  "measurement radius %.4g m\n", n, scene.grains.size(), specimen_.radius, specimen_.d_max,
                  specimen_.measure_radius());

@@ -161,6 +161,7 @@ void VerletCollider::rebuild(Scene& scene) {
   // elements beyond the capped grid fall into edge cells, so distance is always checked exactly.
   new_pairs_.clear();
   const auto& grain_of = el.grain;
+  const auto& blocked = scene.grains.blocked;
   for (int a = 0; a < n; ++a) {
     const int ca = cell_of_[a];
     const int cx = ca % nx, cy = ca / nx;
@@ -177,6 +178,7 @@ void VerletCollider::rebuild(Scene& scene) {
         }
         for (int b = cell_start_[by * nx + bx]; b >= 0; b = cell_next_[b]) {
           if (b <= a || grain_of[a] == grain_of[b]) continue;
+          if (blocked[grain_of[a]] & blocked[grain_of[b]] & kBoundaryLayer) continue;  // scene.hpp
           // The cell of b holds b's wrapped position; the image that is near a is b + H*(ix, iy)
           // only if a's own reduced position is inside the cell, which wrap_grains ensures for
           // grain centroids. Elements may stick out of the cell, so test the nearest image.

@@ -184,8 +184,20 @@ struct RunRecord {
   double energy_error = 0.0;        // runner's energy_error at the end
   double eps_v_final = 0.0, eps_a_final = 0.0;
   int layer_grains = 0;
+  long long layer_contacts_at_selection = 0;  // touching pairs between two layer grains when selected
+  long long layer_pairs_later = 0;            // max over later checks of candidate pairs inside the layer
   double seconds = 0.0;
 };
+
+// Element pairs (touching only, or all candidates) whose two grains are both in the driven layer.
+long long pairs_inside_layer(const Scene& s, const CircularSpecimen& sp, bool touching_only) {
+  long long n = 0;
+  for (const ElementPair& q : s.pairs)
+    if ((!touching_only || q.touching) && sp.in_layer(s, static_cast<std::size_t>(s.elements.grain[q.a])) &&
+        sp.in_layer(s, static_cast<std::size_t>(s.elements.grain[q.b])))
+      ++n;
+  return n;
+}
 
 const RunRecord& record() {
   static RunRecord r;
@@ -217,8 +229,12 @@ const RunRecord& record() {
         Y[g] = x.y;
       }
       r.layer_grains = sp.layer_grains;
+      // The pair list is still the one this step's forces came from (the collider drops the
+      // layer's inner contacts at its next rebuild).
+      r.layer_contacts_at_selection = pairs_inside_layer(s, sp, true);
     }
     if (sp.selected && !X.empty() && s.step % 97 == 0) {
+      r.layer_pairs_later = std::max(r.layer_pairs_later, pairs_inside_layer(s, sp, false));
       for (std::size_t g = 0; g < s.grains.size(); ++g) {
         if (!sp.in_layer(s, g)) continue;
         const Vec2 want = sp.F * Vec2{X[g], Y[g]};
@@ -271,6 +287,16 @@ TEST(BiaxialCircular, OuterLayerFollowsTheStrainField) {
   const RunRecord& r = record();
   ASSERT_GT(r.shear_steps, 0);
   EXPECT_LT(r.layer_max_dev, 1e-9);
+}
+
+// Two driven grains move as prescribed whatever force they feel: their contact would only store the
+// prescribed hoop strain (eps * d of overlap; at 20 % on a 400-grain specimen it blew the run up
+// at an overlap of 1.0 r_min). The collider leaves such pairs out once the layer exists.
+TEST(BiaxialCircular, NoContactsInsideTheDrivenLayer) {
+  const RunRecord& r = record();
+  ASSERT_GT(r.shear_steps, 0);
+  EXPECT_GT(r.layer_contacts_at_selection, 0) << "the check needs a layer that had inner contacts";
+  EXPECT_EQ(r.layer_pairs_later, 0);
 }
 
 TEST(BiaxialCircular, LateralServoHoldsSigma3) {

@@ -59,20 +59,41 @@ void init_specimen(const Scene& s, CircularSpecimen& sp) {
   sp.layer_grains = 0;
 }
 
-int select_layer(Scene& s, CircularSpecimen& sp) {
+int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
   sp.sel = sp.F;
   sp.radius = outer_radius(s, sp.centre);
   const double inner = sp.radius - sp.layer * sp.d_max;
   int n = 0;
+  double grabbed_kinetic = 0.0;  // J/m
   for (std::size_t g = 0; g < s.grains.size(); ++g) {
     const double r = std::hypot(s.grains.x[g] - sp.centre.x, s.grains.y[g] - sp.centre.y);
     if (r > inner) {
-      s.grains.blocked[g] |= 3;
+      // Translation kinetic energy a grain has when the driver takes it over leaves the books
+      // (kinetic energy counts free DOFs only): the boundary takes it away.
+      if (!(s.grains.blocked[g] & 3))
+        grabbed_kinetic += 0.5 * s.grains.mass[g] * (s.grains.vx[g] * s.grains.vx[g] + s.grains.vy[g] * s.grains.vy[g]);
+      s.grains.blocked[g] |= 3 | kBoundaryLayer;
       ++n;
     } else {
-      s.grains.blocked[g] &= static_cast<std::uint8_t>(~3u);
+      s.grains.blocked[g] &= static_cast<std::uint8_t>(~(3u | kBoundaryLayer));
     }
   }
+  // Contacts inside the layer leave the simulation (scene.hpp, kBoundaryLayer): the collider drops
+  // them at its next rebuild, forced here. Their springs' energy (linear springs, the scene's kn,
+  // ks) leaves with them, through the boundary: booked as negative boundary work, as the grabbed
+  // grains' kinetic energy, so that the ledger still closes (160-grain test specimen: 0.45 and
+  // 7.8 J/m against 1280 J/m of boundary work; without the kinetic part the ledger was 1.2 % off).
+  double released = 0.0;  // J/m
+  const auto& gb = s.grains.blocked;
+  for (const ElementPair& p : s.pairs) {
+    if (!p.touching) continue;
+    const int ga = s.elements.grain[p.a], gc = s.elements.grain[p.b];
+    if (!(gb[ga] & gb[gc] & kBoundaryLayer)) continue;
+    if (s.stiffness.kn > 0.0) released += 0.5 * p.normal_force * p.normal_force / s.stiffness.kn;
+    if (s.stiffness.ks > 0.0) released += 0.5 * p.shear_force * p.shear_force / s.stiffness.ks;
+  }
+  if (book_energy) s.energy.boundary_work -= released + grabbed_kinetic;
+  s.pairs_valid = false;
   sp.selected = true;
   sp.layer_grains = n;
   return n;

@@ -51,7 +51,7 @@ struct CircularSpecimen {
     return M_PI * r * r * since_selection().det();
   }
   bool in_measurement(const Scene& s, std::size_t g) const { return norm(reference(s, g)) < measure_radius(); }
-  bool in_layer(const Scene& s, std::size_t g) const { return (s.grains.blocked[g] & 3) == 3; }
+  bool in_layer(const Scene& s, std::size_t g) const { return (s.grains.blocked[g] & kBoundaryLayer) != 0; }
 
   void save(StateWriter& w) const;
   void load(StateReader& r);
@@ -64,9 +64,13 @@ double outer_radius(const Scene& s, Vec2 centre);
 void init_specimen(const Scene& s, CircularSpecimen& sp);
 
 // Selects the outer layer in the current configuration (radius := outer radius now, sel := F):
-// blocks x and y of the layer grains, frees x and y of every other grain; rotation is left free
-// for all (see plugin/biaxial_protocol.cpp). Returns the number of layer grains.
-int select_layer(Scene& s, CircularSpecimen& sp);
+// blocks x and y of the layer grains and marks them kBoundaryLayer (no contacts among them from the
+// next collider rebuild, which it forces), frees x and y of every other grain; rotation is left
+// free for all (see plugin/biaxial_protocol.cpp). Returns the number of layer grains.
+// book_energy: mid-run, the energy that leaves with the layer (its grains' kinetic energy, its inner
+// contacts' springs) is booked as negative boundary work; false before the first step, whose
+// ledger starts from the state as it is then.
+int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy);
 
 // Sets the velocity of every layer grain to L (x - c), m/s.
 void drive_layer(Scene& s, const CircularSpecimen& sp, const Mat2& L);

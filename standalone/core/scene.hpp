@@ -23,6 +23,13 @@ namespace clump2d {
 
 class Engine;
 
+// GrainArrays::blocked bit 3: the grain belongs to a kinematically driven boundary layer (the
+// circular specimen's outer ring). Contacts between two such grains are not simulated: both move
+// as prescribed whatever force they feel, so their mutual springs only store the prescribed
+// strain (at the sides of a ring under axial compression the hoop overlap grows as eps * d,
+// ~4 mm at 20 % on 20 mm grains: more than the smaller radius) and do nothing to the specimen.
+constexpr std::uint8_t kBoundaryLayer = 8;
+
 // Per-grain state (a grain is one rigid clump of circular elements; index = grain id).
 struct GrainArrays {
   std::vector<double> x, y;           // centroid of the disc union, m
@@ -36,7 +43,7 @@ struct GrainArrays {
   std::vector<double> inv_mass;       // 1/(kg/m); 0 where translation is blocked
   std::vector<double> inv_inertia;    // 1/(kg m); 0 where rotation is blocked
   std::vector<double> area;           // m^2, exact area of the disc union (cold: solid fraction)
-  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation
+  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation, bit 3: kBoundaryLayer
   std::vector<int> first_element;     // elements of grain g are [first_element[g], first_element[g]+element_count[g])
   std::vector<int> element_count;
   std::vector<int> type;              // index into Scene::grain_type_names, -1 for a grain given element by element

@@ -24,7 +24,15 @@ Choices the paper leaves open, and what we chose (also in cases/paper/README.md)
     unit; we read them as 1/s x 1000: 5, 0.5 and 0.1 1/s. That keeps the paper's ratios and gives
     I = rate d sqrt(rho / sigma3) <= 7.3e-4 < 1e-3 for d = 23 mm (the largest case: 0.5 MPa).
   * stage 1 stops at p = 50 kPa (half the lowest sigma3) or after 500,000 steps (the paper's
-    "500,000 cycles"); friction is Table 1's mu = 0.5 in stages 1-2 of every test.
+    "500,000 cycles").
+  * friction: stages 1-2 frictionless (compact_mu = equilibrate_mu = 0), stages 3-4 at the test's
+    mu (the paper: stage 3 "in various friction coefficients"). A deviation from Table 1's mu = 0.5
+    in stages 1-2, stated because it is motivated by the paper's results: with mu = 0.5 from the
+    start our assemblies begin the shear at critical-state density (1000 grains, 1 MPa: dilation
+    at 18 % +0.3 / +1.1 / +1.5 %, phi_max 27.8 / 27.5 / 27.8 deg for high / medium / round), where
+    the paper's 5.4-7.4 % dilation at every sigma3 is that of dense packings. Frictionless
+    compaction is the usual way to a dense start (YADE's triaxial scripts). PREP_MU below; the
+    literal reading is PREP_MU = None (cases/paper/README.md, "Friction in stages 1-2").
 --tiny: 40 grains of a narrow grading (10-16 mm), coarse clumps (fidelity 0.05), 2 % axial strain, for CI.
 --count N, --shear-strain E: other sizes (e.g. 200 grains, 5 % for a quick damping check).
 --check: exit 1 when the files in --out differ from what would be written (CI keeps cases/paper
@@ -48,6 +56,7 @@ PAPER_TO_PER_SECOND = 1000.0   # our rate [1/s] = paper's number x 1000
 D_FOR_I = 0.023                # m: mean grain diameter used for the inertial-number check
 COMPACT_P = 5e4                # Pa: end of stage 1 (half the lowest sigma3)
 DAMPING = {"chosen": {"alpha": 5.0, "zeta": 0.01}, "alt": {"alpha": 0.01, "zeta": 0.05}}
+PREP_MU = 0.0                  # friction in stages 1-2 (None: Table 1's mu, the literal reading)
 
 
 def pname(p: float) -> str:
@@ -155,7 +164,10 @@ def build(out: Path, results: str, tiny: bool, count: int = 0, strain: float = 0
                                      f"compact_rate = {0.005 * PAPER_TO_PER_SECOND:g}     # 1/s (paper 0.005)",
                                      f"compact_steps = {compact_steps}   # paper: 500,000 cycles",
                                      f"compact_p = {COMPACT_P:g}          # Pa: half the lowest sigma3",
-                                     "equilibrate_unbalanced = 0.01",
+                                     "equilibrate_unbalanced = 0.01"] + (
+                                     [] if PREP_MU is None else [
+                                     f"compact_mu = {PREP_MU:g}             # stages 1-2 frictionless: a dense start (README)",
+                                     f"equilibrate_mu = {PREP_MU:g}"]) + [
                                      f"sigma0 = {COMPACT_P:g}             # token stage 3 at the compaction stress",
                                      "shear_rate = 0.05", "shear_strain = 1e-6"]))
         manifest["preps"][s] = {"scene": prep + ".toml", "state": "state_1_equilibrate.state"}

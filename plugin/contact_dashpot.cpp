@@ -34,11 +34,12 @@ void ContactDashpot::step(Scene& scene) {
   const bool no_tension = no_tension_;
   // One pair; may run on several threads (pair_loop.hpp): reads only, the contribution carries
   // the force.
-  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
-    if (!p.touching) return;
+  // The touching flag is the key's (pair_loop.hpp): the ~90 % of candidates apart cost a 16-byte read.
+  run_pair_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
+    if (!k.touching) return;
     Vec2 image;
-    const Vec2 sep = pair_separation(scene, p, image);
-    const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
+    const Vec2 sep = pair_separation(scene, k, image);
+    const PairFrame f = pair_frame(scene, k, sep, image, norm(sep));
     const double inv_sum = inv_mass(f.grain_a) + inv_mass(f.grain_b);
     if (inv_sum <= 0.0) return;
     const double m_eff = 1.0 / inv_sum;

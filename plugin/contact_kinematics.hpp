@@ -28,14 +28,17 @@ struct PairFrame {
   int grain_a, grain_b;
 };
 
-// Separation vector between the element centres (b's image minus a), m.
-inline Vec2 pair_separation(const Scene& s, const ElementPair& p, Vec2& image) {
+// Separation vector between the element centres (b's image minus a), m. P is an ElementPair or
+// its PairKey (the same a, b, image_x, image_y).
+template <class P>
+inline Vec2 pair_separation(const Scene& s, const P& p, Vec2& image) {
   image = s.image_offset(p.image_x, p.image_y);
   return Vec2{s.elements.wx[p.b] + image.x - s.elements.wx[p.a], s.elements.wy[p.b] + image.y - s.elements.wy[p.a]};
 }
 
 // Full frame of a pair whose separation is already known (distance > 0).
-inline PairFrame pair_frame(const Scene& s, const ElementPair& p, Vec2 sep, Vec2 image, double distance) {
+template <class P>
+inline PairFrame pair_frame(const Scene& s, const P& p, Vec2 sep, Vec2 image, double distance) {
   const auto& el = s.elements;
   const auto& gr = s.grains;
   PairFrame f;

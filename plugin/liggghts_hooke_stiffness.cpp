@@ -103,17 +103,21 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
   const bool limit_force = limit_force_;
 
   // One pair; may run on several threads (pair_loop.hpp): writes only its own history.
-  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
+  run_pair_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
-    const Vec2 sep = pair_separation(scene, p, image);
-    const double reach = radius[p.a] + radius[p.b];
+    const Vec2 sep = pair_separation(scene, k, image);
+    const double reach = radius[k.a] + radius[k.b];
     const double d2 = dot(sep, sep);
     if (!(d2 < reach * reach)) {  // pair_gran_base: rsq < radsum^2, else surfacesClose zeroes the history
-      p.touching = 0;
-      p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      // The record of a pair that was not touching holds no history: read or write it only when a
+      // contact ends (pair_loop.hpp: the pass streams the keys).
+      if (k.touching) {
+        k.touching = p.touching = 0;
+        p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      }
       return;
     }
-    const PairFrame f = pair_frame(scene, p, sep, image, std::sqrt(d2));
+    const PairFrame f = pair_frame(scene, k, sep, image, std::sqrt(d2));
     Vec2 v_rel = f.v_rel;
     if (remove_affine) v_rel = v_rel - scene.cell.velocity_gradient * f.branch;
     const double ma = mass[f.grain_a], mb = mass[f.grain_b];
@@ -121,7 +125,7 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
     Vec2 shear{p.shear_x, p.shear_y};
     const ContactResult r =
         hooke_stiffness(f.n, f.overlap, v_rel, m_eff, shear, kn, kt, gamma_n, mu, limit_force, dt);
-    p.touching = 1;
+    k.touching = p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;
     p.normal_force = r.fn;
@@ -129,7 +133,7 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
     c.elastic = r.elastic;
     c.dissipated = r.slip;
     c.damped = r.dashpot_work;
-    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
+    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[k.a], radius[k.b]));
     c.stiffness = pair_axis_stiffness(f, kn, kt);
     set_pair_force(c, f, r.force);
   });

@@ -67,42 +67,42 @@ void LinearSpring::run(Scene& scene) {
 
   // One pair: reads grains and elements, writes only its own history (run_pair_pass may call it
   // from several threads).
-  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
+  run_pair_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
-    const Vec2 sep = pair_separation(scene, p, image);
-    const double reach = radius[p.a] + radius[p.b];
+    const Vec2 sep = pair_separation(scene, k, image);
+    const double reach = radius[k.a] + radius[k.b];
     const double d2 = dot(sep, sep);
     const bool overlapping = d2 < reach * reach;
-    if (!overlapping && !(Cohesive && p.touching)) {
-      // Most candidates are apart: write only when a contact just ended, so the pass over the
-      // Verlet list stays read-only for them (no dirty cache lines).
-      if (p.touching) {
+    if (!overlapping && !(Cohesive && k.touching)) {
+      // Most candidates are apart: their record is not read, and written only when a contact just
+      // ended, so the pass over the Verlet list streams the keys alone for them.
+      if (k.touching) {
         // The shear spring's energy goes with the contact, no force doing work on it: dissipated.
         c.dissipated = 0.5 * p.shear_x * p.shear_x / ks;
-        p.touching = 0;
+        k.touching = p.touching = 0;
         p.shear_x = p.normal_force = p.shear_force = 0.0;
       }
       return;
     }
     const double distance = std::sqrt(d2);
-    const PairFrame f = pair_frame(scene, p, sep, image, distance);
+    const PairFrame f = pair_frame(scene, k, sep, image, distance);
     double fn = kn * f.overlap;
     if (Cohesive && fn < -cohesion) {  // the bond breaks: no force from now until it re-forms
       // The springs' energy at this separation (>= c^2 / 2 kn) is released without work: dissipated.
       c.dissipated = 0.5 * fn * fn / kn + 0.5 * p.shear_x * p.shear_x / ks;
-      p.touching = 0;
+      k.touching = p.touching = 0;
       p.shear_x = p.normal_force = p.shear_force = 0.0;
       return;
     }
     double fs = p.shear_x - ks * dot(f.v_rel, f.t) * dt;
     const double limit = mu * std::max(fn, 0.0) + cohesion;
     c.dissipated = coulomb_cap(fs, p.shear_x, limit, ks);
-    p.touching = 1;
+    k.touching = p.touching = 1;
     p.shear_x = fs;
     p.normal_force = fn;
     p.shear_force = fs;
     c.elastic = 0.5 * fn * fn / kn + 0.5 * fs * fs / ks;
-    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
+    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[k.a], radius[k.b]));
     c.stiffness = pair_axis_stiffness(f, kn, ks);
     set_pair_force(c, f, fn * f.n + fs * f.t);
   });

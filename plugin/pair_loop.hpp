@@ -104,8 +104,12 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 #define CLUMP2D_PAIR_KERNEL
 #endif
 
-// Runs kernel(ElementPair&, PairContribution&, double& max_overlap) over scene.pairs and adds the
-// contributions in pair order. On several threads each takes one contiguous range of the pairs
+// Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over scene.pairs and
+// adds the contributions in pair order. The kernel gets the pair's 16-byte key (Scene::pair_keys:
+// elements, image, touching flag) and a reference to its 64-byte record: it decides from the key
+// and the element positions whether the pair is active and reads or writes the record (history)
+// only then, so the pass streams the keys and touches the records of the ~10 % of candidates that
+// touch. A kernel that changes `touching` writes it to both. On several threads each takes one contiguous range of the pairs
 // (thread t of T: [n t / T, n (t+1) / T)) and keeps only the contributions that add something
 // (a force, or energy), in order, in its own buffer; the buffers are then added in thread order,
 // which is pair order. Skipping the empty ones changes no bit: they would add +0.0 to the energy
@@ -117,13 +121,15 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 template <class Kernel>
 void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers, PairTotals& totals,
                    Kernel&& kernel) {
-  auto& pairs = s.pairs;
-  const std::size_t n = pairs.size();
+  s.ensure_pair_keys();
+  ElementPair* const pairs = s.pairs.data();
+  PairKey* const keys = s.pair_keys.data();
+  const std::size_t n = s.pairs.size();
   const int threads = step_threads();
   if (threads <= 1 || n < kMinParallelItems) {
     for (std::size_t i = 0; i < n; ++i) {
       PairContribution c;
-      kernel(pairs[i], c, totals.max_overlap);
+      kernel(keys[i], pairs[i], c, totals.max_overlap);
       add_contribution(s, c, totals);
     }
     return;
@@ -143,7 +149,7 @@ void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers
     const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
     for (std::size_t i = lo; i < hi; ++i) {
       PairContribution c;
-      kernel(pairs[i], c, max_overlap);
+      kernel(keys[i], pairs[i], c, max_overlap);
       if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
     }
   }

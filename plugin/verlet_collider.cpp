@@ -229,6 +229,7 @@ void VerletCollider::rebuild(Scene& scene) {
     }
   }
   scene.pairs.swap(new_pairs_);
+  scene.sync_pair_keys();
 
   // Element-wall candidates.
   new_wall_pairs_.clear();

@@ -65,20 +65,24 @@ void YadeCundallStrack::step(Scene& scene) {
   const double wall_mu = scene.friction_override >= 0.0 ? scene.friction_override : wall_mu_;
 
   // One pair; may run on several threads (pair_loop.hpp): writes only its own history.
-  run_pair_pass(scene, scratch_, totals, [&](ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
+  run_pair_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
-    const Vec2 sep = pair_separation(scene, p, image);
-    const double reach = radius[p.a] + radius[p.b];
+    const Vec2 sep = pair_separation(scene, k, image);
+    const double reach = radius[k.a] + radius[k.b];
     const double d2 = dot(sep, sep);
     // YADE creates the contact when (r_a + r_b)^2 - d^2 >= 0 and erases it when delta < 0.
     if (d2 > reach * reach) {
-      p.touching = 0;
-      p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      // The record of a pair that was not touching holds no history: read or write it only when a
+      // contact ends (pair_loop.hpp: the pass streams the keys).
+      if (k.touching) {
+        k.touching = p.touching = 0;
+        p.shear_x = p.shear_y = p.normal_force = p.shear_force = 0.0;
+      }
       return;
     }
     const double distance = std::sqrt(d2);
-    const PairFrame f = pair_frame(scene, p, sep, image, distance);
-    const bool is_new = !p.touching;
+    const PairFrame f = pair_frame(scene, k, sep, image, distance);
+    const bool is_new = !k.touching;
 
     Vec2 shear{p.shear_x, p.shear_y};
     if (is_new) {
@@ -92,14 +96,14 @@ void YadeCundallStrack::step(Scene& scene) {
     Vec2 v_rel;
     if (avoid_ratcheting) {
       const int ga = f.grain_a, gb = f.grain_b;
-      const Vec2 oa{el.wx[p.a] - gr.x[ga], el.wy[p.a] - gr.y[ga]};
-      const Vec2 ob{el.wx[p.b] - gr.x[gb], el.wy[p.b] - gr.y[gb]};
+      const Vec2 oa{el.wx[k.a] - gr.x[ga], el.wy[k.a] - gr.y[ga]};
+      const Vec2 ob{el.wx[k.b] - gr.x[gb], el.wy[k.b] - gr.y[gb]};
       const Vec2 va = Vec2{gr.vx[ga], gr.vy[ga]} + spin_cross(gr.omega[ga], oa);
       const Vec2 vb = Vec2{gr.vx[gb], gr.vy[gb]} + spin_cross(gr.omega[gb], ob);
       Vec2 dv = vb - va;
       if (scene.cell.periodic) dv = dv + scene.cell.velocity_gradient * f.branch;
       const double alpha = reach / distance;
-      v_rel = alpha * dv - (gr.omega[gb] * radius[p.b] + gr.omega[ga] * radius[p.a]) * f.t;
+      v_rel = alpha * dv - (gr.omega[gb] * radius[k.b] + gr.omega[ga] * radius[k.a]) * f.t;
     } else {
       v_rel = f.v_rel;
     }
@@ -109,7 +113,7 @@ void YadeCundallStrack::step(Scene& scene) {
     const double fn = kn * std::max(f.overlap, 0.0);
     const double max_fs = mu * fn;
     c.dissipated = coulomb_rescale(shear, max_fs, ks);
-    p.touching = 1;
+    k.touching = p.touching = 1;
     p.shear_x = shear.x;
     p.shear_y = shear.y;
     p.normal_x = f.n.x;
@@ -117,7 +121,7 @@ void YadeCundallStrack::step(Scene& scene) {
     p.normal_force = fn;
     p.shear_force = dot(shear, f.t);
     c.elastic = 0.5 * fn * fn / kn + 0.5 * dot(shear, shear) / ks;
-    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[p.a], radius[p.b]));
+    max_overlap = std::max(max_overlap, f.overlap / std::min(radius[k.a], radius[k.b]));
     c.stiffness = pair_axis_stiffness(f, kn, ks);
     set_pair_force(c, f, fn * f.n + shear);
   });

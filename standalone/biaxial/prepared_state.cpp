@@ -220,6 +220,7 @@ void tile_periodic(Scene& s, int n) {
   s.grains = std::move(g);
   s.elements = std::move(el);
   s.pairs = std::move(pairs);
+  s.pairs_changed();
   s.cell.h = {s.cell.h.xx * n, s.cell.h.xy * n, s.cell.h.yx * n, s.cell.h.yy * n};
   s.cell.h_initial = s.cell.h;
   s.strain_reference = {};

@@ -62,6 +62,16 @@ void Scene::update_all_element_positions() {
   for (std::size_t g = 0; g < grains.size(); ++g) update_element_positions(g);
 }
 
+void Scene::sync_pair_keys() {
+  pair_keys.resize(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const ElementPair& p = pairs[i];
+    pair_keys[i] = PairKey{p.a, p.b, p.image_x, p.image_y, p.touching};
+  }
+  pair_keys_source_ = pairs.data();
+  pair_keys_version_ = pairs_version_;
+}
+
 void Scene::reset_forces() {
   std::fill(grains.fx.begin(), grains.fx.end(), 0.0);
   std::fill(grains.fy.begin(), grains.fy.end(), 0.0);

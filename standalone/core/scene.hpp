@@ -87,6 +87,20 @@ struct ElementPair {
   double normal_y = 0.0;            // shear vector with it, e.g. yade_cundall_strack), -
 };
 
+// The hot part of an ElementPair, 16 bytes, in a parallel array (Scene::pair_keys): what the pair
+// passes scan for every candidate. ~90 % of the candidates are apart in a dense assembly; scanning
+// these instead of the 64-byte records cuts the pass's streamed bytes by 4 (0.9 -> 0.23 MB at 1000
+// grains, 58 -> 15 MB at 64k) and the history lines are touched only for touching pairs.
+// Same fields and layout as the first 16 bytes of ElementPair; `touching` is kept equal to the
+// record's by the laws (they write both).
+struct PairKey {
+  int a = 0, b = 0;          // element indices, as ElementPair
+  std::int16_t image_x = 0;  // periodic image of b, as ElementPair
+  std::int16_t image_y = 0;
+  std::uint32_t touching = 0;
+};
+static_assert(sizeof(PairKey) == 16, "PairKey: 16 bytes, four per cache line");
+
 // An element near a wall.
 struct WallPair {
   int element = 0;
@@ -148,6 +162,20 @@ struct Scene {
   std::vector<ElementPair> pairs;
   std::vector<WallPair> wall_pairs;
   bool pairs_valid = false;  // false forces the collider to rebuild (after a restart, a wrap, ...)
+
+  // The pair passes' compact mirror of `pairs` (PairKey), rebuilt from `pairs` whenever it may be
+  // stale: the collider rebuilds it with the list; code that replaces or edits `pairs` otherwise
+  // (state loading, tiling, tests) calls pairs_changed(). As a second guard a pass also resyncs
+  // when the list's buffer or size differ from those the keys were made from
+  // (ensure_pair_keys()), so a list swapped in without the call is caught as well.
+  std::vector<PairKey> pair_keys;
+  void pairs_changed() { ++pairs_version_; }
+  void sync_pair_keys();  // O(pairs): rebuilds pair_keys from pairs
+  void ensure_pair_keys() {
+    if (pair_keys_source_ != pairs.data() || pair_keys.size() != pairs.size() ||
+        pair_keys_version_ != pairs_version_)
+      sync_pair_keys();
+  }
 
   // The sum over touching element pairs of f (on b) (x) l (branch from grain a's centroid to grain
   // b's image centroid), N m/m, accumulated by the contact law each step for the Love stress and
@@ -216,6 +244,11 @@ struct Scene {
   void reset_forces();
 
   double kinetic_energy() const;  // J/m, fluctuation translational + rotational
+
+ private:
+  std::uint64_t pairs_version_ = 0;
+  std::uint64_t pair_keys_version_ = ~std::uint64_t{0};
+  const ElementPair* pair_keys_source_ = nullptr;
 };
 
 }  // namespace clump2d

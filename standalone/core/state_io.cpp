@@ -261,6 +261,7 @@ void load_state_file(Scene& s, const std::filesystem::path& path, bool with_engi
   s.walls = std::move(walls);
   s.cell = cell;
   s.pairs = std::move(pairs);
+  s.pairs_changed();
   s.wall_pairs = std::move(wall_pairs);
   s.update_all_element_positions();
   if (with_engines) {

@@ -35,7 +35,8 @@ void ContactDashpot::step(Scene& scene) {
   // One pair; may run on several threads (pair_loop.hpp): reads only, the contribution carries
   // the force.
   // The touching flag is the key's (pair_loop.hpp): the ~90 % of candidates apart cost a 16-byte read.
-  run_pair_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
+  run_pair_pass(scene, scratch_, totals, [](const PairKey& k) CLUMP2D_PAIR_KERNEL { return k.touching != 0; },
+      [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
     if (!k.touching) return;
     Vec2 image;
     const Vec2 sep = pair_separation(scene, k, image);

@@ -23,7 +23,7 @@ class ContactDashpot final : public Engine {
  private:
   double zeta_n_, zeta_t_;
   bool no_tension_;
-  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
+  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

@@ -43,7 +43,7 @@ class LiggghtsHookeStiffness final : public Engine {
  private:
   double kn_, kt_, gamma_n_, mu_, wall_mu_;
   bool limit_force_, affine_velocity_;
-  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
+  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

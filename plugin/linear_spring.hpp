@@ -42,7 +42,7 @@ class LinearSpring final : public Engine {
 
   double kn_, ks_, mu_, wall_mu_, cohesion_;
   bool cohesive_;
-  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
+  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

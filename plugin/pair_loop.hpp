@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #ifdef _OPENMP
@@ -104,30 +105,57 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 #define CLUMP2D_PAIR_KERNEL
 #endif
 
-// Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over scene.pairs and
-// adds the contributions in pair order. The kernel gets the pair's 16-byte key (Scene::pair_keys:
-// elements, image, touching flag) and a reference to its 64-byte record: it decides from the key
-// and the element positions whether the pair is active and reads or writes the record (history)
-// only then, so the pass streams the keys and touches the records of the ~10 % of candidates that
-// touch. A kernel that changes `touching` writes it to both. On several threads each takes one contiguous range of the pairs
-// (thread t of T: [n t / T, n (t+1) / T)) and keeps only the contributions that add something
-// (a force, or energy), in order, in its own buffer; the buffers are then added in thread order,
-// which is pair order. Skipping the empty ones changes no bit: they would add +0.0 to the energy
-// sums and nothing else. The first version kept one contribution per candidate pair in one shared
-// array: the serial pass then streamed 1.5 MB written by the other core every step, and two
-// threads ran 3x slower than one (1000 grains, 14.6k candidates, 1.5k touching).
-// `buffers` is the law's own scratch (capacity kept between steps: no allocation per step once
-// grown).
-template <class Kernel>
-void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers, PairTotals& totals,
-                   Kernel&& kernel) {
+// The pass's scratch, kept by each law between steps (capacity kept: no allocation per step once
+// grown): per thread, the indices of the active pairs and the contributions.
+struct PairPassScratch {
+  std::vector<std::vector<std::uint32_t>> active;
+  std::vector<std::vector<PairContribution>> contributions;
+};
+
+// Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the pairs of
+// scene.pairs that select(const PairKey&) calls active, and adds the contributions in pair order.
+//
+// Two phases per range of pairs. select sees the pair's 16-byte key (Scene::pair_keys: elements,
+// image, touching flag) and the element positions; its verdicts are compacted into an index list
+// without a branch (idx[m] = i; m += active), so the ~10 % of active candidates, scattered through
+// the list, cost no mispredicted branch each (the dense 1000-grain state: ~2 x 1.4k per pass, tens of
+// cycles each, a third of the dashpot's pass). The kernel then runs on the active pairs only, with
+// the key and a reference to the 64-byte record (history), which it reads or writes: the pass
+// streams the keys and touches the records of the active pairs alone. A kernel that changes
+// `touching` writes it to both.
+//
+// On several threads each takes one contiguous range of the pairs (thread t of T:
+// [n t / T, n (t+1) / T)) and keeps only the contributions that add something (a force, or energy),
+// in order, in its own buffer; the buffers are then added in thread order, which is pair order.
+// Skipping the empty ones changes no bit: they would add +0.0 to the energy sums and nothing else.
+// The first version kept one contribution per candidate pair in one shared array: the serial pass
+// then streamed 1.5 MB written by the other core every step, and two threads ran 3x slower than one
+// (1000 grains, 14.6k candidates, 1.5k touching).
+template <class Select, class Kernel>
+void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
   ElementPair* const pairs = s.pairs.data();
   PairKey* const keys = s.pair_keys.data();
   const std::size_t n = s.pairs.size();
   const int threads = step_threads();
+  // Writes the active indices of [lo, hi) to the front of `active` (grown, never shrunk: no
+  // zero-filling per step) and returns their count.
+  const auto compact = [&](std::vector<std::uint32_t>& active, std::size_t lo, std::size_t hi) CLUMP2D_PAIR_KERNEL {
+    if (active.size() < hi - lo) active.resize(hi - lo);
+    std::uint32_t* const out = active.data();
+    std::size_t m = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      out[m] = static_cast<std::uint32_t>(i);
+      m += select(static_cast<const PairKey&>(keys[i])) ? 1 : 0;
+    }
+    return m;
+  };
+  if (scratch.active.empty()) scratch.active.resize(1);
   if (threads <= 1 || n < kMinParallelItems) {
-    for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::uint32_t>& active = scratch.active[0];
+    const std::size_t m = compact(active, 0, n);
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::uint32_t i = active[j];
       PairContribution c;
       kernel(keys[i], pairs[i], c, totals.max_overlap);
       add_contribution(s, c, totals);
@@ -135,7 +163,9 @@ void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers
     return;
   }
 #ifdef _OPENMP
-  if (buffers.size() < static_cast<std::size_t>(threads)) buffers.resize(static_cast<std::size_t>(threads));
+  if (scratch.active.size() < static_cast<std::size_t>(threads)) scratch.active.resize(static_cast<std::size_t>(threads));
+  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
+    scratch.contributions.resize(static_cast<std::size_t>(threads));
   double max_overlap = totals.max_overlap;
   int team = 1;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap)
@@ -144,10 +174,12 @@ void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
 #pragma omp single
     team = static_cast<int>(nt);
-    std::vector<PairContribution>& mine = buffers[t];
+    std::vector<PairContribution>& mine = scratch.contributions[t];
+    std::vector<std::uint32_t>& active = scratch.active[t];
     mine.clear();
-    const std::size_t lo = n * t / nt, hi = n * (t + 1) / nt;
-    for (std::size_t i = lo; i < hi; ++i) {
+    const std::size_t m = compact(active, n * t / nt, n * (t + 1) / nt);
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::uint32_t i = active[j];
       PairContribution c;
       kernel(keys[i], pairs[i], c, max_overlap);
       if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
@@ -155,7 +187,7 @@ void run_pair_pass(Scene& s, std::vector<std::vector<PairContribution>>& buffers
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)
-    for (const PairContribution& c : buffers[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
+    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
 #endif
 }
 

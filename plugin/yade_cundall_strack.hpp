@@ -44,7 +44,7 @@ class YadeCundallStrack final : public Engine {
  private:
   double kn_, ks_, mu_, wall_mu_;
   bool avoid_ratcheting_;
-  std::vector<std::vector<PairContribution>> scratch_;  // per thread: the threaded pass's contributions (pair_loop.hpp)
+  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
 
 }  // namespace clump2d

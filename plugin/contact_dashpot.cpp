@@ -32,27 +32,29 @@ void ContactDashpot::step(Scene& scene) {
   PairTotals totals;
   const double zeta_n = zeta_n_, zeta_t = zeta_t_;
   const bool no_tension = no_tension_;
+  // Critical damping 2 sqrt(m k) = 2 sqrt(k) sqrt(m): sqrt(kn), sqrt(ks) once per step, one square
+  // root per pair (N s/m^2 per sqrt(kg/m)).
+  const double cn_unit = 2.0 * zeta_n * std::sqrt(kn), ct_unit = 2.0 * zeta_t * std::sqrt(ks);
   // One pair; may run on several threads (pair_loop.hpp): reads only, the contribution carries
-  // the force.
-  // The touching flag is the key's (pair_loop.hpp): the ~90 % of candidates apart cost a 16-byte read.
+  // the force. Only touching pairs are active (the key's flag): the ~90 % of candidates apart cost
+  // a 16-byte read.
   run_pair_pass(scene, scratch_, totals, [](const PairKey& k) CLUMP2D_PAIR_KERNEL { return k.touching != 0; },
       [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
-    if (!k.touching) return;
     Vec2 image;
     const Vec2 sep = pair_separation(scene, k, image);
     const PairFrame f = pair_frame(scene, k, sep, image, norm(sep));
     const double inv_sum = inv_mass(f.grain_a) + inv_mass(f.grain_b);
     if (inv_sum <= 0.0) return;
-    const double m_eff = 1.0 / inv_sum;
+    const double sqrt_m = std::sqrt(1.0 / inv_sum);  // sqrt of the effective mass, sqrt(kg/m)
+    const double cn = cn_unit * sqrt_m, ct = ct_unit * sqrt_m;
     const double vn = dot(f.v_rel, f.n), vt = dot(f.v_rel, f.t);
-    double dn = -2.0 * zeta_n * std::sqrt(m_eff * kn) * vn;
+    double dn = -cn * vn;
     if (no_tension) dn = std::max(dn, -p.normal_force);
-    const double ct = 2.0 * zeta_t * std::sqrt(m_eff * ks);
     const double dtf = -ct * vt;
     c.damped = -((dn * vn + dtf * vt) * dt);
     // The viscous stress answers the cell's strain rate within the same step: the stress servo
     // needs it beside the elastic stiffness (Scene::axis_viscosity_sum).
-    c.viscosity = pair_axis_stiffness(f, 2.0 * zeta_n * std::sqrt(m_eff * kn), ct);
+    c.viscosity = pair_axis_stiffness(f, cn, ct);
     set_pair_force(c, f, dn * f.n + dtf * f.t);
   });
   work = totals.damped;

@@ -13,6 +13,7 @@
 // and a division in the kernel, so two threads still gain ~1.6x on the pass (issue 8's figures).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -115,7 +116,7 @@ struct PairPassScratch {
 // Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the pairs of
 // scene.pairs that select(const PairKey&) calls active, and adds the contributions in pair order.
 //
-// Two phases per range of pairs. select sees the pair's 16-byte key (Scene::pair_keys: elements,
+// Two phases per block of pairs (kPairBlock). select sees the pair's 16-byte key (Scene::pair_keys: elements,
 // image, touching flag) and the element positions; its verdicts are compacted into an index list
 // without a branch (idx[m] = i; m += active), so the ~10 % of active candidates, scattered through
 // the list, cost no mispredicted branch each (the dense 1000-grain state: ~2 x 1.4k per pass, tens of
@@ -131,6 +132,23 @@ struct PairPassScratch {
 // The first version kept one contribution per candidate pair in one shared array: the serial pass
 // then streamed 1.5 MB written by the other core every step, and two threads ran 3x slower than one
 // (1000 grains, 14.6k candidates, 1.5k touching).
+// The pass runs in blocks of this many keys: select over a block, then the kernel on its active
+// pairs, while the block's keys and the element lines the select read are still in L1/L2. Selecting
+// the whole list first (15 MB of keys at 64k grains) evicted them before the kernel came back to
+// the active ones (a third of the dashpot's time was those reloads).
+inline constexpr std::size_t kPairBlock = 1024;
+
+// The active records are scattered through the list (one in ~10), which the hardware prefetcher
+// does not follow; at 64k grains the list is 58 MB and each record a miss to memory. A block's
+// records are prefetched once its active list is known, before the kernel runs on them.
+inline void prefetch_for_write(const void* p) {
+#if defined(__GNUC__)
+  __builtin_prefetch(p, 1);
+#else
+  (void)p;
+#endif
+}
+
 template <class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
@@ -138,28 +156,32 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   PairKey* const keys = s.pair_keys.data();
   const std::size_t n = s.pairs.size();
   const int threads = step_threads();
-  // Writes the active indices of [lo, hi) to the front of `active` (grown, never shrunk: no
-  // zero-filling per step) and returns their count.
-  const auto compact = [&](std::vector<std::uint32_t>& active, std::size_t lo, std::size_t hi) CLUMP2D_PAIR_KERNEL {
-    if (active.size() < hi - lo) active.resize(hi - lo);
+  // Runs emit(const PairContribution&) for the active pairs of [lo, hi), in pair order, block by
+  // block; `active` is the thread's index scratch (grown once to a block: no allocation per step).
+  const auto for_active = [&](std::vector<std::uint32_t>& active, std::size_t lo, std::size_t hi, double& max_overlap,
+                              auto&& emit) CLUMP2D_PAIR_KERNEL {
+    if (active.size() < kPairBlock) active.resize(kPairBlock);
     std::uint32_t* const out = active.data();
-    std::size_t m = 0;
-    for (std::size_t i = lo; i < hi; ++i) {
-      out[m] = static_cast<std::uint32_t>(i);
-      m += select(static_cast<const PairKey&>(keys[i])) ? 1 : 0;
+    for (std::size_t b0 = lo; b0 < hi; b0 += kPairBlock) {
+      const std::size_t b1 = std::min(hi, b0 + kPairBlock);
+      std::size_t m = 0;
+      for (std::size_t i = b0; i < b1; ++i) {
+        out[m] = static_cast<std::uint32_t>(i);
+        m += select(static_cast<const PairKey&>(keys[i])) ? 1 : 0;
+      }
+      for (std::size_t j = 0; j < m; ++j) prefetch_for_write(&pairs[out[j]]);
+      for (std::size_t j = 0; j < m; ++j) {
+        const std::uint32_t i = out[j];
+        PairContribution c;
+        kernel(keys[i], pairs[i], c, max_overlap);
+        emit(c);
+      }
     }
-    return m;
   };
   if (scratch.active.empty()) scratch.active.resize(1);
   if (threads <= 1 || n < kMinParallelItems) {
-    std::vector<std::uint32_t>& active = scratch.active[0];
-    const std::size_t m = compact(active, 0, n);
-    for (std::size_t j = 0; j < m; ++j) {
-      const std::uint32_t i = active[j];
-      PairContribution c;
-      kernel(keys[i], pairs[i], c, totals.max_overlap);
-      add_contribution(s, c, totals);
-    }
+    for_active(scratch.active[0], 0, n, totals.max_overlap,
+               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
 #ifdef _OPENMP
@@ -175,15 +197,11 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
 #pragma omp single
     team = static_cast<int>(nt);
     std::vector<PairContribution>& mine = scratch.contributions[t];
-    std::vector<std::uint32_t>& active = scratch.active[t];
     mine.clear();
-    const std::size_t m = compact(active, n * t / nt, n * (t + 1) / nt);
-    for (std::size_t j = 0; j < m; ++j) {
-      const std::uint32_t i = active[j];
-      PairContribution c;
-      kernel(keys[i], pairs[i], c, max_overlap);
-      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
-    }
+    for_active(scratch.active[t], n * t / nt, n * (t + 1) / nt, max_overlap,
+               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
+                 if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+               });
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)

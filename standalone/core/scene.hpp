@@ -72,9 +72,11 @@ struct Wall {
   double friction = 0;  // unused by the core; laws read their own wall friction
 };
 
-// An element pair the collider found within interaction range (+ skin). Contiguous, 64 bytes:
-// the contact law streams through these once per step.
-struct ElementPair {
+// An element pair the collider found within interaction range (+ skin). Contiguous, 64 bytes,
+// aligned to a cache line (C++17 aligned new: the vector's buffer is 64-byte aligned) so that the
+// record of a touching pair, read and written by the laws through the pair keys, is one line and
+// not two (a 16-byte aligned buffer split 3 of 4 records across two lines).
+struct alignas(64) ElementPair {
   int a = 0, b = 0;                 // element indices, a < b, different grains
   std::int16_t image_x = 0;         // periodic image of b: separation = x_b + H*(image) - x_a
   std::int16_t image_y = 0;
@@ -100,6 +102,7 @@ struct PairKey {
   std::uint32_t touching = 0;
 };
 static_assert(sizeof(PairKey) == 16, "PairKey: 16 bytes, four per cache line");
+static_assert(sizeof(ElementPair) == 64, "ElementPair: one cache line (state files store it as bytes)");
 
 // An element near a wall.
 struct WallPair {

@@ -52,9 +52,16 @@ int Scene::add_grain(const std::vector<Circle>& world_circles, double rho, int t
 void Scene::update_element_positions(std::size_t g) {
   const double c = std::cos(grains.theta[g]), s = std::sin(grains.theta[g]);
   const int e0 = grains.first_element[g], e1 = e0 + grains.element_count[g];
+  // Centroid and array pointers in locals: through the vectors the compiler reloaded them for
+  // every element (a store to wx may alias them). Same operations, same bits.
+  const double x = grains.x[g], y = grains.y[g];
+  const double* const ox = elements.ox.data();
+  const double* const oy = elements.oy.data();
+  double* const wx = elements.wx.data();
+  double* const wy = elements.wy.data();
   for (int e = e0; e < e1; ++e) {
-    elements.wx[e] = grains.x[g] + c * elements.ox[e] - s * elements.oy[e];
-    elements.wy[e] = grains.y[g] + s * elements.ox[e] + c * elements.oy[e];
+    wx[e] = x + c * ox[e] - s * oy[e];
+    wy[e] = y + s * ox[e] + c * oy[e];
   }
 }
 

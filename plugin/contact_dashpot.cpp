@@ -35,11 +35,10 @@ void ContactDashpot::step(Scene& scene) {
   // Critical damping 2 sqrt(m k) = 2 sqrt(k) sqrt(m): sqrt(kn), sqrt(ks) once per step, one square
   // root per pair (N s/m^2 per sqrt(kg/m)).
   const double cn_unit = 2.0 * zeta_n * std::sqrt(kn), ct_unit = 2.0 * zeta_t * std::sqrt(ks);
-  // One pair; may run on several threads (pair_loop.hpp): reads only, the contribution carries
-  // the force. Only touching pairs are active (the key's flag): the ~90 % of candidates apart cost
-  // a 16-byte read.
-  run_pair_pass(scene, scratch_, totals, [](const PairKey& k) CLUMP2D_PAIR_KERNEL { return k.touching != 0; },
-      [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
+  // One touching pair; may run on several threads (pair_loop.hpp): reads only, the contribution
+  // carries the force. The pass visits the touching pairs alone (Scene::touching_pairs): the ~90 %
+  // of candidates apart cost nothing.
+  run_touching_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
     Vec2 image;
     const Vec2 sep = pair_separation(scene, k, image);
     const PairFrame f = pair_frame(scene, k, sep, image, norm(sep));

@@ -110,6 +110,7 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 // grown): per thread, the indices of the active pairs and the contributions.
 struct PairPassScratch {
   std::vector<std::vector<std::uint32_t>> active;
+  std::vector<std::vector<std::uint32_t>> touching;  // threaded pass: each range's part of Scene::touching_pairs
   std::vector<std::vector<PairContribution>> contributions;
 };
 
@@ -157,9 +158,10 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   const std::size_t n = s.pairs.size();
   const int threads = step_threads();
   // Runs emit(const PairContribution&) for the active pairs of [lo, hi), in pair order, block by
-  // block; `active` is the thread's index scratch (grown once to a block: no allocation per step).
-  const auto for_active = [&](std::vector<std::uint32_t>& active, std::size_t lo, std::size_t hi, double& max_overlap,
-                              auto&& emit) CLUMP2D_PAIR_KERNEL {
+  // block, and appends those touching after the kernel to `touched`; `active` is the thread's index
+  // scratch (grown once to a block: no allocation per step).
+  const auto for_active = [&](std::vector<std::uint32_t>& active, std::vector<std::uint32_t>& touched, std::size_t lo,
+                              std::size_t hi, double& max_overlap, auto&& emit) CLUMP2D_PAIR_KERNEL {
     if (active.size() < kPairBlock) active.resize(kPairBlock);
     std::uint32_t* const out = active.data();
     for (std::size_t b0 = lo; b0 < hi; b0 += kPairBlock) {
@@ -175,17 +177,79 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
         PairContribution c;
         kernel(keys[i], pairs[i], c, max_overlap);
         emit(c);
+        if (keys[i].touching) touched.push_back(i);
       }
     }
   };
   if (scratch.active.empty()) scratch.active.resize(1);
+  s.touching_pairs.clear();
   if (threads <= 1 || n < kMinParallelItems) {
-    for_active(scratch.active[0], 0, n, totals.max_overlap,
+    for_active(scratch.active[0], s.touching_pairs, 0, n, totals.max_overlap,
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
 #ifdef _OPENMP
   if (scratch.active.size() < static_cast<std::size_t>(threads)) scratch.active.resize(static_cast<std::size_t>(threads));
+  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
+    scratch.contributions.resize(static_cast<std::size_t>(threads));
+  if (scratch.touching.size() < static_cast<std::size_t>(threads)) scratch.touching.resize(static_cast<std::size_t>(threads));
+  double max_overlap = totals.max_overlap;
+  int team = 1;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    team = static_cast<int>(nt);
+    std::vector<PairContribution>& mine = scratch.contributions[t];
+    mine.clear();
+    scratch.touching[t].clear();
+    for_active(scratch.active[t], scratch.touching[t], n * t / nt, n * (t + 1) / nt, max_overlap,
+               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
+                 if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+               });
+  }
+  totals.max_overlap = max_overlap;
+  for (int t = 0; t < team; ++t) {
+    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
+    const auto& part = scratch.touching[static_cast<std::size_t>(t)];
+    s.touching_pairs.insert(s.touching_pairs.end(), part.begin(), part.end());
+  }
+#endif
+}
+
+// Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the touching
+// pairs alone (Scene::touching_pairs, ascending: pair order) and adds the contributions in that
+// order, as run_pair_pass with select = touching would, without scanning the keys (the dashpot:
+// 1.4k touching of 14.5k candidates at 1000 grains; 15 MB of keys at 64k). The kernel must not
+// change `touching`. Threads take contiguous ranges of the list, as run_pair_pass.
+template <class Kernel>
+void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Kernel&& kernel) {
+  s.ensure_pair_keys();
+  ElementPair* const pairs = s.pairs.data();
+  PairKey* const keys = s.pair_keys.data();
+  const std::uint32_t* const list = s.touching_pairs.data();
+  const std::size_t n = s.touching_pairs.size();
+  const int threads = step_threads();
+  // The touching pairs are scattered through the keys and records: prefetch a few ahead.
+  constexpr std::size_t ahead = 16;
+  const auto for_range = [&](std::size_t lo, std::size_t hi, double& max_overlap, auto&& emit) CLUMP2D_PAIR_KERNEL {
+    for (std::size_t j = lo; j < hi; ++j) {
+      if (j + ahead < hi) {
+        prefetch_for_write(&pairs[list[j + ahead]]);
+        prefetch_for_write(&keys[list[j + ahead]]);
+      }
+      const std::uint32_t i = list[j];
+      PairContribution c;
+      kernel(keys[i], pairs[i], c, max_overlap);
+      emit(c);
+    }
+  };
+  if (threads <= 1 || n < kMinParallelItems) {
+    for_range(0, n, totals.max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
+    return;
+  }
+#ifdef _OPENMP
   if (scratch.contributions.size() < static_cast<std::size_t>(threads))
     scratch.contributions.resize(static_cast<std::size_t>(threads));
   double max_overlap = totals.max_overlap;
@@ -198,10 +262,9 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
     team = static_cast<int>(nt);
     std::vector<PairContribution>& mine = scratch.contributions[t];
     mine.clear();
-    for_active(scratch.active[t], n * t / nt, n * (t + 1) / nt, max_overlap,
-               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
-                 if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
-               });
+    for_range(n * t / nt, n * (t + 1) / nt, max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
+      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+    });
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)

@@ -75,6 +75,9 @@ void Scene::sync_pair_keys() {
     const ElementPair& p = pairs[i];
     pair_keys[i] = PairKey{p.a, p.b, p.image_x, p.image_y, p.touching};
   }
+  touching_pairs.clear();
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (pairs[i].touching) touching_pairs.push_back(static_cast<std::uint32_t>(i));
   pair_keys_source_ = pairs.data();
   pair_keys_version_ = pairs_version_;
 }

@@ -172,6 +172,10 @@ struct Scene {
   // when the list's buffer or size differ from those the keys were made from
   // (ensure_pair_keys()), so a list swapped in without the call is caught as well.
   std::vector<PairKey> pair_keys;
+  // Indices of the pairs whose key is touching, ascending; rebuilt with the keys and by every pass
+  // that may change `touching` (run_pair_pass), so that a pass over the touching pairs alone (the
+  // contact dashpot) needs no scan of the keys.
+  std::vector<std::uint32_t> touching_pairs;
   void pairs_changed() { ++pairs_version_; }
   void sync_pair_keys();  // O(pairs): rebuilds pair_keys from pairs
   void ensure_pair_keys() {

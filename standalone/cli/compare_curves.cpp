@@ -1,0 +1,315 @@
+// The curve comparison (compare_curves.hpp): reading runs and tolerance files, resampling, metrics.
+#include "cli/compare_curves.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "core/input_error.hpp"
+#include "core/state_io.hpp"
+
+namespace clump2d::compare {
+
+namespace {
+namespace fs = std::filesystem;
+}  // namespace
+
+std::string valid_list(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol) {
+  toml::table t;
+  try {
+    t = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << e.description() << " (line " << e.source().begin.line << ")";
+    throw InputError(path, "", m.str());
+  }
+  std::vector<std::string> tol_names, cmp_names;
+  for (const TolKey& k : kTolKeys) tol_names.push_back(k.key);
+  for (const char* k : kCompareKeys) cmp_names.push_back(k);
+  for (auto&& [k, node] : t) {
+    const std::string key(k.str());
+    if (key != "tolerance" && key != "compare")
+      throw InputError(path, key, "unknown section; valid: [tolerance], [compare]");
+    if (!node.is_table()) throw InputError(path, key, "must be a table");
+  }
+  auto number = [&](const toml::node& n, const std::string& key) {
+    if (auto d = n.value<double>()) return *d;
+    throw InputError(path, key, "must be a number");
+  };
+  if (const toml::table* tt = t["tolerance"].as_table()) {
+    std::map<std::string, double> given;
+    for (auto&& [k, node] : *tt) {
+      const std::string key(k.str());
+      if (std::find(tol_names.begin(), tol_names.end(), key) == tol_names.end())
+        throw InputError(path, "tolerance." + key, "unknown key; valid: " + valid_list(tol_names));
+      const double x = number(node, "tolerance." + key);
+      if (!(x >= 0.0) || !std::isfinite(x)) throw InputError(path, "tolerance." + key, "must be finite and >= 0");
+      if (key.rfind("band_fraction", 0) == 0 && x > 1.0) throw InputError(path, "tolerance." + key, "is a fraction in [0, 1]");
+      given[key] = x;
+    }
+    for (const TolKey& k : kTolKeys)
+      if (given.count(k.key)) tol.limits.emplace_back(k.key, given[k.key]);
+  }
+  if (const toml::table* ct = t["compare"].as_table()) {
+    for (auto&& [k, node] : *ct) {
+      const std::string key(k.str()), full = "compare." + key;
+      if (std::find(cmp_names.begin(), cmp_names.end(), key) == cmp_names.end())
+        throw InputError(path, full, "unknown key; valid: " + valid_list(cmp_names));
+      const double x = number(node, full);
+      if (key == "points") {
+        if (x < 3 || x > 1e6 || x != std::floor(x)) throw InputError(path, full, "integer in [3, 1000000]");
+        set.points = static_cast<int>(x);
+      } else if (key == "dilation_strain") {
+        if (!(x > 0 && x <= 2)) throw InputError(path, full, "must be in (0, 2]");
+        set.dilation_strain = x;
+      } else if (key == "residual_window") {
+        if (!(x > 0 && x <= 2)) throw InputError(path, full, "must be in (0, 2]");
+        set.residual_window = x;
+      } else if (key == "band_sigma") {
+        if (!(x >= 0 && x <= 100)) throw InputError(path, full, "must be in [0, 100]");
+        set.band_sigma = x;
+      } else if (key == "max_strain") {
+        if (!(x > 0)) throw InputError(path, full, "must be > 0");
+        set.max_strain = x;
+      }
+    }
+  }
+  tol.given = true;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> f;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == ',') {
+      f.push_back(cur);
+      cur.clear();
+    } else if (ch != '\r') {
+      cur += ch;
+    }
+  }
+  f.push_back(cur);
+  return f;
+}
+
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0' && std::isfinite(out);
+}
+
+// Label of the engine that wrote a run: summary.json "engine" (its first word, lower case:
+// "LIGGGHTS 3.8.0 (...)" -> "liggghts"), else "yade" when "version" says yade, else "native".
+std::string engine_label(const nlohmann::json& j) {
+  auto first_word = [](std::string s) {
+    const auto p = s.find_first_of(" \t(");
+    if (p != std::string::npos) s = s.substr(0, p);
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+  };
+  if (j.contains("engine") && j["engine"].is_string() && !j["engine"].get<std::string>().empty())
+    return first_word(j["engine"].get<std::string>());
+  if (j.contains("version") && j["version"].is_string()) {
+    const std::string v = first_word(j["version"].get<std::string>());
+    if (v == "yade" || v == "liggghts") return v;
+  }
+  return "native";
+}
+
+Run load_run(const std::string& spec) {
+  Run r;
+  std::string dir = spec, label;
+  // LABEL=DIR sets the label by hand (a label has no path separator).
+  const auto eq = spec.find('=');
+  if (eq != std::string::npos && eq > 0 && spec.substr(0, eq).find('/') == std::string::npos) {
+    label = spec.substr(0, eq);
+    dir = spec.substr(eq + 1);
+  }
+  r.dir = dir;
+  const fs::path series = fs::path(dir) / "series.csv";
+  std::ifstream in(series);
+  if (!in) throw InputError(series.string(), "", "cannot open (is this a run directory?)");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(series.string(), "", "empty file");
+  const auto header = split_csv_line(line);
+  auto col = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(series.string(), name, "column missing from the header");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t ci_stage = col("stage"), ci_x = col("eps_a"), ci_v = col("eps_v"), ci_s = col("sin_phi");
+  const std::size_t need = std::max({ci_stage, ci_x, ci_v, ci_s});
+  std::vector<std::array<double, 3>> pts;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto f = split_csv_line(line);
+    if (f.size() <= need || f[ci_stage] != "shear") continue;
+    double x, s, v;
+    if (!parse_double(f[ci_x], x) || !parse_double(f[ci_s], s) || !parse_double(f[ci_v], v)) continue;
+    pts.push_back({x, s, v});
+  }
+  if (pts.size() < 2)
+    throw InputError(series.string(), "stage", "fewer than 2 rows with stage == \"shear\" and finite eps_a, sin_phi, eps_v");
+  std::stable_sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+  for (const auto& p : pts) {
+    r.c.x.push_back(p[0]);
+    r.c.s.push_back(p[1]);
+    r.c.v.push_back(p[2]);
+  }
+  nlohmann::json summary = nlohmann::json::object();
+  const fs::path sp = fs::path(dir) / "summary.json";
+  if (fs::exists(sp)) {
+    std::ifstream sj(sp);
+    try {
+      summary = nlohmann::json::parse(sj);
+    } catch (const std::exception& e) {
+      throw InputError(sp.string(), "", std::string("not valid JSON: ") + e.what());
+    }
+  }
+  r.label = label.empty() ? engine_label(summary) : label;
+  if (summary.contains("scene") && summary["scene"].is_string()) r.scene = summary["scene"].get<std::string>();
+  fs::path p(dir);
+  if (!p.has_filename()) p = p.parent_path();
+  r.name = p.filename().string();
+  if (r.name.empty() || r.name == ".") r.name = dir;
+  std::replace(r.name.begin(), r.name.end(), ',', '_');
+  return r;
+}
+
+// Linear interpolation of field f of c at eps_a = x (held constant beyond the ends).
+double interp(const Curve& c, const std::vector<double>& f, double x) {
+  if (x <= c.x.front()) return f.front();
+  if (x >= c.x.back()) return f.back();
+  const auto it = std::upper_bound(c.x.begin(), c.x.end(), x);
+  const std::size_t i = static_cast<std::size_t>(it - c.x.begin());
+  const double x0 = c.x[i - 1], x1 = c.x[i];
+  if (x1 <= x0) return f[i];
+  const double w = (x - x0) / (x1 - x0);
+  return f[i - 1] + w * (f[i] - f[i - 1]);
+}
+
+double asin_deg(double s) { return std::asin(std::clamp(s, -1.0, 1.0)) * kRad2Deg; }
+
+Scalars scalars(const Curve& c, double lo, double hi, double dil_strain, double window) {
+  Scalars r;
+  // Peak over the rows inside the range and the interpolated ends.
+  r.sin_phi_max = interp(c, c.s, lo);
+  r.eps_a_at_peak = lo;
+  for (std::size_t i = 0; i < c.x.size(); ++i)
+    if (c.x[i] >= lo && c.x[i] <= hi && c.s[i] > r.sin_phi_max) {
+      r.sin_phi_max = c.s[i];
+      r.eps_a_at_peak = c.x[i];
+    }
+  const double s_hi = interp(c, c.s, hi);
+  if (s_hi > r.sin_phi_max) {
+    r.sin_phi_max = s_hi;
+    r.eps_a_at_peak = hi;
+  }
+  r.phi_max_deg = asin_deg(r.sin_phi_max);
+  r.dilation = interp(c, c.v, dil_strain);
+  // Residual: mean sin(phi) over the rows in [hi - window, hi] (as summary.json's phi_residual_deg).
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < c.x.size(); ++i)
+    if (c.x[i] >= hi - window && c.x[i] <= hi) {
+      sum += c.s[i];
+      ++n;
+    }
+  r.phi_residual_deg = asin_deg(n ? sum / n : s_hi);
+  return r;
+}
+
+double dilation_strain_for(const Settings& set, double hi) { return hi >= set.dilation_strain ? set.dilation_strain : hi; }
+
+// Differences B - A on [lo, hi]. sd_* (optional) is the combined band half-width per grid point / k.
+Pair compare_curves(const Curve& A, const Curve& B, const Settings& set, double lo, double hi) {
+  Pair p;
+  p.lo = lo;
+  p.hi = hi;
+  p.dil_strain = dilation_strain_for(set, hi);
+  const Scalars sa = scalars(A, lo, hi, p.dil_strain, set.residual_window);
+  const Scalars sb = scalars(B, lo, hi, p.dil_strain, set.residual_window);
+  double ss = 0, smax = 0, vs = 0, vmax = 0;
+  for (int i = 0; i < set.points; ++i) {
+    const double x = lo + (hi - lo) * i / (set.points - 1);
+    const double ds = interp(B, B.s, x) - interp(A, A.s, x);
+    const double dv = interp(B, B.v, x) - interp(A, A.v, x);
+    ss += ds * ds;
+    vs += dv * dv;
+    smax = std::max(smax, std::fabs(ds));
+    vmax = std::max(vmax, std::fabs(dv));
+  }
+  p.metrics = {{"sin_phi_peak_a", sa.sin_phi_max},
+               {"sin_phi_peak_b", sb.sin_phi_max},
+               {"d_sin_phi_peak", sb.sin_phi_max - sa.sin_phi_max},
+               {"d_phi_max_deg", sb.phi_max_deg - sa.phi_max_deg},
+               {"d_eps_a_at_peak", sb.eps_a_at_peak - sa.eps_a_at_peak},
+               {"rms_d_sin_phi", std::sqrt(ss / set.points)},
+               {"max_abs_d_sin_phi", smax},
+               {"dilation_a", sa.dilation},
+               {"dilation_b", sb.dilation},
+               {"d_dilation", sb.dilation - sa.dilation},
+               {"rms_d_eps_v", std::sqrt(vs / set.points)},
+               {"max_abs_d_eps_v", vmax},
+               {"d_phi_residual_deg", sb.phi_residual_deg - sa.phi_residual_deg}};
+  return p;
+}
+
+// Checks of a pair against the tolerances. widen(metric) is added to the limit (ensembles: the
+// band), lower-bound keys (band fractions) are checked as value >= limit.
+void judge(Pair& p, const Tolerances& tol, const std::map<std::string, double>& widen) {
+  for (const auto& [key, limit] : tol.limits) {
+    const TolKey* tk = nullptr;
+    for (const TolKey& k : kTolKeys)
+      if (key == k.key) tk = &k;
+    const double v = p.metric(tk->metric);
+    const bool lower = key.rfind("band_fraction", 0) == 0;
+    if (lower && p.kind != "ensemble") continue;
+    if (std::isnan(v)) {
+      p.checks.push_back({key, v, limit, false});
+      continue;
+    }
+    if (lower) {
+      p.checks.push_back({key, v, limit, v >= limit});
+    } else {
+      const auto w = widen.find(tk->metric);
+      const double lim = limit + (w == widen.end() ? 0.0 : w->second);
+      p.checks.push_back({key, std::fabs(v), lim, std::fabs(v) <= lim});
+    }
+  }
+}
+
+std::string fmt(double x, const char* f) {
+  if (std::isnan(x)) return "";
+  char b[64];
+  std::snprintf(b, sizeof b, f, x);
+  return b;
+}
+
+std::string md_num(double x, const char* f) {
+  const std::string s = fmt(x, f);
+  return s.empty() ? "–" : s;
+}
+
+}  // namespace clump2d::compare

@@ -150,6 +150,40 @@ inline void prefetch_for_write(const void* p) {
 #endif
 }
 
+// The threaded half shared by the passes: runs range(t, T, max_overlap, keep) on a team of
+// `threads` threads (thread t of T takes its contiguous range and calls keep(c) per contribution in
+// pair order), keeps in thread t's buffer the contributions that add something (a force, or energy),
+// then adds the buffers in thread order, which is pair order. Returns the team size (0 without
+// OpenMP, where the passes never call it).
+template <class Range>
+int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads, Range&& range) {
+#ifdef _OPENMP
+  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
+    scratch.contributions.resize(static_cast<std::size_t>(threads));
+  double max_overlap = totals.max_overlap;
+  int team = 1;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap)
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    team = static_cast<int>(nt);
+    std::vector<PairContribution>& mine = scratch.contributions[t];
+    mine.clear();
+    range(t, nt, max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
+      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+    });
+  }
+  totals.max_overlap = max_overlap;
+  for (int t = 0; t < team; ++t)
+    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
+  return team;
+#else
+  (void)s, (void)scratch, (void)totals, (void)threads, (void)range;
+  return 0;
+#endif
+}
+
 template <class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
@@ -188,34 +222,16 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
-#ifdef _OPENMP
   if (scratch.active.size() < static_cast<std::size_t>(threads)) scratch.active.resize(static_cast<std::size_t>(threads));
-  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
-    scratch.contributions.resize(static_cast<std::size_t>(threads));
   if (scratch.touching.size() < static_cast<std::size_t>(threads)) scratch.touching.resize(static_cast<std::size_t>(threads));
-  double max_overlap = totals.max_overlap;
-  int team = 1;
-#pragma omp parallel num_threads(threads) reduction(max : max_overlap)
-  {
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    team = static_cast<int>(nt);
-    std::vector<PairContribution>& mine = scratch.contributions[t];
-    mine.clear();
+  const int team = run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     scratch.touching[t].clear();
-    for_active(scratch.active[t], scratch.touching[t], n * t / nt, n * (t + 1) / nt, max_overlap,
-               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
-                 if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
-               });
-  }
-  totals.max_overlap = max_overlap;
+    for_active(scratch.active[t], scratch.touching[t], n * t / nt, n * (t + 1) / nt, max_overlap, keep);
+  });
   for (int t = 0; t < team; ++t) {
-    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
     const auto& part = scratch.touching[static_cast<std::size_t>(t)];
     s.touching_pairs.insert(s.touching_pairs.end(), part.begin(), part.end());
   }
-#endif
 }
 
 // Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the touching
@@ -249,27 +265,9 @@ void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, K
     for_range(0, n, totals.max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
-#ifdef _OPENMP
-  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
-    scratch.contributions.resize(static_cast<std::size_t>(threads));
-  double max_overlap = totals.max_overlap;
-  int team = 1;
-#pragma omp parallel num_threads(threads) reduction(max : max_overlap)
-  {
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    team = static_cast<int>(nt);
-    std::vector<PairContribution>& mine = scratch.contributions[t];
-    mine.clear();
-    for_range(n * t / nt, n * (t + 1) / nt, max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
-      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
-    });
-  }
-  totals.max_overlap = max_overlap;
-  for (int t = 0; t < team; ++t)
-    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
-#endif
+  run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
+    for_range(n * t / nt, n * (t + 1) / nt, max_overlap, keep);
+  });
 }
 
 }  // namespace clump2d

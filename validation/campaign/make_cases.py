@@ -144,7 +144,7 @@ def build(out: Path, results: str, tiny: bool, count: int = 0, strain: float = 0
     compact_steps = 200000 if tiny else 500000
     manifest = {"tiny": tiny, "count": count or (40 if tiny else 1000), "results": results, "shear_strain": shear_strain, "cases": [], "preps": {},
                 "assemblies": {}, "damping": DAMPING, "rate_mapping": f"1/s = paper x {PAPER_TO_PER_SECOND:g}",
-                "d_for_inertial_number_m": D_FOR_I}
+                "d_for_inertial_number_m": D_FOR_I, "prep_mu": PREP_MU}
     for s in SERIES:
         gen = s == "high"
         name = f"assembly_{s}"

@@ -224,7 +224,12 @@ def main(argv):
              + (f" (missing: {', '.join(missing)})" if missing else "") + ". "
              "Shear stage only; φ_max = asin(max sin φ_mob); dilation = ε_v at ε_a = 18 % (Tables 3, 5). "
              "Periodic cell (the paper used a circular specimen; see below). Parameters are Table 1's, "
-             "damping and rates as cases/paper/README.md states; nothing is tuned to the paper's values.")
+             "damping and rates as cases/paper/README.md states" +
+             (f", with one stated deviation: friction {res.manifest['prep_mu']:g} in stages 1-2 (compaction, "
+              "equilibrium), for the dense start the paper's dilation shows (Table 1's mu = 0.5 there left "
+              "the assemblies at critical density; cases/paper/README.md, \"Friction in stages 1-2\")"
+              if res.manifest.get("prep_mu") is not None else "; Table 1's friction in every stage") +
+             ". Nothing is fitted to the paper's values.")
     if small:
         intro += (f" **{'TINY' if tiny else 'SMALL'} configuration: {count} grains, "
                   f"{100 * res.manifest.get('shear_strain', 0.2):g} % axial strain — the numbers are not comparable "

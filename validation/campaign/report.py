@@ -293,10 +293,12 @@ def main(argv):
     blocks.append(("h2", "Per-condition comparisons"))
     blocks.append(("p", "High/medium/round at each condition: " + ", ".join(
         f"[{c}](../compare/{c}/compare.md)" for c in [f"p{p}" for p in PRESSURES] + ["mu0", "mu0.25", "mu0.75"]) + "."))
-    blocks.append(("h2", "Not done yet"))
-    blocks.append(("p", "The circular specimen with a strain-rate-driven outer layer (the paper's boundary) is not "
-                   "implemented; every run here is a periodic cell. The full 1000-grain campaign has to be run "
-                   "(about 9-10 CPU-hours, estimated); a tiny report is what CI makes."))
+    blocks.append(("h2", "Boundary"))
+    blocks.append(("p", "Every run here is a periodic cell. The paper's circular specimen (outer layer driven by "
+                   "the strain-rate field, interior Love stress) is `biaxial_protocol boundary = \"circular\"`; "
+                   "one pressure of it beside the periodic cell (400 grains) is in cases/paper/README.md, "
+                   "\"Boundary\". The whole 1000-grain campaign at fidelity 0.02 is about 2.5 CPU-hours; a tiny "
+                   "report is what CI makes."))
 
     md, body = "", ""
     for b in blocks:

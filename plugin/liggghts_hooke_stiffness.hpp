@@ -37,6 +37,7 @@ class LiggghtsHookeStiffness final : public Engine {
   explicit LiggghtsHookeStiffness(ParamValues p);
   static std::vector<ParamSpec> param_specs();
   const char* type() const override { return "liggghts_hooke_stiffness"; }
+  ShearHistory shear_history() const override { return ShearHistory::vector_on_b; }
   void setup(Scene& scene) override;
   void step(Scene& scene) override;
 

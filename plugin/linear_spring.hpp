@@ -33,6 +33,7 @@ class LinearSpring final : public Engine {
   explicit LinearSpring(ParamValues p);
   static std::vector<ParamSpec> param_specs();
   const char* type() const override { return "linear_spring"; }
+  ShearHistory shear_history() const override { return ShearHistory::scalar_along_t; }
   void setup(Scene& scene) override;
   void step(Scene& scene) override;
 

@@ -107,11 +107,22 @@ inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t)
 #endif
 
 // The pass's scratch, kept by each law between steps (capacity kept: no allocation per step once
-// grown): per thread, the indices of the active pairs and the contributions.
+// grown): per thread, the indices of the active pairs, the thread's part of the touching list and
+// its contributions. One slot per thread, each on its own cache lines: with the three vectors'
+// headers of both threads packed in one line, every push_back of one thread (it stores the end
+// pointer) invalidated the other core's copy, and two threads ran the 1000-grain pass 2x slower
+// than one (the vectors' contents were never shared: this was the headers alone).
+struct alignas(64) PairThreadScratch {
+  std::vector<std::uint32_t> active;
+  std::vector<std::uint32_t> touching;  // threaded pass: this range's part of Scene::touching_pairs
+  std::vector<PairContribution> contributions;
+};
 struct PairPassScratch {
-  std::vector<std::vector<std::uint32_t>> active;
-  std::vector<std::vector<std::uint32_t>> touching;  // threaded pass: each range's part of Scene::touching_pairs
-  std::vector<std::vector<PairContribution>> contributions;
+  std::vector<PairThreadScratch> threads;  // C++17 aligned new: each slot 64-byte aligned
+  PairThreadScratch& slot(std::size_t t) {
+    if (threads.size() <= t) threads.resize(t + 1);
+    return threads[t];
+  }
 };
 
 // Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the pairs of
@@ -158,8 +169,7 @@ inline void prefetch_for_write(const void* p) {
 template <class Range>
 int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads, Range&& range) {
 #ifdef _OPENMP
-  if (scratch.contributions.size() < static_cast<std::size_t>(threads))
-    scratch.contributions.resize(static_cast<std::size_t>(threads));
+  scratch.slot(static_cast<std::size_t>(threads) - 1);  // all slots exist before the team starts
   double max_overlap = totals.max_overlap;
   int team = 1;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap)
@@ -168,7 +178,7 @@ int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
 #pragma omp single
     team = static_cast<int>(nt);
-    std::vector<PairContribution>& mine = scratch.contributions[t];
+    std::vector<PairContribution>& mine = scratch.threads[t].contributions;
     mine.clear();
     range(t, nt, max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
       if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
@@ -176,7 +186,7 @@ int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)
-    for (const PairContribution& c : scratch.contributions[static_cast<std::size_t>(t)]) add_contribution(s, c, totals);
+    for (const PairContribution& c : scratch.threads[static_cast<std::size_t>(t)].contributions) add_contribution(s, c, totals);
   return team;
 #else
   (void)s, (void)scratch, (void)totals, (void)threads, (void)range;
@@ -215,21 +225,19 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
       }
     }
   };
-  if (scratch.active.empty()) scratch.active.resize(1);
   s.touching_pairs.clear();
   if (threads <= 1 || n < kMinParallelItems) {
-    for_active(scratch.active[0], s.touching_pairs, 0, n, totals.max_overlap,
+    for_active(scratch.slot(0).active, s.touching_pairs, 0, n, totals.max_overlap,
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
-  if (scratch.active.size() < static_cast<std::size_t>(threads)) scratch.active.resize(static_cast<std::size_t>(threads));
-  if (scratch.touching.size() < static_cast<std::size_t>(threads)) scratch.touching.resize(static_cast<std::size_t>(threads));
   const int team = run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
-    scratch.touching[t].clear();
-    for_active(scratch.active[t], scratch.touching[t], n * t / nt, n * (t + 1) / nt, max_overlap, keep);
+    PairThreadScratch& mine = scratch.threads[t];
+    mine.touching.clear();
+    for_active(mine.active, mine.touching, n * t / nt, n * (t + 1) / nt, max_overlap, keep);
   });
   for (int t = 0; t < team; ++t) {
-    const auto& part = scratch.touching[static_cast<std::size_t>(t)];
+    const auto& part = scratch.threads[static_cast<std::size_t>(t)].touching;
     s.touching_pairs.insert(s.touching_pairs.end(), part.begin(), part.end());
   }
 }

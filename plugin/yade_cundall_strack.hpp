@@ -38,6 +38,7 @@ class YadeCundallStrack final : public Engine {
   explicit YadeCundallStrack(ParamValues p);
   static std::vector<ParamSpec> param_specs();
   const char* type() const override { return "yade_cundall_strack"; }
+  ShearHistory shear_history() const override { return ShearHistory::vector_on_b; }
   void setup(Scene& scene) override;
   void step(Scene& scene) override;
 

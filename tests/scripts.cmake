@@ -119,7 +119,7 @@ add_test(NAME cli_bench_speed_smoke
                  --warmup 20 --min-steps 20 --cache ${CMAKE_BINARY_DIR}/bench_smoke/speed
                  --out ${CMAKE_BINARY_DIR}/bench_smoke/speed.csv)
 set_tests_properties(cli_bench_speed_smoke PROPERTIES LABELS cli TIMEOUT 120
-                     PASS_REGULAR_EXPRESSION "high +2 +400 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9.e+-]+ +1 +[0-9]+ +[0-9]+ +[0-9]+")
+                     PASS_REGULAR_EXPRESSION "high +spatial +2 +400 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9.e+-]+ +1 +[0-9]+ +[0-9]+ +[0-9]+")
 # (The bench targets are defined after this file is included: test for what creates them.)
 find_package(benchmark QUIET)
 if(CLUMP2D_BUILD_BENCH AND benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/bench_kernels.cpp)

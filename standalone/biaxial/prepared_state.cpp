@@ -11,6 +11,7 @@
 #include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "core/runner.hpp"
+#include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "shapes/assembly.hpp"
 
@@ -148,8 +149,7 @@ std::filesystem::path prepared_state(const BenchCase& c, const std::filesystem::
 
 void tile_periodic(Scene& s, int n) {
   if (n <= 1) return;
-  bool scalar_shear = false;
-  for (const auto& e : s.engines) scalar_shear = scalar_shear || std::string(e->type()) == "linear_spring";
+  const bool scalar_shear = shear_history_is_scalar(s);
   if (!s.cell.periodic) throw std::invalid_argument("tile_periodic needs a periodic cell");
   const std::size_t G = s.grains.size(), E = s.elements.size();
   const int copies = n * n;
@@ -198,20 +198,7 @@ void tile_periodic(Scene& s, int n) {
         q.b = p.b + (bi + n * bj) * static_cast<int>(E);
         q.image_x = static_cast<std::int16_t>(floor_div(ti, n));
         q.image_y = static_cast<std::int16_t>(floor_div(tj, n));
-        if (q.a > q.b) {
-          // Seen from the other element the image and the normal change sign. A shear history kept
-          // as a vector (force on b) changes sign too; one kept as a scalar along t = perp(n)
-          // (linear_spring) does not: the force on the new b and t both flip. So does shear_force.
-          std::swap(q.a, q.b);
-          q.image_x = static_cast<std::int16_t>(-q.image_x);
-          q.image_y = static_cast<std::int16_t>(-q.image_y);
-          if (!scalar_shear) {
-            q.shear_x = -q.shear_x;
-            q.shear_y = -q.shear_y;
-          }
-          q.normal_x = -q.normal_x;
-          q.normal_y = -q.normal_y;
-        }
+        if (q.a > q.b) flip_pair(q, scalar_shear);  // keeps a < b (scene.hpp)
         pairs.push_back(q);
       }
   std::sort(pairs.begin(), pairs.end(), [](const ElementPair& x, const ElementPair& y) {
@@ -238,10 +225,11 @@ std::string shear_scene_toml(const BenchCase& c, double shear_strain, long long 
   return t.str();
 }
 
-LoadedScene shear_scene(const BenchCase& c, const std::filesystem::path& state_file, int tiles) {
+LoadedScene shear_scene(const BenchCase& c, const std::filesystem::path& state_file, int tiles, bool spatial_order) {
   LoadedScene loaded = read_scene_text(shear_scene_toml(c, 2.0, 1000), "<bench shear " + c.key() + ">", CLUMP2D_SOURCE_DIR);
   load_state_file(loaded.scene, state_file, false);
   tile_periodic(loaded.scene, tiles);
+  if (spatial_order) order_grains_spatially(loaded.scene);
   setup_engines(loaded.scene);
   return loaded;
 }

@@ -61,8 +61,9 @@ std::filesystem::path bench_high_assembly(const BenchCase& c, const std::filesys
 
 // A scene ready to step the shear stage from the prepared state: the case's engines with
 // start_stage = shear, the mechanical state loaded, tiled `tiles` x `tiles` (1 = as prepared), and
-// the engines set up. The protocol shears without stopping (shear_strain = 2).
-LoadedScene shear_scene(const BenchCase& c, const std::filesystem::path& state_file, int tiles);
+// the engines set up. The protocol shears without stopping (shear_strain = 2). spatial_order: the
+// grains are renumbered in Morton order after the tiling (order_grains_spatially, core/spatial_order.hpp).
+LoadedScene shear_scene(const BenchCase& c, const std::filesystem::path& state_file, int tiles, bool spatial_order = false);
 
 // The text shear_scene reads: one placeholder grain (a state file replaces it: `clump2d run --from`
 // or load_state_file) and the case's engines starting at the shear stage.

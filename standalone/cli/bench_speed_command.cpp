@@ -68,6 +68,9 @@ struct SpeedArgs {
   int grains = 1000;
   std::vector<int> tiles{1, 2, 4, 8};
   std::vector<int> threads{1};
+  // Grain numbering of the timed state: as_built (the preparation's, tiled copy by copy) or spatial
+  // (Morton order after the tiling, core/spatial_order.hpp; what `[scene] grain_order` gives a run).
+  std::vector<std::string> orders{"spatial"};
   long long steps = 2000;   // timed steps at tiles = 1; larger tilings take steps / tiles^2 (at least min_steps)
   long long min_steps = 50;
   long long warmup = 100;
@@ -79,7 +82,7 @@ struct SpeedArgs {
 };
 
 struct SpeedRow {
-  std::string series;
+  std::string series, order;
   int tiles = 1, threads = 1;
   std::size_t grains = 0, elements = 0, contacts = 0, candidates = 0;
   double dt = 0, wall = 0, cpu = 0, rss = 0;
@@ -95,7 +98,7 @@ void run_speed(const SpeedArgs& a) {
   std::fflush(stdout);
   auto log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
   std::vector<SpeedRow> rows;
-  const char* header = "%-7s %6s %8s %9s %9s %9s %10s %3s %7s %5s %11s %11s %9s %9s %9s %10s %9s\n";
+  const char* header = "%-7s %-8s %6s %8s %9s %9s %9s %10s %3s %7s %5s %11s %11s %9s %9s %9s %10s %9s\n";
   bool header_done = false;
   for (const std::string& series : a.series) {
     BenchCase c;
@@ -107,9 +110,10 @@ void run_speed(const SpeedArgs& a) {
     c.max_circles = a.max_circles;
     const std::filesystem::path state = prepared_state(c, a.cache, log);
     for (int tiles : a.tiles)
+      for (const std::string& order : a.orders)
       for (int threads : a.threads) {
         const int in_force = bench_set_threads(threads);
-        LoadedScene loaded = shear_scene(c, state, tiles);
+        LoadedScene loaded = shear_scene(c, state, tiles, order == "spatial");
         Scene& s = loaded.scene;
         advance(s, a.warmup);  // first collider build, caches warm
         const long long steps = std::max(a.min_steps, a.steps / (static_cast<long long>(tiles) * tiles));
@@ -133,6 +137,7 @@ void run_speed(const SpeedArgs& a) {
         r.cpu = bench_cpu_seconds() - c0;
         r.series = series;
         r.tiles = tiles;
+        r.order = order;
         r.threads = in_force;
         r.grains = s.grains.size();
         r.elements = s.elements.size();
@@ -143,13 +148,13 @@ void run_speed(const SpeedArgs& a) {
         r.rss = bench_peak_rss_mib();
         rows.push_back(r);
         if (!header_done) {
-          std::printf(header, "series", "tiles", "grains", "elements", "contacts", "cand.", "dt_s", "thr", "steps",
+          std::printf(header, "series", "order", "tiles", "grains", "elements", "contacts", "cand.", "dt_s", "thr", "steps",
                       "rebld", "ns/step_cpu", "ns/step_wal", "ns/el_cpu", "ns/el_wal", "ns/ct_cpu", "steps/s", "peak_MiB");
           header_done = true;
         }
         const double ns_cpu = 1e9 * r.cpu / steps, ns_wall = 1e9 * r.wall / steps;
-        std::printf("%-7s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %5lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
-                    series.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, r.rebuilds, ns_cpu,
+        std::printf("%-7s %-8s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %5lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
+                    series.c_str(), order.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, r.rebuilds, ns_cpu,
                     ns_wall, ns_cpu / r.elements, ns_wall / r.elements, r.contacts ? ns_cpu / r.contacts : 0.0,
                     steps / r.wall, r.rss);
         std::fflush(stdout);
@@ -157,7 +162,7 @@ void run_speed(const SpeedArgs& a) {
   }
   if (a.out.empty()) return;
   std::ostringstream csv;
-  csv << "series,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,collider_rebuilds,wall_s,cpu_s,ns_per_step_wall,"
+  csv << "series,order,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,collider_rebuilds,wall_s,cpu_s,ns_per_step_wall,"
          "ns_per_step_cpu,ns_per_element_step_wall,ns_per_element_step_cpu,ns_per_contact_step_wall,"
          "ns_per_contact_step_cpu,steps_per_s_wall,peak_rss_MiB\n";
   nlohmann::ordered_json j;
@@ -169,11 +174,11 @@ void run_speed(const SpeedArgs& a) {
     const double nw = 1e9 * r.wall / r.steps, nc = 1e9 * r.cpu / r.steps;
     const double ct = r.contacts ? static_cast<double>(r.contacts) : 1.0;
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
-                  r.series.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
+    std::snprintf(line, sizeof line, "%s,%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
+                  r.series.c_str(), r.order.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
                   r.rebuilds, r.wall, r.cpu, nw, nc, nw / r.elements, nc / r.elements, nw / ct, nc / ct, r.steps / r.wall, r.rss);
     csv << line;
-    j["rows"].push_back({{"series", r.series}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
+    j["rows"].push_back({{"series", r.series}, {"order", r.order}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
                          {"contacts", r.contacts}, {"candidate_pairs", r.candidates}, {"dt_s", r.dt},
                          {"threads", r.threads}, {"steps", r.steps}, {"collider_rebuilds", r.rebuilds}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
                          {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / r.elements},
@@ -200,6 +205,9 @@ void register_bench_command(CLI::App& app) {
   sp->add_option("--grains", a->grains, "grains of the prepared assembly (paper: 1000)");
   sp->add_option("--tiles", a->tiles, "tilings n of the prepared cell (n x n copies: 1,2,4,8 = 1k, 4k, 16k, 64k grains)")->delimiter(',');
   sp->add_option("--threads", a->threads, "thread counts of the step to time (results are identical for any count)")->delimiter(',');
+  sp->add_option("--order", a->orders, "grain numbering of the timed state: spatial (Morton order after the tiling) and/or as_built")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"spatial", "as_built"}));
   sp->add_option("--steps", a->steps, "timed steps at tiles = 1 (steps / tiles^2 for larger tilings)");
   sp->add_option("--min-steps", a->min_steps, "fewest timed steps of any tiling");
   sp->add_option("--warmup", a->warmup, "untimed steps before timing (first collider build)");

@@ -16,6 +16,11 @@ struct Observation;
 class StateWriter;
 class StateReader;
 
+// scalar_along_t: a scalar along t = perp(n) (linear_spring); turned round, the force on the new b
+// and t both flip, so the scalar does not. vector_on_b: the force on b as a vector (the YADE and
+// LIGGGHTS laws); it changes sign.
+enum class ShearHistory { none, scalar_along_t, vector_on_b };
+
 class Engine {
  public:
   explicit Engine(ParamValues params) : params_(std::move(params)) {}
@@ -41,6 +46,11 @@ class Engine {
   // columns), area, sxx, syy, sxy, sxx_wall, syy_wall, solid_fraction. Returns true if it did;
   // observe() then derives eps_*, p, q and sin_phi from them. Called per output row, not per step.
   virtual bool refine_observation(const Scene&, Observation&) const { return false; }
+
+  // How a contact law keeps an element pair's tangential history (ElementPair::shear_x/y), which
+  // code that turns a pair round (a <-> b, to keep a < b after renumbering or tiling) must know:
+  // see flip_pair (scene.hpp). Engines without a pair history answer none.
+  virtual ShearHistory shear_history() const { return ShearHistory::none; }
 
   const ParamValues& params() const { return params_; }
 

@@ -1,6 +1,8 @@
 #include "core/scene.hpp"
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <stdexcept>
 
 #include "core/engine.hpp"
@@ -80,6 +82,29 @@ void Scene::sync_pair_keys() {
     if (pairs[i].touching) touching_pairs.push_back(static_cast<std::uint32_t>(i));
   pair_keys_source_ = pairs.data();
   pair_keys_version_ = pairs_version_;
+}
+
+void flip_pair(ElementPair& p, bool scalar_shear_history) {
+  std::swap(p.a, p.b);
+  p.image_x = static_cast<std::int16_t>(-p.image_x);
+  p.image_y = static_cast<std::int16_t>(-p.image_y);
+  if (!scalar_shear_history) {
+    p.shear_x = -p.shear_x;
+    p.shear_y = -p.shear_y;
+  }
+  p.normal_x = -p.normal_x;
+  p.normal_y = -p.normal_y;
+}
+
+bool shear_history_is_scalar(const Scene& s) {
+  int scalar = 0, vector = 0;
+  for (const auto& e : s.engines) {
+    scalar += e->shear_history() == ShearHistory::scalar_along_t ? 1 : 0;
+    vector += e->shear_history() == ShearHistory::vector_on_b ? 1 : 0;
+  }
+  if (scalar > 0 && vector > 0)
+    throw std::invalid_argument("the listed contact laws keep the tangential history in different conventions: pairs cannot be renumbered");
+  return scalar > 0;
 }
 
 void Scene::reset_forces() {

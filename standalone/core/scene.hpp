@@ -104,6 +104,18 @@ struct PairKey {
 static_assert(sizeof(PairKey) == 16, "PairKey: 16 bytes, four per cache line");
 static_assert(sizeof(ElementPair) == 64, "ElementPair: one cache line (state files store it as bytes)");
 
+// Turns pair p round (a <-> b) as code that renumbers elements must to keep a < b: seen from the
+// other element the periodic image and the normal change sign; the tangential history does if the
+// scene's law keeps it as a vector force on b, not if it keeps a scalar along t = perp(n) (then the
+// force on the new b and t both flip). shear_force (along t) keeps its sign either way.
+void flip_pair(ElementPair& p, bool scalar_shear_history);
+
+struct Scene;
+// The convention of the scene's contact laws (Engine::shear_history): true if one is
+// listed that keeps a scalar history. Throws std::invalid_argument if the listed laws disagree
+// (a renumbering could not keep both histories).
+bool shear_history_is_scalar(const Scene& s);
+
 // An element near a wall.
 struct WallPair {
   int element = 0;

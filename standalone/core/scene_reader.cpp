@@ -9,6 +9,7 @@
 #include "core/input_error.hpp"
 #include "core/registry.hpp"
 #include "core/sha256.hpp"
+#include "core/spatial_order.hpp"
 #include "geometry/disc_union.hpp"
 #include "shapes/assembly.hpp"
 
@@ -27,6 +28,9 @@ std::vector<ParamSpec> scene_section_specs() {
       integer("progress_interval", 0, 0, 9.2e18, "steps between plain progress lines off a terminal (0 = every 10 %)"),
       boolean("snapshots", true, "write VTK + state snapshots at the end of each stage"),
       boolean("allow_initial_overlap", false, "accept grains that overlap at step 0 (else an error)"),
+      choice("grain_order", "as_given", {"as_given", "spatial"},
+             "grain ids: as_given (the order of [[grain]] then [assembly]) or spatial (renumbered in Morton order "
+             "of the centroids: faster pair passes on large assemblies; a state loaded with --from keeps its own)"),
   };
 }
 
@@ -293,6 +297,7 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
     }
   }
 
+  if (sp.string("grain_order") == "spatial") order_grains_spatially(s);  // no engines or pairs yet
   s.update_all_element_positions();
   if (!sp.boolean("allow_initial_overlap")) {
     int ga = -1, gb = -1;

@@ -57,7 +57,7 @@ void Leapfrog::step(Scene& scene) {
   block_sums_.assign(4 * blocks, 0.0);
   const bool has_prev = has_prev_;
   double* prev = prev_.data();
-  const int threads = scene.elements.size() >= kMinParallelItems ? step_threads() : 1;
+  const int threads = scene.elements.size() >= min_parallel_items() ? step_threads() : 1;
   const std::ptrdiff_t block_count = static_cast<std::ptrdiff_t>(blocks);
 #pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
   for (std::ptrdiff_t k = 0; k < block_count; ++k) {

@@ -226,7 +226,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
     }
   };
   s.touching_pairs.clear();
-  if (threads <= 1 || n < kMinParallelItems) {
+  if (threads <= 1 || n < min_parallel_items()) {
     for_active(scratch.slot(0).active, s.touching_pairs, 0, n, totals.max_overlap,
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
@@ -269,7 +269,7 @@ void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, K
       emit(c);
     }
   };
-  if (threads <= 1 || n < kMinParallelItems) {
+  if (threads <= 1 || n < min_parallel_items()) {
     for_range(0, n, totals.max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }

@@ -57,7 +57,7 @@ bool VerletCollider::needs_rebuild(const Scene& scene) const {
                                 strain.yy * strain.yy);
   double max_d = 0.0;
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-  const int threads = scene.elements.size() >= kMinParallelItems ? step_threads() : 1;
+  const int threads = scene.elements.size() >= min_parallel_items() ? step_threads() : 1;
   // max is exact in any order: the result does not depend on the thread count.
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d) if (threads > 1)
   for (std::ptrdiff_t i = 0; i < count; ++i) {

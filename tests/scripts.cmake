@@ -140,5 +140,5 @@ set_tests_properties(cli_report_bad_dir PROPERTIES LABELS cli)
 # --threads 2 writes byte-identical series.csv, summary.json and state snapshots (timing.json, the
 # only file that may differ, holds the wall time and the thread count).
 add_test(NAME cli_threads_byte_identical
-         COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtk); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
+         COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE CLUMP2D_MIN_PARALLEL_ITEMS=2048 $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtk); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
 set_tests_properties(cli_threads_byte_identical PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "byte-identical: [3-9] files")

@@ -6,8 +6,8 @@
 // differences grow chaotically in a dense assembly.
 //
 // Each scene is large enough (400 clumps, ~3800 elements, > 2048 candidate pairs) for the threaded
-// paths to run (below kMinParallelItems they run serially, which would make the test vacuous: it
-// asserts the sizes), and goes through the stages that matter: a fast compaction into a jammed
+// paths to run once the threshold is lowered to 2048 (below min_parallel_items() they run serially,
+// which would make the test vacuous: it asserts the sizes), and goes through the stages that matter: a fast compaction into a jammed
 // packing (300 1/s, jammed within the 2500 steps: the test asserts the contact count) with
 // friction, dashpots, cohesion, both dampings and the protocol.
 #include <gtest/gtest.h>
@@ -23,6 +23,9 @@
 
 namespace clump2d {
 namespace {
+
+// The threshold the threaded paths run above in these tests (the default, 65536, exceeds the scene).
+constexpr std::size_t kTestParallelItems = 2048;
 
 std::string scene_text(const std::string& law) {
   return "[scene]\nsteps = 1000000\nseed = 3\ndensity = 2000.0\n"
@@ -60,6 +63,7 @@ std::uint64_t bits(double v) {
 
 Fingerprint run(const std::string& law, int threads, long long steps) {
   set_step_threads(threads);
+  set_min_parallel_items(kTestParallelItems);
   LoadedScene loaded = test::load(scene_text(law));
   Scene& s = loaded.scene;
   setup_engines(s);
@@ -88,8 +92,8 @@ void expect_thread_independent(const std::string& law) {
   const long long steps = 2500;
   const Fingerprint one = run(law, 1, steps);
   // The threaded paths only run above the size threshold: a smaller scene would test nothing.
-  ASSERT_GE(one.pair_count, kMinParallelItems);
-  ASSERT_GE(one.element_count, kMinParallelItems);
+  ASSERT_GE(one.pair_count, kTestParallelItems);
+  ASSERT_GE(one.element_count, kTestParallelItems);
   // ... and a gas would exercise little: the fast compaction (300 1/s) jams the packing (~1800
   // touching pairs on ~3800 elements, 4+ contacts per grain).
   ASSERT_GE(one.touching, one.element_count / 3) << "too few contacts for a meaningful check";

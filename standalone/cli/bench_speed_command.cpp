@@ -71,6 +71,7 @@ struct SpeedArgs {
   // Grain numbering of the timed state: as_built (the preparation's, tiled copy by copy) or spatial
   // (Morton order after the tiling, core/spatial_order.hpp; what `[scene] grain_order` gives a run).
   std::vector<std::string> orders{"spatial"};
+  long long min_parallel = -1;  // loops shorter than this stay serial (core/parallel.hpp); -1 = the default
   long long steps = 2000;   // timed steps at tiles = 1; larger tilings take steps / tiles^2 (at least min_steps)
   long long min_steps = 50;
   long long warmup = 100;
@@ -91,7 +92,9 @@ struct SpeedRow {
 
 void run_speed(const SpeedArgs& a) {
   const std::string prov = bench_provenance();
+  if (a.min_parallel >= 0) set_min_parallel_items(static_cast<std::size_t>(a.min_parallel));
   std::printf("clump2d bench speed: %s\n", prov.c_str());
+  std::printf("threaded loops from %zu items (elements or candidate pairs; fewer run on one thread)\n", min_parallel_items());
   std::printf("state: %d grains prepared through biaxial_protocol to the end of consolidation (cache %s), "
               "timed in the shear stage; damping %s\n",
               a.grains, a.cache.c_str(), a.damping.c_str());
@@ -208,6 +211,9 @@ void register_bench_command(CLI::App& app) {
   sp->add_option("--order", a->orders, "grain numbering of the timed state: spatial (Morton order after the tiling) and/or as_built")
       ->delimiter(',')
       ->check(CLI::IsMember({"spatial", "as_built"}));
+  sp->add_option("--min-parallel", a->min_parallel,
+                 "loops over fewer items (elements, candidate pairs) run on one thread (default 65536, core/parallel.hpp)")
+      ->check(CLI::NonNegativeNumber);
   sp->add_option("--steps", a->steps, "timed steps at tiles = 1 (steps / tiles^2 for larger tilings)");
   sp->add_option("--min-steps", a->min_steps, "fewest timed steps of any tiling");
   sp->add_option("--warmup", a->warmup, "untimed steps before timing (first collider build)");

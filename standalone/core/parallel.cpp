@@ -27,7 +27,21 @@ std::atomic<int>& threads_setting() {
   return n;
 }
 
+std::atomic<std::size_t>& min_items_setting() {
+  static std::atomic<std::size_t> n{[] {
+    const char* env = std::getenv("CLUMP2D_MIN_PARALLEL_ITEMS");
+    if (env == nullptr || *env == '\0') return std::size_t{65536};
+    const long long v = std::atoll(env);
+    return v >= 0 ? static_cast<std::size_t>(v) : std::size_t{65536};
+  }()};
+  return n;
+}
+
 }  // namespace
+
+std::size_t min_parallel_items() { return min_items_setting().load(std::memory_order_relaxed); }
+
+void set_min_parallel_items(std::size_t n) { min_items_setting().store(n); }
 
 bool openmp_available() {
 #ifdef _OPENMP

@@ -17,7 +17,7 @@
 // (Z-order) curve was tried first: its neighbours are near on average but heavy-tailed (across the
 // top-level quadrant boundary they are N/2 apart), and on a 400-grain tiled state the mean index
 // distance of touching grains only halved (50 -> 26); at 64k the step went from 50 to 44 ns per
-// element-step, against ... with bands (docs/speed.md).
+// element-step, against 35 with bands (docs/speed.md).
 //
 // Grain ids change: every output written after the renumbering (state files, VTK, per-grain data)
 // uses the new ids, consistently. Hence it is an explicit choice (`[scene] grain_order = "spatial"`,

@@ -4,15 +4,18 @@
 //
 //   build/bin/bench_kernels [--benchmark_min_time=0.5s] [--benchmark_filter=Contact]
 //   environment: CLUMP2D_BENCH_CACHE (default bench_cache), CLUMP2D_BENCH_GRAINS (default 1000),
-//                CLUMP2D_BENCH_SERIES (default high), CLUMP2D_BENCH_TILES (default 1), OMP_NUM_THREADS
+//                CLUMP2D_BENCH_SERIES (default high), CLUMP2D_BENCH_TILES (default 1),
+//                CLUMP2D_BENCH_ORDER (spatial, the default of `bench speed`, or as_built)
 //
 // The state is prepared on first use (minutes for 1000 grains) and reused from the cache after.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "biaxial/prepared_state.hpp"
 #include "core/engine.hpp"
@@ -39,7 +42,8 @@ Scene& state() {
     c.grains = std::atoi(env_or("CLUMP2D_BENCH_GRAINS", "1000").c_str());
     const auto file = prepared_state(c, env_or("CLUMP2D_BENCH_CACHE", "bench_cache"),
                                      [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); });
-    loaded = std::make_unique<LoadedScene>(shear_scene(c, file, std::atoi(env_or("CLUMP2D_BENCH_TILES", "1").c_str())));
+    loaded = std::make_unique<LoadedScene>(shear_scene(c, file, std::atoi(env_or("CLUMP2D_BENCH_TILES", "1").c_str()),
+                                                       env_or("CLUMP2D_BENCH_ORDER", "spatial") == "spatial"));
     advance(loaded->scene, 20);
   }
   return loaded->scene;
@@ -76,6 +80,17 @@ void BM_ContactLaw(benchmark::State& st) {
   for (auto _ : st) {
     s.reset_forces();
     law->step(s);
+    benchmark::ClobberMemory();
+  }
+  counters(st, s);
+}
+
+// The contact dashpots' pass over the touching pairs (after the law marked them).
+void BM_ContactDashpot(benchmark::State& st) {
+  Scene& s = state();
+  Engine* dashpot = engine(s, "contact_dashpot");
+  for (auto _ : st) {
+    dashpot->step(s);
     benchmark::ClobberMemory();
   }
   counters(st, s);
@@ -125,12 +140,30 @@ void BM_ElementPositions(benchmark::State& st) {
   counters(st, s);
 }
 
+// The machine's memory bandwidth, for reading the large-N figures: a STREAM-style triad
+// a = b + s c over three 32 MiB arrays (far beyond any cache), bytes_per_second = 3 x 8 B per index
+// (the write-allocate read of a not counted, as STREAM does not).
+void BM_StreamTriad(benchmark::State& st) {
+  const std::size_t n = std::size_t{4} << 20;  // 4 Mi doubles = 32 MiB per array
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  for (auto _ : st) {
+    double* const pa = a.data();
+    const double* const pb = b.data();
+    const double* const pc = c.data();
+    for (std::size_t i = 0; i < n; ++i) pa[i] = pb[i] + 3.0 * pc[i];
+    benchmark::ClobberMemory();
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(3 * n * sizeof(double)));
+}
+
 BENCHMARK(BM_FullStep)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ContactLaw)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ContactDashpot)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColliderRebuild)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ColliderCheck)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Leapfrog)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ElementPositions)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamTriad)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

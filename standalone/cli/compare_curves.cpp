@@ -19,6 +19,7 @@
 #include <toml++/toml.h>
 #include <vector>
 
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/state_io.hpp"
 
@@ -95,21 +96,6 @@ void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol
     }
   }
   tol.given = true;
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cur;
-  for (char ch : line) {
-    if (ch == ',') {
-      f.push_back(cur);
-      cur.clear();
-    } else if (ch != '\r') {
-      cur += ch;
-    }
-  }
-  f.push_back(cur);
-  return f;
 }
 
 bool parse_double(const std::string& s, double& out) {

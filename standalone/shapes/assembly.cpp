@@ -10,6 +10,8 @@
 
 #include "core/input_error.hpp"
 #include "shapes/assembly_circle.hpp"
+#include "shapes/assembly_csv.hpp"
+#include "shapes/assembly_overlap.hpp"
 #include "shapes/shape_library.hpp"
 
 namespace clump2d {
@@ -261,121 +263,6 @@ GrainType scaled_type(const BaseShape& b, const Options& o, double deq) {
   return t;
 }
 
-// Cell grid over the periodic cell / box for neighbour queries.
-class Grid {
- public:
-  Grid(double lx, double ly, double min_cell, std::size_t expected) : lx_(lx), ly_(ly) {
-    nx_ = std::max(1, static_cast<int>(lx / min_cell));
-    ny_ = std::max(1, static_cast<int>(ly / min_cell));
-    // Keep the number of cells proportionate to the grains (64k grains, tiny cells otherwise).
-    while (static_cast<double>(nx_) * ny_ > 4.0 * static_cast<double>(expected) + 16) {
-      nx_ = std::max(1, nx_ / 2);
-      ny_ = std::max(1, ny_ / 2);
-    }
-    cells_.resize(static_cast<std::size_t>(nx_) * ny_);
-  }
-  int cx(double x) const { return std::clamp(static_cast<int>(std::floor(x / lx_ * nx_)), 0, nx_ - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor(y / ly_ * ny_)), 0, ny_ - 1); }
-  void insert(int id, double x, double y) { cells_[static_cast<std::size_t>(cy(y)) * nx_ + cx(x)].push_back(id); }
-  template <class F>
-  void neighbours(double x, double y, bool periodic, F&& f) const {
-    int i0 = cx(x), j0 = cy(y);
-    int rx = nx_ >= 3 ? 1 : nx_, ry = ny_ >= 3 ? 1 : ny_;
-    // With fewer than 3 cells in a direction every cell is a neighbour; visit each once.
-    std::vector<int> is, js;
-    if (nx_ < 3) for (int i = 0; i < nx_; ++i) is.push_back(i);
-    else for (int d = -rx; d <= rx; ++d) {
-      int i = i0 + d;
-      if (periodic) i = (i + nx_) % nx_;
-      else if (i < 0 || i >= nx_) continue;
-      is.push_back(i);
-    }
-    if (ny_ < 3) for (int j = 0; j < ny_; ++j) js.push_back(j);
-    else for (int d = -ry; d <= ry; ++d) {
-      int j = j0 + d;
-      if (periodic) j = (j + ny_) % ny_;
-      else if (j < 0 || j >= ny_) continue;
-      js.push_back(j);
-    }
-    for (int j : js)
-      for (int i : is)
-        for (int id : cells_[static_cast<std::size_t>(j) * nx_ + i]) f(id);
-  }
-  double cell_w() const { return lx_ / nx_; }
-  double cell_h() const { return ly_ / ny_; }
-
- private:
-  double lx_, ly_;
-  int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> cells_;
-};
-
-struct Placed {
-  double x, y, angle;
-};
-
-void world(const GrainType& t, const Placed& p, std::vector<Circle>& out) {
-  out.clear();
-  const double c = std::cos(p.angle), s = std::sin(p.angle);
-  for (const Circle& ci : t.circles) out.push_back({p.x + c * ci.x - s * ci.y, p.y + s * ci.x + c * ci.y, ci.r});
-}
-
-// Largest overlap depth between two circle sets, the second shifted by (dx, dy); <= 0 if apart.
-double pair_depth(const std::vector<Circle>& a, const std::vector<Circle>& b, double dx, double dy) {
-  double depth = -std::numeric_limits<double>::infinity();
-  for (const Circle& p : a)
-    for (const Circle& q : b) {
-      double ex = q.x + dx - p.x, ey = q.y + dy - p.y, rr = p.r + q.r;
-      double d2 = ex * ex + ey * ey;
-      if (d2 < rr * rr) depth = std::max(depth, rr - std::sqrt(d2));
-    }
-  return depth;
-}
-
-double wall_depth(const std::vector<Circle>& a, double lx, double ly) {
-  double d = -std::numeric_limits<double>::infinity();
-  for (const Circle& c : a)
-    d = std::max({d, c.r - c.x, c.x + c.r - lx, c.r - c.y, c.y + c.r - ly});
-  return d;
-}
-
-double min_image(double d, double l) { return d - l * std::round(d / l); }
-
-OverlapCount count_overlaps_impl(const std::vector<GrainType>& types, const std::vector<Placed>& grains,
-                                 const std::vector<int>& type_of, double lx, double ly, bool periodic) {
-  OverlapCount oc;
-  double rmax = 0;
-  for (int t : type_of) rmax = std::max(rmax, types[t].bounding_radius);
-  Grid grid(lx, ly, 2 * rmax, grains.size());
-  for (std::size_t i = 0; i < grains.size(); ++i) grid.insert(static_cast<int>(i), grains[i].x, grains[i].y);
-  std::vector<Circle> wa, wb;
-  for (std::size_t i = 0; i < grains.size(); ++i) {
-    const GrainType& ti = types[type_of[i]];
-    world(ti, grains[i], wa);
-    if (!periodic && wall_depth(wa, lx, ly) > 0) ++oc.wall_hits;
-    grid.neighbours(grains[i].x, grains[i].y, periodic, [&](int j) {
-      if (j <= static_cast<int>(i)) return;
-      const GrainType& tj = types[type_of[j]];
-      double dx = grains[j].x - grains[i].x, dy = grains[j].y - grains[i].y;
-      double sx = 0, sy = 0;
-      if (periodic) {
-        sx = min_image(dx, lx) - dx;
-        sy = min_image(dy, ly) - dy;
-      }
-      double ddx = dx + sx, ddy = dy + sy;
-      double reach = ti.bounding_radius + tj.bounding_radius;
-      if (ddx * ddx + ddy * ddy >= reach * reach) return;
-      world(tj, grains[j], wb);
-      double d = pair_depth(wa, wb, sx, sy);
-      if (d > 0) {
-        ++oc.pairs;
-        oc.max_depth = std::max(oc.max_depth, d);
-      }
-    });
-  }
-  return oc;
-}
-
 std::vector<Placed> placed_of(const Assembly& a) {
   std::vector<Placed> p;
   for (const PlacedGrain& g : a.grains) p.push_back({g.x, g.y, g.angle});
@@ -478,89 +365,6 @@ class TypeCache {
   std::map<std::pair<std::string, double>, int> index_;
 };
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-struct SavedGrain {
-  int type = 0;
-  std::string shape, series;
-  double x = 0, y = 0, angle = 0, scale = 1;
-};
-
-struct SavedGrains {
-  double cell_x = 0, cell_y = 0;
-  std::string boundary = "periodic", series;
-  std::vector<SavedGrain> grains;
-};
-
-SavedGrains read_grains_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open assembly file");
-  SavedGrains s;
-  std::string line;
-  std::vector<std::string> header;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    if (line[0] == '#') {
-      std::istringstream kv(line.substr(1));
-      std::string tok;
-      while (kv >> tok) {
-        auto eq = tok.find('=');
-        if (eq == std::string::npos) continue;
-        std::string k = tok.substr(0, eq), v = tok.substr(eq + 1);
-        if (k == "cell_x_m") s.cell_x = std::stod(v);
-        if (k == "cell_y_m") s.cell_y = std::stod(v);
-        if (k == "boundary") s.boundary = v;
-        if (k == "series") s.series = v;
-      }
-      continue;
-    }
-    std::vector<std::string> f = split_csv(line);
-    if (header.empty()) {
-      header = f;
-      continue;
-    }
-    if (f.size() != header.size())
-      throw InputError(file.string(), "", "line " + std::to_string(lineno) + ": " + std::to_string(f.size()) +
-                                              " fields, header has " + std::to_string(header.size()));
-    SavedGrain g;
-    try {
-      for (std::size_t c = 0; c < f.size(); ++c) {
-        const std::string& h = header[c];
-        if (h == "type") g.type = std::stoi(f[c]);
-        else if (h == "shape") g.shape = f[c];
-        else if (h == "series") g.series = f[c];
-        else if (h == "x_m") g.x = std::stod(f[c]);
-        else if (h == "y_m") g.y = std::stod(f[c]);
-        else if (h == "angle_rad") g.angle = std::stod(f[c]);
-        else if (h == "scale") g.scale = std::stod(f[c]);
-      }
-    } catch (const std::exception&) {
-      throw InputError(file.string(), "", "line " + std::to_string(lineno) + ": malformed number");
-    }
-    s.grains.push_back(g);
-  }
-  for (const char* need : {"type", "shape", "x_m", "y_m", "angle_rad", "scale"})
-    if (std::find(header.begin(), header.end(), need) == header.end())
-      throw InputError(file.string(), "", std::string("missing column '") + need + "'");
-  if (!(s.cell_x > 0 && s.cell_y > 0)) throw InputError(file.string(), "", "missing '# cell_x_m=... cell_y_m=...' line");
-  return s;
-}
-
 Options read_options(const Context& ctx, const toml::table& t) {
   Options o;
   o.shapes_dir_text = t.get("shapes_dir") ? get_string(ctx, t, "shapes_dir") : o.shapes_dir_text;
@@ -662,13 +466,13 @@ void apply_overlap_rule(const Context& ctx, const Options& o, Assembly& a) {
   a.report.expansion = s;
 }
 
-double solid_fraction(const Assembly& a) {
+}  // namespace
+
+double assembly_solid_fraction(const Assembly& a) {
   double area = 0;
   for (const PlacedGrain& g : a.grains) area += a.types[g.type].area;
   return a.cell_x * a.cell_y > 0 ? area / (a.cell_x * a.cell_y) : 0.0;
 }
-
-}  // namespace
 
 std::vector<Circle> world_circles(const Assembly& a, std::size_t i) {
   std::vector<Circle> out;
@@ -679,102 +483,6 @@ std::vector<Circle> world_circles(const Assembly& a, std::size_t i) {
 
 OverlapCount count_overlaps(const Assembly& a) {
   return count_overlaps_impl(a.types, placed_of(a), types_of(a), a.cell_x, a.cell_y, a.boundary == "periodic");
-}
-
-std::filesystem::path types_file_for(const std::filesystem::path& grains_file) {
-  std::filesystem::path p = grains_file;
-  std::string stem = p.stem().string();
-  return p.replace_filename(stem + ".types.csv");
-}
-
-Assembly read_assembly_csv(const std::filesystem::path& file, const std::string& scene_file) {
-  SavedGrains s = read_grains_file(file);
-  Assembly a;
-  a.cell_x = s.cell_x;
-  a.cell_y = s.cell_y;
-  a.boundary = s.boundary;
-  a.series = s.series;
-  std::filesystem::path tf = types_file_for(file);
-  std::ifstream in(tf);
-  if (!in) throw InputError(scene_file.empty() ? tf.string() : scene_file, "", "cannot open the types file '" + tf.string() + "'");
-  std::string line;
-  std::vector<std::string> header;
-  int lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> f = split_csv(line);
-    if (header.empty()) {
-      header = f;
-      if (header.size() != 13) throw InputError(tf.string(), "", "unexpected header (want 13 columns)");
-      continue;
-    }
-    if (f.size() != 13) throw InputError(tf.string(), "", "line " + std::to_string(lineno) + ": want 13 fields");
-    try {
-      int id = std::stoi(f[0]);
-      if (id == static_cast<int>(a.types.size())) {
-        GrainType t;
-        t.name = f[1];
-        t.shape = f[2];
-        t.series = f[3];
-        t.outline_file = f[4];
-        t.fidelity = std::stod(f[5]);
-        t.min_radius = std::stod(f[6]);
-        t.max_circles = std::stoi(f[7]);
-        t.scale = std::stod(f[8]);
-        a.types.push_back(t);
-      } else if (id != static_cast<int>(a.types.size()) - 1) {
-        throw InputError(tf.string(), "", "line " + std::to_string(lineno) + ": types must be numbered 0, 1, ... in order");
-      }
-      a.types.back().circles.push_back({std::stod(f[10]), std::stod(f[11]), std::stod(f[12])});
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      throw InputError(tf.string(), "", "line " + std::to_string(lineno) + ": malformed field");
-    }
-  }
-  for (GrainType& t : a.types) {
-    UnionProperties u = disc_union_properties(t.circles);
-    t.area = u.area;
-    t.equivalent_diameter = equivalent_diameter(u.area);
-    for (const Circle& c : t.circles) t.bounding_radius = std::max(t.bounding_radius, std::hypot(c.x, c.y) + c.r);
-  }
-  for (const SavedGrain& g : s.grains) {
-    if (g.type < 0 || g.type >= static_cast<int>(a.types.size()))
-      throw InputError(file.string(), "", "grain refers to type " + std::to_string(g.type) + " not in " + tf.string());
-    a.grains.push_back({g.type, g.x, g.y, g.angle});
-  }
-  a.report.solid_fraction = solid_fraction(a);
-  return a;
-}
-
-void write_assembly_csv(const Assembly& a, const std::filesystem::path& file) {
-  std::ostringstream g;
-  g.precision(17);
-  g << "# clump2d assembly v1: one row per grain; world centroid (disc-union centroid) in m, angle in rad\n"
-    << "# cell_x_m=" << a.cell_x << " cell_y_m=" << a.cell_y << " boundary=" << a.boundary << " series=" << a.series
-    << " grains=" << a.grains.size() << " types=" << a.types.size() << "\n"
-    << "# types and circles: " << types_file_for(file).filename().string() << "\n"
-    << "grain,type,shape,series,x_m,y_m,angle_rad,scale,d_eq_m\n";
-  for (std::size_t i = 0; i < a.grains.size(); ++i) {
-    const PlacedGrain& p = a.grains[i];
-    const GrainType& t = a.types[p.type];
-    g << i << "," << p.type << "," << t.shape << "," << t.series << "," << p.x << "," << p.y << "," << p.angle << ","
-      << t.scale << "," << t.equivalent_diameter << "\n";
-  }
-  std::ostringstream t;
-  t.precision(17);
-  t << "# clump2d grain types: one row per circle, body frame (origin at the disc-union centroid), m\n"
-    << "type,name,shape,series,outline_file,fidelity,min_radius,max_circles,scale,circle,x_m,y_m,r_m\n";
-  for (std::size_t k = 0; k < a.types.size(); ++k) {
-    const GrainType& ty = a.types[k];
-    for (std::size_t c = 0; c < ty.circles.size(); ++c)
-      t << k << "," << ty.name << "," << ty.shape << "," << ty.series << "," << ty.outline_file << "," << ty.fidelity
-        << "," << ty.min_radius << "," << ty.max_circles << "," << ty.scale << "," << c << "," << ty.circles[c].x
-        << "," << ty.circles[c].y << "," << ty.circles[c].r << "\n";
-  }
-  write_file_atomic(types_file_for(file), t.str());
-  write_file_atomic(file, g.str());
 }
 
 Assembly build_assembly(const toml::table& table, const std::filesystem::path& scene_dir, const std::string& scene_file) {
@@ -850,7 +558,7 @@ Assembly build_assembly(const toml::table& table, const std::filesystem::path& s
       }
     }
   }
-  a.report.solid_fraction = solid_fraction(a);
+  a.report.solid_fraction = assembly_solid_fraction(a);
   if (table.get("save")) {
     std::filesystem::path out = get_string(ctx, table, "save");
     if (out.is_relative()) out = scene_dir / out;

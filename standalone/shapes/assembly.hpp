@@ -93,4 +93,7 @@ OverlapCount count_overlaps(const Assembly& a);
 // World-frame circles of grain i.
 std::vector<Circle> world_circles(const Assembly& a, std::size_t i);
 
+// Sum of the grains' disc-union areas over the cell area (0 without a cell).
+double assembly_solid_fraction(const Assembly& a);
+
 }  // namespace clump2d

@@ -105,10 +105,7 @@ void LiggghtsHookeStiffness::step(Scene& scene) {
   // One pair; may run on several threads (pair_loop.hpp): writes only its own history.
   run_pair_pass(scene, scratch_, totals, [&](const PairKey& k) CLUMP2D_PAIR_KERNEL {
     // Active: overlapping (pair_gran_base: rsq < radsum^2), or touching at the last step.
-    Vec2 image;
-    const Vec2 sep = pair_separation(scene, k, image);
-    const double reach = radius[k.a] + radius[k.b];
-    return (dot(sep, sep) < reach * reach) | (k.touching != 0);
+    return overlapping_or_touching(scene, k);
   },
       [&](PairKey& k, ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;

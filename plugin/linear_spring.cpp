@@ -69,10 +69,7 @@ void LinearSpring::run(Scene& scene) {
   // from several threads).
   run_pair_pass(scene, scratch_, totals, [&](const PairKey& k) CLUMP2D_PAIR_KERNEL {
     // Active: overlapping, or touching at the last step (a contact to end, or a cohesive bond).
-    Vec2 image;
-    const Vec2 sep = pair_separation(scene, k, image);
-    const double reach = radius[k.a] + radius[k.b];
-    return (dot(sep, sep) < reach * reach) | (k.touching != 0);
+    return overlapping_or_touching(scene, k);
   },
       [&](PairKey& k, ElementPair& p, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
     Vec2 image;

@@ -73,6 +73,18 @@ inline Vec2 pair_axis_stiffness(const PairFrame& fr, double kn, double ks) {
   return {(kn * nx2 + ks * ny2) * fr.branch.x * fr.branch.x, (kn * ny2 + ks * nx2) * fr.branch.y * fr.branch.y};
 }
 
+// The select of the spring laws: a pair is active while its elements overlap (centre distance
+// below r_a + r_b; `touch_at_contact` also at exactly r_a + r_b, YADE's test) or while it was touching
+// at the last step (a contact to end, or a cohesive bond). Reads the key and element positions only.
+template <bool touch_at_contact = false>
+inline bool overlapping_or_touching(const Scene& s, const PairKey& k) {
+  Vec2 image;
+  const Vec2 sep = pair_separation(s, k, image);
+  const double reach = s.elements.radius[k.a] + s.elements.radius[k.b];
+  const double d2 = dot(sep, sep), r2 = reach * reach;
+  return (touch_at_contact ? d2 <= r2 : d2 < r2) | (k.touching != 0);
+}
+
 // The serial half: adds one contribution (same operations as apply_pair_force).
 inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t) {
   t.elastic += c.elastic;

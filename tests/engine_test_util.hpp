@@ -10,11 +10,23 @@
 #include <string>
 #include <vector>
 
+#include "biaxial/prepared_state.hpp"
 #include "core/runner.hpp"
 #include "core/scene.hpp"
 #include "core/scene_reader.hpp"
 
 namespace clump2d::test {
+
+// The bench case of the tests that need a dense prepared biaxial state (tiling, renumbering): 100
+// grains with coarse circles (fidelity 0.05, at most 4 a grain), a few seconds to prepare.
+inline BenchCase small_bench_case() {
+  BenchCase c;
+  c.grains = 100;
+  c.fidelity = 0.05;
+  c.min_radius = 0.1;
+  c.max_circles = 4;
+  return c;
+}
 
 // Full-precision number for TOML text.
 inline std::string num(double v) {

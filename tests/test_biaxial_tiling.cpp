@@ -10,6 +10,7 @@
 #include "biaxial/prepared_state.hpp"
 #include "core/observables.hpp"
 #include "core/runner.hpp"
+#include "engine_test_util.hpp"
 
 using namespace clump2d;
 
@@ -22,11 +23,7 @@ std::size_t touching(const Scene& s) {
 }
 
 TEST(BiaxialTiling, TiledStateIsTheSameStateInALargerCell) {
-  BenchCase c;
-  c.grains = 100;
-  c.fidelity = 0.05;  // coarse, few circles: a quick preparation (a few seconds)
-  c.min_radius = 0.1;
-  c.max_circles = 4;
+  const BenchCase c = test::small_bench_case();
   const std::filesystem::path cache = std::filesystem::path(CLUMP2D_BINARY_DIR) / "test_biaxial_tiling_cache";
   const auto state = prepared_state(c, cache, [](const std::string&) {});
   LoadedScene one = shear_scene(c, state, 1);

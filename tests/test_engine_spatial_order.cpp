@@ -64,11 +64,7 @@ double index_distance_p90(const Scene& s) {
 }
 
 TEST(SpatialOrder, RenumberedStateIsTheSameState) {
-  BenchCase c;
-  c.grains = 100;
-  c.fidelity = 0.05;  // coarse, few circles: a quick preparation (a few seconds)
-  c.min_radius = 0.1;
-  c.max_circles = 4;
+  const BenchCase c = test::small_bench_case();
   const std::filesystem::path cache = std::filesystem::path(CLUMP2D_BINARY_DIR) / "test_spatial_order_cache";
   const auto state = prepared_state(c, cache, [](const std::string&) {});
   std::vector<int> order;

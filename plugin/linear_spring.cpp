@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/scene.hpp"
+#include "plugin/contact_dashpot.hpp"
 #include "plugin/contact_kinematics.hpp"
 #include "plugin/pair_loop.hpp"
 
@@ -32,11 +33,26 @@ std::vector<ParamSpec> LinearSpring::param_specs() {
 void LinearSpring::setup(Scene& scene) {
   scene.stiffness.kn = std::max(scene.stiffness.kn, kn_);
   scene.stiffness.ks = std::max(scene.stiffness.ks, ks_);
+  // A contact_dashpot listed directly after this law sees the same grains (no engine in between
+  // moves them) and the pairs this pass marks touching: its element-pair dashpots are evaluated
+  // here, on the frame the spring has just computed (contact_dashpot.hpp, "Fusion").
+  fused_dashpot_ = nullptr;
+  for (std::size_t i = 0; i + 1 < scene.engines.size(); ++i)
+    if (scene.engines[i].get() == this) {
+      auto* next = dynamic_cast<ContactDashpot*>(scene.engines[i + 1].get());
+      if (next && next->fusable()) fused_dashpot_ = next;
+    }
+  if (fused_dashpot_) fused_dashpot_->set_fused(true);
 }
 
 void LinearSpring::step(Scene& scene) {
-  if (cohesive_) run<true>(scene);
-  else run<false>(scene);
+  if (fused_dashpot_) {
+    if (cohesive_) run<true, true>(scene);
+    else run<false, true>(scene);
+  } else {
+    if (cohesive_) run<true, false>(scene);
+    else run<false, false>(scene);
+  }
 }
 
 namespace {
@@ -56,7 +72,7 @@ inline double coulomb_cap(double& fs, double previous, double limit, double ks) 
 
 }  // namespace
 
-template <bool Cohesive>
+template <bool Cohesive, bool Damped>
 void LinearSpring::run(Scene& scene) {
   const double dt = scene.dt;
   const auto& radius = scene.elements.radius;
@@ -64,6 +80,8 @@ void LinearSpring::run(Scene& scene) {
   const double kn = kn_, ks = ks_, cohesion = cohesion_;
   PairTotals totals;
   totals.max_overlap = scene.max_overlap_ratio;
+  DashpotCoefficients dashpot;
+  if constexpr (Damped) dashpot = fused_dashpot_->coefficients(scene);
 
   // One pair: reads grains and elements, writes only its own history (run_pair_pass may call it
   // from several threads).
@@ -108,10 +126,19 @@ void LinearSpring::run(Scene& scene) {
     c.elastic = 0.5 * fn * fn / kn + 0.5 * fs * fs / ks;
     max_overlap = std::max(max_overlap, f.overlap / std::min(radius[k.a], radius[k.b]));
     c.stiffness = pair_axis_stiffness(f, kn, ks);
-    set_pair_force(c, f, fn * f.n + fs * f.t);
+    Vec2 force = fn * f.n + fs * f.t;
+    if constexpr (Damped) {
+      Vec2 viscous;
+      if (dashpot_pair(scene, dashpot, f, fn, viscous, c.damped, c.viscosity)) force = force + viscous;
+    }
+    set_pair_force(c, f, force);
   });
   double friction_work = totals.dissipated, elastic = totals.elastic, max_overlap = totals.max_overlap;
   scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+  if constexpr (Damped) {
+    scene.energy.dashpot_dissipation += totals.damped;
+    scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
+  }
 
   for (WallPair& p : scene.wall_pairs) {
     const double distance = wall_gap(scene, p);

@@ -38,11 +38,14 @@ class LinearSpring final : public Engine {
   void step(Scene& scene) override;
 
  private:
-  template <bool Cohesive>
+  template <bool Cohesive, bool Damped>
   void run(Scene& scene);
 
   double kn_, ks_, mu_, wall_mu_, cohesion_;
   bool cohesive_;
+  // The contact_dashpot listed directly after this law, whose element-pair dashpots this law's
+  // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
+  class ContactDashpot* fused_dashpot_ = nullptr;
   PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
 

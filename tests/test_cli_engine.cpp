@@ -76,7 +76,7 @@ TEST(CliEngine, DryRunPrintsOnlyTheListedPipelineAndWritesNothing) {
 
   const CliRun z = clump2d("run '" + scene_path("clumps_box_zero_effects.toml") + "' --out '" + out.string() + "' --dry-run", out);
   ASSERT_EQ(z.exit_code, 0) << z.err;
-  EXPECT_NE(z.out.find("3. contact_dashpot(zeta_n=0, zeta_t=0, no_tension=0)"), std::string::npos) << z.out;
+  EXPECT_NE(z.out.find("3. contact_dashpot(zeta_n=0, zeta_t=0, no_tension=0, fuse=1)"), std::string::npos) << z.out;
   EXPECT_NE(z.out.find("4. gravity(acceleration=[0, 0])"), std::string::npos) << z.out;
   EXPECT_NE(z.out.find("5. leapfrog("), std::string::npos) << z.out;
 }

@@ -142,3 +142,11 @@ set_tests_properties(cli_report_bad_dir PROPERTIES LABELS cli)
 add_test(NAME cli_threads_byte_identical
          COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE CLUMP2D_MIN_PARALLEL_ITEMS=2048 $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtk); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
 set_tests_properties(cli_threads_byte_identical PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "byte-identical: [3-9] files")
+
+# The 400-grain fidelity ensemble (validation/accuracy/fidelity_ensemble.py, docs/accuracy.md) as a
+# smoke test on 100 grains (fewer and the compacted cell is narrower than 3 collider cells), one seed, one coarse rung, 0.5 % of shear: assemblies, runs of two series
+# and the table. Asserts that the table has both rows, nothing about the values.
+add_test(NAME accuracy_fidelity_ensemble_smoke
+         COMMAND bash -c "rm -rf ${CMAKE_BINARY_DIR}/fidelity_smoke && /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/accuracy/fidelity_ensemble.py --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/fidelity_smoke --grains 100 --strain 0.005 --fidelities 0.05 --seeds 1 --series high,round --jobs 2")
+set_tests_properties(accuracy_fidelity_ensemble_smoke PROPERTIES LABELS cli TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "\\| high \\| 0.05 \\|.*\\| round \\| 0.05 \\|")

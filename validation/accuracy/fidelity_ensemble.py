@@ -180,6 +180,9 @@ def tabulate(work, series_list, fids, seeds):
                 f"| {cpu / first_cpu:.1f}× | {' / '.join(f'{p:.1f}' for p in phis)} | {means[k]:.2f} "
                 f"| {max(phis) - min(phis):.2f} | {delta} | {statistics.mean(r['residual'] for r in runs):.1f} "
                 f"| {statistics.mean(r['eps_v'] for r in runs):+.1f} |")
+        if len(rows) < 2:
+            notes.append(f"- {series}: one rung only: no convergence test.")
+            continue
         converged = next((k for k in range(len(rows)) if all(abs(means[j] - means[k]) <= 0.5 for j in range(k, len(rows)))), None)
         if converged is None or converged == len(rows) - 1:
             notes.append(f"- {series}: the mean φ_max still changes by more than 0.5° at the finest rung "

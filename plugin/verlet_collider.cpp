@@ -138,73 +138,105 @@ void VerletCollider::rebuild(Scene& scene) {
     to_reduced = {1.0 / (sx * nx) * (x1 > x0 ? 1.0 : 0.0), 0.0, 0.0, 1.0 / (sy * ny) * (y1 > y0 ? 1.0 : 0.0)};
   }
   const int ncells = nx * ny;
-  cell_start_.assign(static_cast<std::size_t>(ncells), -1);
-  cell_next_.resize(static_cast<std::size_t>(n));
+  // Bin the elements: cell of the wrapped position (periodic: reduced coordinates s, wrapped by
+  // floor(s) cell vectors; open: clamped into the grid), then a counting sort by cell.
   cell_of_.resize(static_cast<std::size_t>(n));
-  for (int e = n - 1; e >= 0; --e) {
+  element_shift_x_.assign(static_cast<std::size_t>(n), 0);
+  element_shift_y_.assign(static_cast<std::size_t>(n), 0);
+  for (int e = 0; e < n; ++e) {
     const Vec2 s = to_reduced * (Vec2{el.wx[e], el.wy[e]} - origin);
-    int cx = static_cast<int>(std::floor(s.x * nx)), cy = static_cast<int>(std::floor(s.y * ny));
+    int cx, cy;
     if (periodic) {
-      cx = ((cx % nx) + nx) % nx;
-      cy = ((cy % ny) + ny) % ny;
+      const double kx = std::floor(s.x), ky = std::floor(s.y);
+      element_shift_x_[e] = static_cast<int>(kx);
+      element_shift_y_[e] = static_cast<int>(ky);
+      cx = std::min(nx - 1, static_cast<int>((s.x - kx) * nx));
+      cy = std::min(ny - 1, static_cast<int>((s.y - ky) * ny));
     } else {
-      cx = std::clamp(cx, 0, nx - 1);
-      cy = std::clamp(cy, 0, ny - 1);
+      cx = std::clamp(static_cast<int>(std::floor(s.x * nx)), 0, nx - 1);
+      cy = std::clamp(static_cast<int>(std::floor(s.y * ny)), 0, ny - 1);
     }
-    const int c = cy * nx + cx;
-    cell_of_[e] = c;
-    cell_next_[e] = cell_start_[c];
-    cell_start_[c] = e;
+    cell_of_[e] = cy * nx + cx;
+  }
+  cell_begin_.assign(static_cast<std::size_t>(ncells) + 1, 0);
+  for (int e = 0; e < n; ++e) ++cell_begin_[static_cast<std::size_t>(cell_of_[e]) + 1];
+  for (int c = 0; c < ncells; ++c) cell_begin_[c + 1] += cell_begin_[c];
+  sorted_element_.resize(static_cast<std::size_t>(n));
+  sorted_x_.resize(static_cast<std::size_t>(n));
+  sorted_y_.resize(static_cast<std::size_t>(n));
+  sorted_r_.resize(static_cast<std::size_t>(n));
+  sorted_grain_.resize(static_cast<std::size_t>(n));
+  sorted_shift_x_.resize(static_cast<std::size_t>(n));
+  sorted_shift_y_.resize(static_cast<std::size_t>(n));
+  {
+    cell_fill_.assign(cell_begin_.begin(), cell_begin_.end() - 1);
+    for (int e = 0; e < n; ++e) {  // ascending e: each cell keeps element order
+      const int k = cell_fill_[cell_of_[e]]++;
+      const Vec2 shift = scene.image_offset(element_shift_x_[e], element_shift_y_[e]);
+      sorted_element_[k] = e;
+      sorted_x_[k] = el.wx[e] - shift.x;
+      sorted_y_[k] = el.wy[e] - shift.y;
+      sorted_r_[k] = el.radius[e];
+      sorted_grain_[k] = el.grain[e];
+      sorted_shift_x_[k] = element_shift_x_[e];
+      sorted_shift_y_[k] = element_shift_y_[e];
+    }
   }
 
-  // Candidate pairs: every element against the 3x3 neighbourhood, keeping a < b. In the open domain
-  // elements beyond the capped grid fall into edge cells, so distance is always checked exactly.
+  // Candidate pairs: each cell against itself and four of its neighbours ((1,0), (-1,1), (0,1),
+  // (1,1)), so every unordered pair of neighbouring cells is visited once; with at least 3 cells
+  // a direction (periodic) the neighbours of a cell are distinct cells and the image of each pair
+  // is unique: the neighbour's wrap (ix, iy) in wrapped positions. For the elements' own positions
+  // (x = wrapped + H shift) that is image (ix, iy) + shift_a - shift_b of b, as the pair stores it:
+  // no rounding per pair. Distance is always tested exactly.
   new_pairs_.clear();
-  const auto& grain_of = el.grain;
   const auto& blocked = scene.grains.blocked;
-  for (int a = 0; a < n; ++a) {
-    const int ca = cell_of_[a];
-    const int cx = ca % nx, cy = ca / nx;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        int bx = cx + dx, by = cy + dy, ix = 0, iy = 0;
+  static constexpr int kForward[5][2] = {{0, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}};
+  for (int cy = 0; cy < ny; ++cy)
+    for (int cx = 0; cx < nx; ++cx) {
+      const int c = cy * nx + cx;
+      const int i0 = cell_begin_[c], i1 = cell_begin_[c + 1];
+      if (i0 == i1) continue;
+      for (const auto& off : kForward) {
+        int bx = cx + off[0], by = cy + off[1], ix = 0, iy = 0;
         if (periodic) {
           if (bx < 0) { bx += nx; ix = -1; }
           if (bx >= nx) { bx -= nx; ix = 1; }
-          if (by < 0) { by += ny; iy = -1; }
           if (by >= ny) { by -= ny; iy = 1; }
-        } else if (bx < 0 || bx >= nx || by < 0 || by >= ny) {
+        } else if (bx < 0 || bx >= nx || by >= ny) {
           continue;
         }
-        for (int b = cell_start_[by * nx + bx]; b >= 0; b = cell_next_[b]) {
-          if (b <= a || grain_of[a] == grain_of[b]) continue;
-          if (blocked[grain_of[a]] & blocked[grain_of[b]] & kBoundaryLayer) continue;  // scene.hpp
-          // The cell of b holds b's wrapped position; the image that is near a is b + H*(ix, iy)
-          // only if a's own reduced position is inside the cell, which wrap_grains ensures for
-          // grain centroids. Elements may stick out of the cell, so test the nearest image.
-          Vec2 sep = Vec2{el.wx[b], el.wy[b]} - Vec2{el.wx[a], el.wy[a]};
-          int best_x = 0, best_y = 0;
-          if (periodic) {
-            const Vec2 s = to_reduced * sep;
-            best_x = -static_cast<int>(std::lround(s.x));
-            best_y = -static_cast<int>(std::lround(s.y));
-            (void)ix;
-            (void)iy;
-            sep = sep + scene.image_offset(best_x, best_y);
+        const bool same_cell = off[0] == 0 && off[1] == 0;
+        const int d = by * nx + bx;
+        const int j1 = cell_begin_[d + 1];
+        const Vec2 wrap = scene.image_offset(ix, iy);
+        for (int i = i0; i < i1; ++i) {
+          const double xi = sorted_x_[i] - wrap.x, yi = sorted_y_[i] - wrap.y, ri = sorted_r_[i] + skin_;
+          const int gi = sorted_grain_[i];
+          for (int j = same_cell ? i + 1 : cell_begin_[d]; j < j1; ++j) {
+            const int gj = sorted_grain_[j];
+            if (gi == gj) continue;
+            const double dx = sorted_x_[j] - xi, dy = sorted_y_[j] - yi, reach = ri + sorted_r_[j];
+            if (dx * dx + dy * dy >= reach * reach) continue;
+            if (blocked[gi] & blocked[gj] & kBoundaryLayer) continue;  // scene.hpp
+            ElementPair p;
+            p.a = sorted_element_[i];
+            p.b = sorted_element_[j];
+            int img_x = ix + sorted_shift_x_[i] - sorted_shift_x_[j], img_y = iy + sorted_shift_y_[i] - sorted_shift_y_[j];
+            if (p.a > p.b) {
+              std::swap(p.a, p.b);
+              img_x = -img_x;
+              img_y = -img_y;
+            }
+            p.image_x = static_cast<std::int16_t>(img_x);
+            p.image_y = static_cast<std::int16_t>(img_y);
+            new_pairs_.push_back(p);
           }
-          const double reach = el.radius[a] + el.radius[b] + skin_;
-          if (dot(sep, sep) >= reach * reach) continue;
-          ElementPair p;
-          p.a = a;
-          p.b = b;
-          p.image_x = static_cast<std::int16_t>(best_x);
-          p.image_y = static_cast<std::int16_t>(best_y);
-          new_pairs_.push_back(p);
         }
       }
     }
-  }
-  // With fewer than 3 cells (open domain) a neighbour cell can be visited twice: drop duplicates.
+  // Each pair is found once (above); the sort puts the list in the (a, b) order the passes and the
+  // history carry-over below rely on, and unique() is a guard only.
   auto by_ab = [](const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; };
   std::sort(new_pairs_.begin(), new_pairs_.end(), by_ab);
   new_pairs_.erase(std::unique(new_pairs_.begin(), new_pairs_.end(),

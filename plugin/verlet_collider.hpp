@@ -42,8 +42,13 @@ class VerletCollider final : public Engine {
   Mat2 ref_h_inverse_ = Mat2::identity();
 
   // Scratch kept between rebuilds so a rebuild allocates nothing in steady state.
-  std::vector<int> cell_start_, cell_next_;
-  std::vector<int> cell_of_;
+  // The elements sorted by cell (counting sort): cell c holds sorted positions
+  // [cell_begin_[c], cell_begin_[c + 1]); per sorted position the element index, its position
+  // wrapped into the periodic cell (m), the cell vectors it was wrapped by (x = wrapped + H shift),
+  // its radius and grain, contiguous so the neighbour search streams them.
+  std::vector<int> cell_begin_, cell_fill_, cell_of_, element_shift_x_, element_shift_y_, sorted_element_;
+  std::vector<double> sorted_x_, sorted_y_, sorted_r_;
+  std::vector<int> sorted_grain_, sorted_shift_x_, sorted_shift_y_;
   std::vector<ElementPair> new_pairs_;
   std::vector<WallPair> new_wall_pairs_;
 };

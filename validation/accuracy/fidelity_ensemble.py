@@ -22,7 +22,8 @@ is cached in WORK/out/<case>/ (summary.json, timing.json): an interrupted ensemb
 Prints (and writes WORK/fidelity_ensemble.md) the table: circles per grain, dt, CPU per run and
 relative to the first rung, phi_max of each seed, their mean and range, the change of the mean
 against the previous rung, residual phi and eps_v at 12 %, and the converged rung: the first whose
-mean every finer rung matches within 0.5 deg. Figures are printed, nothing is asserted.
+mean every finer rung matches within 0.5 deg (read it beside the standard errors: with 2-3 seeds
+of 1-2.5 deg spread they are 0.5-0.8 deg). Figures are printed, nothing is asserted.
 """
 import argparse
 import concurrent.futures
@@ -158,9 +159,16 @@ def read(work, name):
             "residual": s["phi_residual_deg"], "eps_v": 100.0 * s["eps_v_final"], "cpu": t["cpu_time_s"]}
 
 
+def sem(values):
+    """' ± standard error of the mean' (sample standard deviation / sqrt(n)); empty for one value."""
+    if len(values) < 2:
+        return ""
+    return f" ± {statistics.stdev(values) / len(values) ** 0.5:.2f}"
+
+
 def tabulate(work, series_list, fids, seeds):
     lines = ["| series | fidelity | circles a grain | dt (µs) | CPU s a run | cost vs first | φ_max of each seed (°) "
-             "| mean φ_max (°) | range (°) | Δ mean vs previous (°) | residual φ at 12 % (°) | ε_v at 12 % (%) |",
+             "| mean φ_max ± s.e. (°) | range (°) | Δ mean vs previous (°) | residual φ at 12 % (°) | ε_v at 12 % (%) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     notes = []
     for series in series_list:
@@ -177,7 +185,7 @@ def tabulate(work, series_list, fids, seeds):
             delta = "–" if k == 0 else f"{means[k] - means[k - 1]:+.2f}"
             lines.append(
                 f"| {series} | {fid} | {runs[0]['elements'] / runs[0]['grains']:.1f} | {runs[0]['dt'] * 1e6:.3f} | {cpu:.0f} "
-                f"| {cpu / first_cpu:.1f}× | {' / '.join(f'{p:.1f}' for p in phis)} | {means[k]:.2f} "
+                f"| {cpu / first_cpu:.1f}× | {' / '.join(f'{p:.1f}' for p in phis)} | {means[k]:.2f}{sem(phis)} "
                 f"| {max(phis) - min(phis):.2f} | {delta} | {statistics.mean(r['residual'] for r in runs):.1f} "
                 f"| {statistics.mean(r['eps_v'] for r in runs):+.1f} |")
         if len(rows) < 2:

@@ -3,7 +3,7 @@
 
     python3 validation/accuracy/fidelity_ensemble.py [--clump2d build/bin/clump2d] [--work runs/fidelity400]
         [--series high,round] [--fidelities 0.02,0.01,0.005,0.0025] [--seeds 1,2,3] [--jobs 2] [--tabulate]
-        [--grains 400] [--strain 0.12]
+        [--grains 400] [--strain 0.12] [--plot FILE.png]
 
 Why beside `clump2d bench accuracy` (120 grains, docs/accuracy.md): at 120 grains phi_max scatters by
 several degrees between statistically equal packings, far above the 0.5 deg the convergence test
@@ -166,6 +166,49 @@ def sem(values):
     return f" ± {statistics.stdev(values) / len(values) ** 0.5:.2f}"
 
 
+def collect(work, series_list, fids, seeds):
+    """{series: [(fidelity, [run, ...]), ...]} of the cached runs, rungs in the given order."""
+    data = {}
+    for series in series_list:
+        rows = []
+        for fid in fids:
+            runs = [r for r in (read(work, case_name(series, fid, s)) for s in seeds) if r]
+            if runs:
+                rows.append((fid, runs))
+        data[series] = rows
+    return data
+
+
+def plot(data, path):
+    """phi_max (each seed, and the mean +- s.e.) and CPU per run against circles per grain."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for series, rows in data.items():
+        if not rows:
+            continue
+        n = [runs[0]["elements"] / runs[0]["grains"] for _, runs in rows]
+        means = [statistics.mean(r["phi"] for r in runs) for _, runs in rows]
+        errs = [statistics.stdev([r["phi"] for r in runs]) / len(runs) ** 0.5 if len(runs) > 1 else 0.0 for _, runs in rows]
+        line = ax.errorbar(n, means, yerr=errs, marker="o", capsize=3, label=f"{series} (mean ± s.e.)")
+        for x, (_, runs) in zip(n, rows):
+            ax.plot([x] * len(runs), [r["phi"] for r in runs], "x", color=line[0].get_color(), alpha=0.5)
+        bx.plot(n, [statistics.mean(r["cpu"] for r in runs) for _, runs in rows], marker="o", label=series)
+        for x, (fid, _) in zip(n, rows):
+            ax.annotate(fid, (x, means[n.index(x)]), textcoords="offset points", xytext=(4, -12), fontsize=7)
+    ax.set_xlabel("circles per grain")
+    ax.set_ylabel("φ_max (°)")
+    ax.set_title("peak friction angle against shape fidelity (x: each seed)")
+    ax.legend()
+    bx.set_xlabel("circles per grain")
+    bx.set_ylabel("CPU s per run (one thread)")
+    bx.set_title("cost")
+    bx.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
 def tabulate(work, series_list, fids, seeds):
     lines = ["| series | fidelity | circles a grain | dt (µs) | CPU s a run | cost vs first | φ_max of each seed (°) "
              "| mean φ_max ± s.e. (°) | range (°) | Δ mean vs previous (°) | residual φ at 12 % (°) | ε_v at 12 % (%) |",
@@ -213,6 +256,7 @@ def main():
     ap.add_argument("--grains", type=int, default=400, help="grains of each assembly (the CI smoke test: 100)")
     ap.add_argument("--strain", type=float, default=0.12, help="axial strain of the shear stage")
     ap.add_argument("--tabulate", action="store_true", help="only tabulate what is cached in WORK")
+    ap.add_argument("--plot", help="also write this PNG (phi_max and cost against circles per grain; needs matplotlib)")
     a = ap.parse_args()
     global GRAINS, STRAIN
     GRAINS, STRAIN = a.grains, a.strain
@@ -238,6 +282,9 @@ def main():
     work.mkdir(parents=True, exist_ok=True)
     (work / "fidelity_ensemble.md").write_text(table)
     print(table)
+    if a.plot:
+        plot(collect(work, series_list, fids, seeds), a.plot)
+        print(f"fidelity_ensemble: wrote {a.plot}")
 
 
 if __name__ == "__main__":

@@ -33,12 +33,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-ASSEMBLY = """[scene]
-name = "{name}"
-seed = {seed}
-density = 2000
-steps = 1
-[assembly]
+# `clump2d shapes assembly` reads the [assembly] table alone.
+ASSEMBLY = """[assembly]
 series = "high"
 fidelity = {fid}
 min_radius = 0.01
@@ -46,19 +42,6 @@ count = {grains}
 gsd = [[10.0, 0.0], [20.0, 40.0], [30.0, 75.0], [40.0, 100.0]]
 solid_fraction = 0.40
 seed = {seed}
-[cell]
-periodic = true
-[[engine]]
-type = "verlet_collider"
-[[engine]]
-type = "linear_spring"
-kn = 2.45e+09
-ks = 2.45e+09
-mu = 0.5
-[[engine]]
-type = "leapfrog"
-[[engine]]
-type = "critical_timestep"
 """
 
 RUN = """[scene]
@@ -127,7 +110,7 @@ def make_assembly(clump2d, work, fid, seed):
     if not csv.exists():
         csv.parent.mkdir(parents=True, exist_ok=True)
         scene = csv.with_suffix(".toml")
-        scene.write_text(ASSEMBLY.format(name=f"assembly_high_f{fid}_s{seed}", seed=seed, fid=fid, grains=GRAINS))
+        scene.write_text(ASSEMBLY.format(seed=seed, fid=fid, grains=GRAINS))
         subprocess.run([clump2d, "shapes", "assembly", str(scene), "--out", str(csv)], check=True,
                        stdout=subprocess.DEVNULL)
 

@@ -197,12 +197,7 @@ def tabulate(work, series_list, fids, seeds):
              "| mean φ_max ± s.e. (°) | range (°) | Δ mean vs previous (°) | residual φ at 12 % (°) | ε_v at 12 % (%) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     notes = []
-    for series in series_list:
-        rows = []
-        for fid in fids:
-            runs = [r for r in (read(work, case_name(series, fid, s)) for s in seeds) if r]
-            if runs:
-                rows.append((fid, runs))
+    for series, rows in collect(work, series_list, fids, seeds).items():
         means = [statistics.mean(r["phi"] for r in runs) for _, runs in rows]
         first_cpu = statistics.mean(r["cpu"] for r in rows[0][1]) if rows else 1.0
         for k, (fid, runs) in enumerate(rows):

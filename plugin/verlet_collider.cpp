@@ -237,8 +237,7 @@ void VerletCollider::rebuild(Scene& scene) {
     }
   // Each pair is found once (above); the sort puts the list in the (a, b) order the passes and the
   // history carry-over below rely on, and unique() is a guard only.
-  auto by_ab = [](const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; };
-  std::sort(new_pairs_.begin(), new_pairs_.end(), by_ab);
+  std::sort(new_pairs_.begin(), new_pairs_.end(), pair_order_less);
   new_pairs_.erase(std::unique(new_pairs_.begin(), new_pairs_.end(),
                                [](const ElementPair& l, const ElementPair& r) { return l.a == r.a && l.b == r.b; }),
                    new_pairs_.end());
@@ -248,7 +247,7 @@ void VerletCollider::rebuild(Scene& scene) {
     std::size_t i = 0;
     const auto& old = scene.pairs;
     for (ElementPair& p : new_pairs_) {
-      while (i < old.size() && by_ab(old[i], p)) ++i;
+      while (i < old.size() && pair_order_less(old[i], p)) ++i;
       if (i < old.size() && old[i].a == p.a && old[i].b == p.b) {
         p.touching = old[i].touching;
         p.shear_x = old[i].shear_x;
@@ -277,12 +276,11 @@ void VerletCollider::rebuild(Scene& scene) {
       }
     }
   }
-  auto by_ew = [](const WallPair& l, const WallPair& r) { return l.wall != r.wall ? l.wall < r.wall : l.element < r.element; };
   {
     std::size_t i = 0;
     const auto& old = scene.wall_pairs;
     for (WallPair& p : new_wall_pairs_) {
-      while (i < old.size() && by_ew(old[i], p)) ++i;
+      while (i < old.size() && wall_pair_order_less(old[i], p)) ++i;
       if (i < old.size() && old[i].wall == p.wall && old[i].element == p.element) {
         p.touching = old[i].touching;
         p.shear_x = old[i].shear_x;

@@ -201,9 +201,7 @@ void tile_periodic(Scene& s, int n) {
         if (q.a > q.b) flip_pair(q, scalar_shear);  // keeps a < b (scene.hpp)
         pairs.push_back(q);
       }
-  std::sort(pairs.begin(), pairs.end(), [](const ElementPair& x, const ElementPair& y) {
-    return x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  std::sort(pairs.begin(), pairs.end(), pair_order_less);
   s.grains = std::move(g);
   s.elements = std::move(el);
   s.pairs = std::move(pairs);

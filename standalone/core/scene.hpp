@@ -126,6 +126,14 @@ struct WallPair {
   double normal_force = 0.0, shear_force = 0.0;
 };
 
+// The order the collider keeps the candidate lists in (element pairs by (a, b), element-wall pairs
+// by (wall, element)): the pair passes add contributions in it, and the carry-over of history at a
+// rebuild merges two lists sorted by it. Code that rebuilds or renumbers a list sorts with these.
+inline bool pair_order_less(const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; }
+inline bool wall_pair_order_less(const WallPair& l, const WallPair& r) {
+  return l.wall != r.wall ? l.wall < r.wall : l.element < r.element;
+}
+
 // The periodic cell: columns of h are the edge vectors (m). The mean velocity gradient L (1/s)
 // moves every grain affinely (x_dot = L x + v_fluctuation) and deforms the cell: h_dot = L h.
 struct Cell {

@@ -103,12 +103,10 @@ std::vector<int> order_grains_spatially(Scene& s) {
       p.b = element_to_new[static_cast<std::size_t>(p.b)];
       if (p.a > p.b) flip_pair(p, scalar);
     }
-    std::sort(s.pairs.begin(), s.pairs.end(),
-              [](const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; });
+    std::sort(s.pairs.begin(), s.pairs.end(), pair_order_less);
   }
   for (WallPair& p : s.wall_pairs) p.element = element_to_new[static_cast<std::size_t>(p.element)];
-  std::sort(s.wall_pairs.begin(), s.wall_pairs.end(),
-            [](const WallPair& l, const WallPair& r) { return l.wall != r.wall ? l.wall < r.wall : l.element < r.element; });
+  std::sort(s.wall_pairs.begin(), s.wall_pairs.end(), wall_pair_order_less);
   s.pairs_changed();
   s.pairs_valid = false;
   return order;

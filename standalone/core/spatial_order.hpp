@@ -1,11 +1,11 @@
-// Renumbering grains (and their elements) along a space-filling curve, so that grains near each
+// Renumbering grains (and their elements) in spatial order, so that grains near each
 // other in space are near each other in memory.
 //
 // Why: the pair passes stream the candidate list sorted by element index (a, b) and gather the
 // positions of element b and of both grains. With grains numbered as generated (random order) or as
 // tiled (copy by copy), b and the grains of a pair lie anywhere in the arrays: at 64k grains these
 // are 20 MB of element and 7 MB of grain data, every gather a cache miss, and the cost per
-// element-step tripled from 1k to 64k grains (docs/speed.md). In Morton order the neighbours of a
+// element-step tripled from 1k to 64k grains (docs/speed.md). In spatial order the neighbours of a
 // grain are mostly a few hundred entries away, so the gathers hit lines the pass just used, and on
 // several threads each thread's pairs mostly touch the grains it integrated itself.
 //

@@ -26,13 +26,13 @@ struct DashpotCoefficients {
 
 // A grain whose translation is blocked cannot take part in the contact oscillator: it counts as
 // infinite mass (as a wall), so the damping ratio is that of the free grain's oscillator.
-inline double dashpot_inv_mass(const GrainArrays& g, int i) { return (g.blocked[i] & 3) == 3 ? 0.0 : g.inv_mass[i]; }
+CLUMP2D_HOT_INLINE double dashpot_inv_mass(const GrainArrays& g, int i) { return (g.blocked[i] & 3) == 3 ? 0.0 : g.inv_mass[i]; }
 
 // The dashpot of one touching element pair on its frame f, the spring's normal force this step
 // being normal_force (N/m): the force on b (N/m), the energy it dissipates this step (J/m) and the
 // servo's viscous terms (Scene::axis_viscosity_sum). False (nothing) if both grains are fixed.
 // One function for the dashpot's own pass and for the pass of a law it is fused into.
-inline bool dashpot_pair(const Scene& s, const DashpotCoefficients& d, const PairFrame& f, double normal_force,
+CLUMP2D_HOT_INLINE bool dashpot_pair(const Scene& s, const DashpotCoefficients& d, const PairFrame& f, double normal_force,
                          Vec2& force, double& damped, Vec2& viscosity) {
   const double inv_sum = dashpot_inv_mass(s.grains, f.grain_a) + dashpot_inv_mass(s.grains, f.grain_b);
   if (inv_sum <= 0.0) return false;

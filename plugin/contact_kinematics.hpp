@@ -31,14 +31,14 @@ struct PairFrame {
 // Separation vector between the element centres (b's image minus a), m. P is an ElementPair or
 // its PairKey (the same a, b, image_x, image_y).
 template <class P>
-inline Vec2 pair_separation(const Scene& s, const P& p, Vec2& image) {
+CLUMP2D_HOT_INLINE Vec2 pair_separation(const Scene& s, const P& p, Vec2& image) {
   image = s.image_offset(p.image_x, p.image_y);
   return Vec2{s.elements.wx[p.b] + image.x - s.elements.wx[p.a], s.elements.wy[p.b] + image.y - s.elements.wy[p.a]};
 }
 
 // Full frame of a pair whose separation is already known (distance > 0).
 template <class P>
-inline PairFrame pair_frame(const Scene& s, const P& p, Vec2 sep, Vec2 image, double distance) {
+CLUMP2D_HOT_INLINE PairFrame pair_frame(const Scene& s, const P& p, Vec2 sep, Vec2 image, double distance) {
   const auto& el = s.elements;
   const auto& gr = s.grains;
   PairFrame f;

@@ -55,7 +55,7 @@ struct PairTotals {
 };
 
 // Records force f (N/m) on grain b at the frame's contact point (-f on a).
-inline void set_pair_force(PairContribution& c, const PairFrame& fr, Vec2 f) {
+CLUMP2D_HOT_INLINE void set_pair_force(PairContribution& c, const PairFrame& fr, Vec2 f) {
   c.force = f;
   c.torque_a = cross(fr.arm_a, f);
   c.torque_b = cross(fr.arm_b, f);
@@ -68,7 +68,7 @@ inline void set_pair_force(PairContribution& c, const PairFrame& fr, Vec2 f) {
 // The servo's stiffness estimate of a linear contact (kn, ks in N/m^2) along the cell axes: the
 // stress increment per unit affine strain of each axis, summed over contacts (see
 // biaxial_measure.hpp, servo_stiffness); branch l and normal n from the frame.
-inline Vec2 pair_axis_stiffness(const PairFrame& fr, double kn, double ks) {
+CLUMP2D_HOT_INLINE Vec2 pair_axis_stiffness(const PairFrame& fr, double kn, double ks) {
   const double nx2 = fr.n.x * fr.n.x, ny2 = fr.n.y * fr.n.y;
   return {(kn * nx2 + ks * ny2) * fr.branch.x * fr.branch.x, (kn * ny2 + ks * nx2) * fr.branch.y * fr.branch.y};
 }
@@ -77,7 +77,7 @@ inline Vec2 pair_axis_stiffness(const PairFrame& fr, double kn, double ks) {
 // below r_a + r_b; `touch_at_contact` also at exactly r_a + r_b, YADE's test) or while it was touching
 // at the last step (a contact to end, or a cohesive bond). Reads the key and element positions only.
 template <bool touch_at_contact = false>
-inline bool overlapping_or_touching(const Scene& s, const PairKey& k) {
+CLUMP2D_HOT_INLINE bool overlapping_or_touching(const Scene& s, const PairKey& k) {
   Vec2 image;
   const Vec2 sep = pair_separation(s, k, image);
   const double reach = s.elements.radius[k.a] + s.elements.radius[k.b];
@@ -86,7 +86,7 @@ inline bool overlapping_or_touching(const Scene& s, const PairKey& k) {
 }
 
 // The serial half: adds one contribution (same operations as apply_pair_force).
-inline void add_contribution(Scene& s, const PairContribution& c, PairTotals& t) {
+CLUMP2D_HOT_INLINE void add_contribution(Scene& s, const PairContribution& c, PairTotals& t) {
   t.elastic += c.elastic;
   t.dissipated += c.dissipated;
   t.damped += c.damped;
@@ -138,7 +138,8 @@ struct PairPassScratch {
 };
 
 // Runs kernel(PairKey&, ElementPair&, PairContribution&, double& max_overlap) over the pairs of
-// scene.pairs that select(const PairKey&) calls active, and adds the contributions in pair order.
+// scene.pairs that select(const PairKey&) calls active, and adds the contributions in pair order:
+// (a, b) order, merged from the list's two parts (scene.hpp), whatever the list's order.
 //
 // Two phases per block of pairs (kPairBlock). select sees the pair's 16-byte key (Scene::pair_keys: elements,
 // image, touching flag) and the element positions; its verdicts are compacted into an index list
@@ -149,8 +150,8 @@ struct PairPassScratch {
 // streams the keys and touches the records of the active pairs alone. A kernel that changes
 // `touching` writes it to both.
 //
-// On several threads each takes one contiguous range of the pairs (thread t of T:
-// [n t / T, n (t+1) / T)) and keeps only the contributions that add something (a force, or energy),
+// On several threads each takes one span of the pair order (a contiguous range of each part, see
+// run_pair_pass) and keeps only the contributions that add something (a force, or energy),
 // in order, in its own buffer; the buffers are then added in thread order, which is pair order.
 // Skipping the empty ones changes no bit: they would add +0.0 to the energy sums and nothing else.
 // The first version kept one contribution per candidate pair in one shared array: the serial pass
@@ -162,9 +163,10 @@ struct PairPassScratch {
 // the active ones (a third of the dashpot's time was those reloads).
 inline constexpr std::size_t kPairBlock = 1024;
 
-// The active records are scattered through the list (one in ~10), which the hardware prefetcher
-// does not follow; at 64k grains the list is 58 MB and each record a miss to memory. A block's
-// records are prefetched once its active list is known, before the kernel runs on them.
+// The active records of the second part (contacts formed since the rebuild) are scattered through
+// it, which the hardware prefetcher does not follow; at 64k grains the list is 58 MB and each such
+// record a miss to memory. A block's records are prefetched once its active list is known, before
+// the kernel runs on them (in the first part, the touching one, they are a stream anyway).
 inline void prefetch_for_write(const void* p) {
 #if defined(__GNUC__)
   __builtin_prefetch(p, 1);
@@ -206,47 +208,98 @@ int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads
 #endif
 }
 
+// The pass runs over the list's two parts at once (scene.hpp: the collider puts the pairs touching
+// at its rebuild first, then the others, each part in (a, b) order), merging them: the kernel sees
+// the active pairs in (a, b) order, so the contributions add in the same order whenever the list
+// was rebuilt, and the records of the touching pairs are read and written as one stream.
+struct PairPartCursor {
+  std::uint32_t* active;  // the active pairs of the part's current block (kPairBlock slots)
+  std::size_t next, end;  // the part's candidates still to select: [next, end)
+  std::size_t count = 0, taken = 0;
+};
+
 template <class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
   ElementPair* const pairs = s.pairs.data();
   PairKey* const keys = s.pair_keys.data();
-  const std::size_t n = s.pairs.size();
+  const std::size_t n = s.pairs.size(), split = s.pair_keys_split;
   const int threads = step_threads();
-  // Runs emit(const PairContribution&) for the active pairs of [lo, hi), in pair order, block by
-  // block, and appends those touching after the kernel to `touched`; `active` is the thread's index
-  // scratch (grown once to a block: no allocation per step).
-  const auto for_active = [&](std::vector<std::uint32_t>& active, std::vector<std::uint32_t>& touched, std::size_t lo,
-                              std::size_t hi, double& max_overlap, auto&& emit) CLUMP2D_PAIR_KERNEL {
-    if (active.size() < kPairBlock) active.resize(kPairBlock);
-    std::uint32_t* const out = active.data();
-    for (std::size_t b0 = lo; b0 < hi; b0 += kPairBlock) {
-      const std::size_t b1 = std::min(hi, b0 + kPairBlock);
-      std::size_t m = 0;
-      for (std::size_t i = b0; i < b1; ++i) {
-        out[m] = static_cast<std::uint32_t>(i);
-        m += select(static_cast<const PairKey&>(keys[i])) ? 1 : 0;
+  const auto order_key = [keys](std::size_t i) { return pair_order_key(keys[i].a, keys[i].b); };
+  // Selects the part's next block that has an active pair (or to its end) and prefetches the
+  // records of its active pairs.
+  const auto refill = [&](PairPartCursor& c) CLUMP2D_PAIR_KERNEL {
+    c.count = c.taken = 0;
+    while (c.count == 0 && c.next < c.end) {
+      const std::size_t b1 = std::min(c.end, c.next + kPairBlock);
+      for (std::size_t i = c.next; i < b1; ++i) {
+        c.active[c.count] = static_cast<std::uint32_t>(i);
+        c.count += select(static_cast<const PairKey&>(keys[i])) ? 1 : 0;
       }
-      for (std::size_t j = 0; j < m; ++j) prefetch_for_write(&pairs[out[j]]);
-      for (std::size_t j = 0; j < m; ++j) {
-        const std::uint32_t i = out[j];
-        PairContribution c;
-        kernel(keys[i], pairs[i], c, max_overlap);
-        emit(c);
-        if (keys[i].touching) touched.push_back(i);
-      }
+      c.next = b1;
+    }
+    for (std::size_t j = 0; j < c.count; ++j) prefetch_for_write(&pairs[c.active[j]]);
+  };
+  // Runs emit(const PairContribution&) for the active pairs of [h0, h1) and [t0, t1) (the two
+  // parts' ranges of one span of the pair order) in (a, b) order, and appends those touching after
+  // the kernel to `touched`; `mine.active` is the thread's index scratch (grown once to two
+  // blocks: no allocation per step).
+  const auto for_active = [&](PairThreadScratch& mine, std::vector<std::uint32_t>& touched, std::size_t h0, std::size_t h1,
+                              std::size_t t0, std::size_t t1, double& max_overlap, auto&& emit) CLUMP2D_PAIR_KERNEL {
+    if (mine.active.size() < 2 * kPairBlock) mine.active.resize(2 * kPairBlock);
+    PairPartCursor head{mine.active.data(), h0, h1}, tail{mine.active.data() + kPairBlock, t0, t1};
+    for (;;) {
+      if (head.taken == head.count && head.next < head.end) refill(head);
+      if (tail.taken == tail.count && tail.next < tail.end) refill(tail);
+      const bool from_head = head.taken < head.count, from_tail = tail.taken < tail.count;
+      if (!from_head && !from_tail) break;
+      const std::uint32_t i =
+          from_head && (!from_tail || order_key(head.active[head.taken]) < order_key(tail.active[tail.taken]))
+              ? head.active[head.taken++]
+              : tail.active[tail.taken++];
+      PairContribution c;
+      kernel(keys[i], pairs[i], c, max_overlap);
+      emit(c);
+      if (keys[i].touching) touched.push_back(i);
     }
   };
   s.touching_pairs.clear();
   if (threads <= 1 || n < min_parallel_items()) {
-    for_active(scratch.slot(0).active, s.touching_pairs, 0, n, totals.max_overlap,
+    for_active(scratch.slot(0), s.touching_pairs, 0, split, split, n, totals.max_overlap,
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
     return;
   }
+  // Thread t of T takes span t of the pair order: the larger part cut in T equal ranges, the other
+  // cut where those ranges start (binary search). Each boundary is at least the one before it, so
+  // the spans cover both parts once even for a list whose parts are not sorted.
+  const auto lower_bound_key = [&](std::size_t lo, std::size_t hi, std::uint64_t k) {
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (order_key(mid) < k) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  const bool cut_head = split >= n - split;
+  const std::size_t cut_lo = cut_head ? 0 : split, cut_hi = cut_head ? split : n;  // the part cut evenly
+  const std::size_t other_lo = cut_head ? split : 0, other_hi = cut_head ? n : split;
+  const auto boundary = [&](std::size_t k, std::size_t nt, std::size_t& cut, std::size_t& other) {
+    cut = cut_lo + (cut_hi - cut_lo) * k / nt;
+    other = other_lo;
+    for (std::size_t b = 1; b <= k; ++b) {
+      const std::size_t c = cut_lo + (cut_hi - cut_lo) * b / nt;
+      const std::size_t o = b == nt ? other_hi : (c < cut_hi ? lower_bound_key(other_lo, other_hi, order_key(c)) : other_hi);
+      other = std::max(other, o);
+    }
+  };
   const int team = run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     PairThreadScratch& mine = scratch.threads[t];
     mine.touching.clear();
-    for_active(mine.active, mine.touching, n * t / nt, n * (t + 1) / nt, max_overlap, keep);
+    std::size_t c0, o0, c1, o1;
+    boundary(t, nt, c0, o0);
+    boundary(t + 1, nt, c1, o1);
+    if (cut_head) for_active(mine, mine.touching, c0, c1, o0, o1, max_overlap, keep);
+    else for_active(mine, mine.touching, o0, o1, c0, c1, max_overlap, keep);
   });
   for (int t = 0; t < team; ++t) {
     const auto& part = scratch.threads[static_cast<std::size_t>(t)].touching;

@@ -242,22 +242,44 @@ void VerletCollider::rebuild(Scene& scene) {
                                [](const ElementPair& l, const ElementPair& r) { return l.a == r.a && l.b == r.b; }),
                    new_pairs_.end());
 
-  // Carry tangential-spring history of persisting pairs (both lists sorted by (a, b)).
+  // Carry the history of persisting pairs. The old list is in the collider's order (touching
+  // pairs first, then the others, each part by (a, b)) or, after a state load or a renumbering,
+  // in (a, b) order alone: one merge per ascending run of it (two at most from here).
   {
-    std::size_t i = 0;
     const auto& old = scene.pairs;
-    for (ElementPair& p : new_pairs_) {
-      while (i < old.size() && pair_order_less(old[i], p)) ++i;
-      if (i < old.size() && old[i].a == p.a && old[i].b == p.b) {
-        p.touching = old[i].touching;
-        p.shear_x = old[i].shear_x;
-        p.shear_y = old[i].shear_y;
-        p.normal_force = old[i].normal_force;
-        p.shear_force = old[i].shear_force;
-        p.normal_x = old[i].normal_x;
-        p.normal_y = old[i].normal_y;
+    std::size_t run_begin = 0;
+    while (run_begin < old.size()) {
+      std::size_t run_end = run_begin + 1;
+      while (run_end < old.size() && pair_order_less(old[run_end - 1], old[run_end])) ++run_end;
+      std::size_t i = run_begin;
+      for (ElementPair& p : new_pairs_) {
+        while (i < run_end && pair_order_less(old[i], p)) ++i;
+        if (i == run_end) break;
+        if (old[i].a == p.a && old[i].b == p.b) {
+          p.touching = old[i].touching;
+          p.shear_x = old[i].shear_x;
+          p.shear_y = old[i].shear_y;
+          p.normal_force = old[i].normal_force;
+          p.shear_force = old[i].shear_force;
+          p.normal_x = old[i].normal_x;
+          p.normal_y = old[i].normal_y;
+        }
       }
+      run_begin = run_end;
     }
+  }
+  // Touching pairs first (stable: each part keeps (a, b) order). Their records, read and written
+  // by the laws every step, are then one contiguous stream instead of one line in ten of the list
+  // (at 64k grains a 60 MB list: each touching record was a miss to memory, ~half of the law's
+  // pass). Pairs that start touching before the next rebuild stay where they are, in the second part.
+  apart_pairs_.clear();
+  for (const ElementPair& p : new_pairs_)
+    if (!p.touching) apart_pairs_.push_back(p);
+  {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < new_pairs_.size(); ++i)
+      if (new_pairs_[i].touching) new_pairs_[k++] = new_pairs_[i];
+    std::copy(apart_pairs_.begin(), apart_pairs_.end(), new_pairs_.begin() + static_cast<std::ptrdiff_t>(k));
   }
   scene.pairs.swap(new_pairs_);
   scene.sync_pair_keys();

@@ -104,10 +104,18 @@ TEST(SpatialOrder, RenumberedStateIsTheSameState) {
     EXPECT_GE(key, last_key) << "grain " << i;
     last_key = key;
   }
-  for (std::size_t k = 1; k < b.pairs.size(); ++k) {
-    const ElementPair &p = b.pairs[k - 1], &q = b.pairs[k];
+  // The collider's order after its rebuild at setup (scene.hpp): the touching pairs first, then
+  // the others, each part by (a, b), and a < b in every pair.
+  std::size_t touching_end = 0;
+  while (touching_end < b.pairs.size() && b.pairs[touching_end].touching) ++touching_end;
+  ASSERT_GT(touching_end, 0u);
+  for (std::size_t k = 0; k < b.pairs.size(); ++k) {
+    const ElementPair& q = b.pairs[k];
     ASSERT_LT(q.a, q.b);
-    ASSERT_TRUE(p.a < q.a || (p.a == q.a && p.b < q.b));
+    ASSERT_EQ(q.touching != 0, k < touching_end) << "pair " << k;
+    if (k > 0 && k != touching_end) {
+      ASSERT_TRUE(pair_order_less(b.pairs[k - 1], q)) << "pair " << k;
+    }
   }
   // Neighbours near in index: in the 2 x 2 tiling of a randomly numbered 100-grain assembly,
   // touching grains are anywhere in their copy's G/4 (90th percentile of the index distance 97 of

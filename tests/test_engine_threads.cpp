@@ -12,6 +12,7 @@
 // friction, dashpots, cohesion, both dampings and the protocol.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -105,6 +106,60 @@ void expect_thread_independent(const std::string& law) {
     EXPECT_EQ(many.grains, one.grains) << threads << " threads: grain state differs";
     EXPECT_EQ(many.pairs, one.pairs) << threads << " threads: contact histories differ";
     EXPECT_EQ(many.ledger, one.ledger) << threads << " threads: energy ledger or virial differs";
+  }
+}
+
+// The pair passes add in (a, b) order whatever the list's order (scene.hpp, pair orders;
+// pair_loop.hpp): a run whose list is re-sorted into (a, b) order alone gives the same bits as one
+// left in the collider's order (touching pairs first), on 1 and 2 threads. Before, the passes
+// added in list order: with the touching-first list a resumed run, whose collider rebuilds at
+// other steps, was no longer byte-identical (the CLI restart tests, a wall box, cover that case;
+// here, in a periodic cell, a rebuild also wraps grains by cell vectors, which changes round-off
+// by itself, so both runs keep the same rebuild steps).
+std::vector<std::uint64_t> touching_fingerprint(const Scene& s, std::size_t& touching) {
+  std::vector<std::uint64_t> out;
+  touching = 0;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
+    ++touching;
+    out.push_back(pair_order_key(p.a, p.b));
+    for (double v : {p.shear_x, p.shear_y, p.normal_force, p.shear_force, p.normal_x, p.normal_y}) out.push_back(bits(v));
+  });
+  out.push_back(test::state_hash(s));
+  for (double v : {s.energy.friction_dissipation, s.energy.dashpot_dissipation, s.energy.boundary_work, s.elastic_energy,
+                   s.contact_virial.xx, s.contact_virial.xy, s.contact_virial.yy, s.axis_stiffness_sum.x})
+    out.push_back(bits(v));
+  return out;
+}
+
+TEST(EnginePairOrder, ListOrderChangesNoBit) {
+  ASSERT_TRUE(openmp_available());
+  for (int threads : {1, 2}) {
+    set_step_threads(threads);
+    set_min_parallel_items(kTestParallelItems);
+    LoadedScene left = test::load(scene_text(kLinearSpring)), resorted = test::load(scene_text(kLinearSpring));
+    Scene &a = left.scene, &b = resorted.scene;
+    setup_engines(a);
+    setup_engines(b);
+    advance(a, 1500);
+    advance(b, 1500);
+    // The collider's list has its two parts, and pairs have started touching in the second since
+    // the last rebuild (else the merge of the passes would not be exercised).
+    const std::size_t split = first_pair_run_end(a.pairs);
+    std::size_t tail_touching = 0;
+    for (std::size_t i = split; i < a.pairs.size(); ++i) tail_touching += a.pairs[i].touching ? 1 : 0;
+    ASSERT_LT(split, a.pairs.size()) << "the list is one ascending run: the test exercises nothing";
+    ASSERT_GT(tail_touching, 0u) << "no contact formed since the last rebuild";
+    std::sort(b.pairs.begin(), b.pairs.end(), pair_order_less);
+    b.pairs_changed();
+    advance(a, 500);
+    advance(b, 500);
+    set_step_threads(1);
+    std::size_t touching_a = 0, touching_b = 0;
+    const auto fa = touching_fingerprint(a, touching_a), fb = touching_fingerprint(b, touching_b);
+    ASSERT_GT(touching_a, a.elements.size() / 3) << "too few contacts for a meaningful check";
+    EXPECT_EQ(touching_a, touching_b);
+    EXPECT_EQ(fa, fb) << threads << " threads: the list's order changed the run";
   }
 }
 

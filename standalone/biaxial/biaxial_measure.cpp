@@ -94,11 +94,12 @@ Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic) {
 double unbalanced_ratio(const Scene& scene) {
   double contact = 0.0;
   long long n = 0;
-  for (const ElementPair& p : scene.pairs)
+  for_each_pair_in_order(scene.pairs, [&](const ElementPair& p) {
     if (p.touching) {
       contact += std::hypot(p.normal_force, p.shear_force);
       ++n;
     }
+  });
   for (const WallPair& p : scene.wall_pairs)
     if (p.touching) {
       contact += std::hypot(p.normal_force, p.shear_force);

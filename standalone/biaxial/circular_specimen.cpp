@@ -85,13 +85,13 @@ int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
   // 7.8 J/m against 1280 J/m of boundary work; without the kinetic part the ledger was 1.2 % off).
   double released = 0.0;  // J/m
   const auto& gb = s.grains.blocked;
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     const int ga = s.elements.grain[p.a], gc = s.elements.grain[p.b];
-    if (!(gb[ga] & gb[gc] & kBoundaryLayer)) continue;
+    if (!(gb[ga] & gb[gc] & kBoundaryLayer)) return;
     if (s.stiffness.kn > 0.0) released += 0.5 * p.normal_force * p.normal_force / s.stiffness.kn;
     if (s.stiffness.ks > 0.0) released += 0.5 * p.shear_force * p.shear_force / s.stiffness.ks;
-  }
+  });
   if (book_energy) s.energy.boundary_work -= released + grabbed_kinetic;
   s.pairs_valid = false;
   sp.selected = true;
@@ -119,14 +119,14 @@ Stress2 interior_love_stress(const Scene& s, const CircularSpecimen& sp, bool ki
   inside.assign(ng, 0);
   for (std::size_t g = 0; g < ng; ++g) inside[g] = sp.in_measurement(s, g) ? 1 : 0;
   double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
-    if (!inside[ga] && !inside[gb]) continue;
+    if (!inside[ga] && !inside[gb]) return;
     Vec2 image;
     const Vec2 sep = pair_separation(s, p, image);
     const double d = norm(sep);
-    if (!(d > 0.0)) continue;
+    if (!(d > 0.0)) return;
     const PairFrame f = pair_frame(s, p, sep, image, d);
     const Vec2 fb = p.normal_force * f.n + p.shear_force * f.t;  // on b; -fb on a
     // -f_g (x) arm_g for each measured grain: a gets -(-fb) (x) arm_a, b gets -fb (x) arm_b.
@@ -142,7 +142,7 @@ Stress2 interior_love_stress(const Scene& s, const CircularSpecimen& sp, bool ki
       yx -= fb.y * f.arm_b.x;
       yy -= fb.y * f.arm_b.y;
     }
-  }
+  });
   if (kinetic) {
     const auto& g = s.grains;
     for (std::size_t i = 0; i < ng; ++i) {
@@ -164,15 +164,15 @@ Stress2 boundary_layer_stress(const Scene& s, const CircularSpecimen& sp) {
   Stress2 out;
   const Mat2 back = sp.since_selection().inverse();
   double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0, wr = 0.0, w = 0.0;
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
     const bool la = sp.in_layer(s, ga), lb = sp.in_layer(s, gb);
-    if (la == lb) continue;
+    if (la == lb) return;
     Vec2 image;
     const Vec2 sep = pair_separation(s, p, image);
     const double d = norm(sep);
-    if (!(d > 0.0)) continue;
+    if (!(d > 0.0)) return;
     const PairFrame f = pair_frame(s, p, sep, image, d);
     const Vec2 fb = p.normal_force * f.n + p.shear_force * f.t;
     const Vec2 f_int = la ? fb : -1.0 * fb;  // force on the interior grain
@@ -184,7 +184,7 @@ Stress2 boundary_layer_stress(const Scene& s, const CircularSpecimen& sp) {
     const double m = norm(fb);
     wr += m * norm(back * xc);
     w += m;
-  }
+  });
   if (!(w > 0.0)) return out;
   const double r = wr / w;
   const double area = M_PI * r * r * sp.since_selection().det();
@@ -202,18 +202,18 @@ Vec2 specimen_affine_stiffness(const Scene& s, const CircularSpecimen& sp) {
   double exx = 0.0, eyy = 0.0;
   const auto& gr = s.grains;
   const auto& el = s.elements;
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     Vec2 image;
     const Vec2 sep = pair_separation(s, p, image);
     const double d = norm(sep);
-    if (!(d > 0.0)) continue;
+    if (!(d > 0.0)) return;
     const double nx = sep.x / d, ny = sep.y / d;
     const int ga = el.grain[p.a], gb = el.grain[p.b];
     const double lx = gr.x[gb] - gr.x[ga], ly = gr.y[gb] - gr.y[ga];
     exx += (kn * nx * nx + ks * ny * ny) * lx * lx;
     eyy += (kn * ny * ny + ks * nx * nx) * ly * ly;
-  }
+  });
   return {exx / area, eyy / area};
 }
 

@@ -90,8 +90,9 @@ nlohmann::ordered_json scene_json(const LoadedScene& loaded) {
   j["grain_element_columns"] = {"wx", "wy", "r", "ox", "oy"};
   j["grains"] = grains;
   nlohmann::ordered_json pairs = nlohmann::ordered_json::array();
-  for (const ElementPair& p : s.pairs)
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (p.touching) pairs.push_back({p.a, p.b, p.image_x, p.image_y, p.shear_x, p.shear_y});
+  });
   j["pair_columns"] = {"a", "b", "image_x", "image_y", "shear_x", "shear_y"};
   j["touching_pairs"] = pairs;
   nlohmann::ordered_json engines = nlohmann::ordered_json::array();

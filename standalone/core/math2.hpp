@@ -3,6 +3,15 @@
 // algebra is needed (principal stresses, shapes).
 #pragma once
 
+// For the small functions of the pair passes' kernels (contact frame, dashpot, contribution): GCC
+// inlines them by its own measure, and a kernel grown by a few lines put four of them out of
+// line, a call per contact each (the 1000-grain law pass 87 -> 146 us).
+#if defined(__GNUC__)
+#define CLUMP2D_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define CLUMP2D_HOT_INLINE inline
+#endif
+
 #include <cmath>
 
 namespace clump2d {

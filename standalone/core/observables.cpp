@@ -90,13 +90,13 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
   long long n_contacts = 0;
   const auto& eg = s.elements.grain;
   const long long ng = static_cast<long long>(s.grains.size());
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     const long long a = eg[p.a], b = eg[p.b];
     scratch.push_back(std::min(a, b) * ng + std::max(a, b));
     sum_contact += std::hypot(p.normal_force, p.shear_force);
     ++n_contacts;
-  }
+  });
   std::sort(scratch.begin(), scratch.end());
   const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
   for (const WallPair& p : s.wall_pairs) {

@@ -77,11 +77,21 @@ void Scene::sync_pair_keys() {
     const ElementPair& p = pairs[i];
     pair_keys[i] = PairKey{p.a, p.b, p.image_x, p.image_y, p.touching};
   }
+  pair_keys_split = first_pair_run_end(pairs);
   touching_pairs.clear();
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    if (pairs[i].touching) touching_pairs.push_back(static_cast<std::uint32_t>(i));
+  std::size_t i = 0, j = pair_keys_split;
+  while (i < pair_keys_split || j < pairs.size()) {
+    const std::size_t k = (j >= pairs.size() || (i < pair_keys_split && pair_order_less(pairs[i], pairs[j]))) ? i++ : j++;
+    if (pairs[k].touching) touching_pairs.push_back(static_cast<std::uint32_t>(k));
+  }
   pair_keys_source_ = pairs.data();
   pair_keys_version_ = pairs_version_;
+}
+
+std::size_t first_pair_run_end(const std::vector<ElementPair>& pairs) {
+  std::size_t end = pairs.empty() ? 0 : 1;
+  while (end < pairs.size() && pair_order_less(pairs[end - 1], pairs[end])) ++end;
+  return end;
 }
 
 void flip_pair(ElementPair& p, bool scalar_shear_history) {

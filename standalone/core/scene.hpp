@@ -126,12 +126,34 @@ struct WallPair {
   double normal_force = 0.0, shear_force = 0.0;
 };
 
-// The order the collider keeps the candidate lists in (element pairs by (a, b), element-wall pairs
-// by (wall, element)): the pair passes add contributions in it, and the carry-over of history at a
-// rebuild merges two lists sorted by it. Code that rebuilds or renumbers a list sorts with these.
+// The orders of the candidate lists. Element-wall pairs are kept by (wall, element). Element pairs
+// are kept by (a, b) within each of two parts: the collider puts the pairs touching at its rebuild
+// first and the others after them (their records, written every step, are then one stream; see
+// verlet_collider.cpp), and code that builds or renumbers a list (state preparation, tiling,
+// spatial order) may give it in (a, b) order alone. The pair passes add contributions in list
+// order, and the carry-over of history at a rebuild merges each ascending run of the old list.
 inline bool pair_order_less(const ElementPair& l, const ElementPair& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; }
 inline bool wall_pair_order_less(const WallPair& l, const WallPair& r) {
   return l.wall != r.wall ? l.wall < r.wall : l.element < r.element;
+}
+// (a, b) as one number, for comparisons in the pair order (element indices are >= 0).
+inline std::uint64_t pair_order_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+// End of the first ascending run of a pair list: the collider's touching part, or the whole list.
+std::size_t first_pair_run_end(const std::vector<ElementPair>& pairs);
+
+// Calls f(const ElementPair&) on every pair of the list in (a, b) order, merging its two parts. A
+// sum over the pairs is then the same whenever the collider last rebuilt (restarts stay
+// byte-identical); the pair passes add in this order too.
+template <class F>
+void for_each_pair_in_order(const std::vector<ElementPair>& pairs, F&& f) {
+  const std::size_t n = pairs.size(), split = first_pair_run_end(pairs);
+  std::size_t i = 0, j = split;
+  while (i < split || j < n) {
+    if (j >= n || (i < split && pair_order_less(pairs[i], pairs[j]))) f(pairs[i++]);
+    else f(pairs[j++]);
+  }
 }
 
 // The periodic cell: columns of h are the edge vectors (m). The mean velocity gradient L (1/s)
@@ -192,10 +214,12 @@ struct Scene {
   // when the list's buffer or size differ from those the keys were made from
   // (ensure_pair_keys()), so a list swapped in without the call is caught as well.
   std::vector<PairKey> pair_keys;
-  // Indices of the pairs whose key is touching, ascending; rebuilt with the keys and by every pass
-  // that may change `touching` (run_pair_pass), so that a pass over the touching pairs alone (the
-  // contact dashpot) needs no scan of the keys.
+  // Indices of the pairs whose key is touching, in (a, b) order of their pairs; rebuilt with the
+  // keys and by every pass that may change `touching` (run_pair_pass), so that a pass over the
+  // touching pairs alone (the contact dashpot) needs no scan of the keys.
   std::vector<std::uint32_t> touching_pairs;
+  // first_pair_run_end(pairs) when the keys were made: the passes merge [0, split) and [split, n).
+  std::size_t pair_keys_split = 0;
   void pairs_changed() { ++pairs_version_; }
   void sync_pair_keys();  // O(pairs): rebuilds pair_keys from pairs
   void ensure_pair_keys() {

@@ -19,17 +19,18 @@ void write_vtk_snapshot(const Scene& s, const std::filesystem::path& path) {
   for (const ElementPair& p : s.pairs) touching += p.touching ? 1 : 0;
   o << "POINTS " << n + touching << " double\n";
   for (std::size_t e = 0; e < n; ++e) o << el.wx[e] << " " << el.wy[e] << " 0\n";
-  for (const ElementPair& p : s.pairs) {
-    if (!p.touching) continue;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
     const Vec2 img = s.image_offset(p.image_x, p.image_y);
     o << el.wx[p.b] + img.x << " " << el.wy[p.b] + img.y << " 0\n";
-  }
+  });
   o << "VERTICES " << n << " " << 2 * n << "\n";
   for (std::size_t e = 0; e < n; ++e) o << "1 " << e << "\n";
   o << "LINES " << touching << " " << 3 * touching << "\n";
   std::size_t k = n;
-  for (const ElementPair& p : s.pairs)
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (p.touching) o << "2 " << p.a << " " << k++ << "\n";
+  });
   o << "POINT_DATA " << n + touching << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
   for (std::size_t e = 0; e < n; ++e) o << el.radius[e] << "\n";
   for (std::size_t i = 0; i < touching; ++i) o << 0 << "\n";
@@ -38,12 +39,14 @@ void write_vtk_snapshot(const Scene& s, const std::filesystem::path& path) {
   for (std::size_t i = 0; i < touching; ++i) o << -1 << "\n";
   o << "CELL_DATA " << n + touching << "\nSCALARS normal_force double 1\nLOOKUP_TABLE default\n";
   for (std::size_t e = 0; e < n; ++e) o << 0 << "\n";
-  for (const ElementPair& p : s.pairs)
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (p.touching) o << p.normal_force << "\n";
+  });
   o << "SCALARS shear_force double 1\nLOOKUP_TABLE default\n";
   for (std::size_t e = 0; e < n; ++e) o << 0 << "\n";
-  for (const ElementPair& p : s.pairs)
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (p.touching) o << p.shear_force << "\n";
+  });
   write_file_atomic(path, o.str());
 }
 

@@ -272,16 +272,18 @@ void VerletCollider::rebuild(Scene& scene) {
   // by the laws every step, are then one contiguous stream instead of one line in ten of the list
   // (at 64k grains a 60 MB list: each touching record was a miss to memory, ~half of the law's
   // pass). Pairs that start touching before the next rebuild stay where they are, in the second part.
-  apart_pairs_.clear();
-  for (const ElementPair& p : new_pairs_)
-    if (!p.touching) apart_pairs_.push_back(p);
+  // The old list is no longer needed: its buffer takes the partitioned list (no third buffer of
+  // 60 MB at 64k grains), and new_pairs_ keeps its capacity for the next rebuild.
   {
+    std::vector<ElementPair>& out = scene.pairs;
+    out.resize(new_pairs_.size());
     std::size_t k = 0;
-    for (std::size_t i = 0; i < new_pairs_.size(); ++i)
-      if (new_pairs_[i].touching) new_pairs_[k++] = new_pairs_[i];
-    std::copy(apart_pairs_.begin(), apart_pairs_.end(), new_pairs_.begin() + static_cast<std::ptrdiff_t>(k));
+    for (const ElementPair& p : new_pairs_)
+      if (p.touching) out[k++] = p;
+    for (const ElementPair& p : new_pairs_)
+      if (!p.touching) out[k++] = p;
   }
-  scene.pairs.swap(new_pairs_);
+  scene.pairs_changed();
   scene.sync_pair_keys();
 
   // Element-wall candidates.

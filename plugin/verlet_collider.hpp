@@ -50,7 +50,6 @@ class VerletCollider final : public Engine {
   std::vector<double> sorted_x_, sorted_y_, sorted_r_;
   std::vector<int> sorted_grain_, sorted_shift_x_, sorted_shift_y_;
   std::vector<ElementPair> new_pairs_;
-  std::vector<ElementPair> apart_pairs_;  // rebuild scratch: the candidates not touching, in (a, b) order
   std::vector<WallPair> new_wall_pairs_;
 };
 

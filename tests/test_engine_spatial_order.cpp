@@ -188,6 +188,37 @@ TEST(SpatialOrder, SceneKeyRenumbersAGeneratedAssembly) {
     EXPECT_EQ(b.elements.grain[e], static_cast<int>(g));
   }
 
+  // A state loaded with --from takes the scene's order too: the state of the as-given run, run
+  // again from a scene that asks for the spatial order, ends in band order with the same grains.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(CLUMP2D_BINARY_DIR) / "test_spatial_order_from";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  setup_engines(given.scene);
+  save_state_file(given.scene, dir / "given.state");
+  LoadedScene rerun = test::load(with("grain_order = \"spatial\"\n"));
+  RunOptions opt;
+  opt.out_dir = dir / "run";
+  opt.quiet = true;
+  opt.from_state = dir / "given.state";
+  ASSERT_EQ(run_scene(rerun, opt).exit_code, 0);
+  Scene& r = rerun.scene;
+  ASSERT_EQ(r.grains.size(), a.grains.size());
+  std::vector<double> ma(a.grains.mass), mr(r.grains.mass);
+  EXPECT_NE(ma, mr);  // renumbered (the masses of a generated assembly differ grain to grain)
+  std::sort(ma.begin(), ma.end());
+  std::sort(mr.begin(), mr.end());
+  EXPECT_EQ(ma, mr);
+  // Ten steps from the state: the grains have moved far less than a band, so the order holds.
+  last = {-1, 0.0};
+  int out_of_order = 0;
+  for (std::size_t g = 0; g < r.grains.size(); ++g) {
+    const std::pair<int, double> key = band_key(r, g);
+    out_of_order += key < last ? 1 : 0;
+    last = key;
+  }
+  EXPECT_EQ(out_of_order, 0);
+
   try {
     test::load(with("grain_order = \"hilbert\"\n"));
     FAIL() << "an unknown grain_order must be refused";

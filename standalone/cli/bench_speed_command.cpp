@@ -69,7 +69,7 @@ struct SpeedArgs {
   std::vector<int> tiles{1, 2, 4, 8};
   std::vector<int> threads{1};
   // Grain numbering of the timed state: as_built (the preparation's, tiled copy by copy) or spatial
-  // (Morton order after the tiling, core/spatial_order.hpp; what `[scene] grain_order` gives a run).
+  // (band order after the tiling, core/spatial_order.hpp; what `[scene] grain_order` gives a run).
   std::vector<std::string> orders{"spatial"};
   long long min_parallel = -1;  // loops shorter than this stay serial (core/parallel.hpp); -1 = the default
   long long steps = 2000;   // timed steps at tiles = 1; larger tilings take steps / tiles^2 (at least min_steps)

@@ -18,6 +18,7 @@
 #include "core/input_error.hpp"
 #include "core/parallel.hpp"
 #include "core/observables.hpp"
+#include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "core/vtk_writer.hpp"
 #include "shapes/assembly.hpp"
@@ -226,7 +227,12 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
   const fs::path partial = opt.out_dir / ".series.csv.partial";
   const fs::path checkpoint = opt.out_dir / "checkpoint.state";
 
-  if (opt.from_state) load_state_file(s, *opt.from_state, false);
+  if (opt.from_state) {
+    load_state_file(s, *opt.from_state, false);
+    // The scene's grain order applies to the loaded grains too (the state keeps the numbering of
+    // the run that wrote it). A resumed run's checkpoint is already in this run's order.
+    if (set.spatial_grain_order) order_grains_spatially(s);
+  }
   else if (loaded.assembly && !opt.resume) write_assembly_csv(*loaded.assembly, opt.out_dir / "assembly.csv");
   setup_engines(s);
 

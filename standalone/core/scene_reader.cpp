@@ -29,8 +29,9 @@ std::vector<ParamSpec> scene_section_specs() {
       boolean("snapshots", true, "write VTK + state snapshots at the end of each stage"),
       boolean("allow_initial_overlap", false, "accept grains that overlap at step 0 (else an error)"),
       choice("grain_order", "as_given", {"as_given", "spatial"},
-             "grain ids: as_given (the order of [[grain]] then [assembly]) or spatial (renumbered in Morton order "
-             "of the centroids: faster pair passes on large assemblies; a state loaded with --from keeps its own)"),
+             "grain ids: as_given (the order of [[grain]] then [assembly]) or spatial (renumbered in bands one grain "
+             "spacing high, x within a band: faster pair passes on large assemblies; also applied to a state loaded "
+             "with --from)"),
   };
 }
 
@@ -223,6 +224,7 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
   out.settings.checkpoint_interval = sp.integer("checkpoint_interval");
   out.settings.progress_interval = sp.integer("progress_interval");
   out.settings.snapshots = sp.boolean("snapshots");
+  out.settings.spatial_grain_order = sp.string("grain_order") == "spatial";
 
   // Grains given element by element.
   if (const toml::array* grains = sub_array(root, "grain", file)) {

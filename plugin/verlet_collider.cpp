@@ -272,18 +272,22 @@ void VerletCollider::rebuild(Scene& scene) {
   // by the laws every step, are then one contiguous stream instead of one line in ten of the list
   // (at 64k grains a 60 MB list: each touching record was a miss to memory, ~half of the law's
   // pass). Pairs that start touching before the next rebuild stay where they are, in the second part.
-  // The old list is no longer needed: its buffer takes the partitioned list (no third buffer of
-  // 60 MB at 64k grains), and new_pairs_ keeps its capacity for the next rebuild.
+  // In place, with the old list's buffer (no longer needed) holding the touching pairs meanwhile:
+  // two lists' worth of memory, as before the partition (a third list, 60 MB at 64k grains, showed
+  // in the peak resident set). The apart pairs move up to the end, last first (each moves to the
+  // same or a higher index, so none is overwritten before it is moved), then the touching ones fill
+  // the front.
   {
-    std::vector<ElementPair>& out = scene.pairs;
-    out.resize(new_pairs_.size());
-    std::size_t k = 0;
+    std::vector<ElementPair>& held = scene.pairs;
+    held.clear();
     for (const ElementPair& p : new_pairs_)
-      if (p.touching) out[k++] = p;
-    for (const ElementPair& p : new_pairs_)
-      if (!p.touching) out[k++] = p;
+      if (p.touching) held.push_back(p);
+    std::size_t w = new_pairs_.size();
+    for (std::size_t i = new_pairs_.size(); i-- > 0;)
+      if (!new_pairs_[i].touching) new_pairs_[--w] = new_pairs_[i];
+    std::copy(held.begin(), held.end(), new_pairs_.begin());
+    scene.pairs.swap(new_pairs_);
   }
-  scene.pairs_changed();
   scene.sync_pair_keys();
 
   // Element-wall candidates.

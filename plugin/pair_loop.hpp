@@ -227,7 +227,9 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   const int threads = step_threads();
   const auto order_key = [keys](std::size_t i) { return pair_order_key(keys[i].a, keys[i].b); };
   // Selects the part's next block that has an active pair (or to its end) and prefetches the
-  // records of its active pairs.
+  // records of its active pairs. The second part's select so runs ahead through its inactive
+  // candidates as one stream; selecting the two parts in step through the pair order instead was
+  // slower at 64k grains (law pass 16.4-17.3 against 15.0-15.2 ns per element, docs/speed.md).
   const auto refill = [&](PairPartCursor& c) CLUMP2D_PAIR_KERNEL {
     c.count = c.taken = 0;
     while (c.count == 0 && c.next < c.end) {

@@ -79,11 +79,9 @@ void Scene::sync_pair_keys() {
   }
   pair_keys_split = first_pair_run_end(pairs);
   touching_pairs.clear();
-  std::size_t i = 0, j = pair_keys_split;
-  while (i < pair_keys_split || j < pairs.size()) {
-    const std::size_t k = (j >= pairs.size() || (i < pair_keys_split && pair_order_less(pairs[i], pairs[j]))) ? i++ : j++;
+  for_each_pair_index_in_order(pairs, pair_keys_split, [&](std::size_t k) {
     if (pairs[k].touching) touching_pairs.push_back(static_cast<std::uint32_t>(k));
-  }
+  });
   pair_keys_source_ = pairs.data();
   pair_keys_version_ = pairs_version_;
 }

@@ -143,17 +143,24 @@ inline std::uint64_t pair_order_key(int a, int b) {
 // End of the first ascending run of a pair list: the collider's touching part, or the whole list.
 std::size_t first_pair_run_end(const std::vector<ElementPair>& pairs);
 
+// Calls f(index) for every pair of the list in (a, b) order, merging its parts [0, split) and
+// [split, n) (split = first_pair_run_end(pairs), or the value kept with the pair keys).
+template <class F>
+void for_each_pair_index_in_order(const std::vector<ElementPair>& pairs, std::size_t split, F&& f) {
+  const std::size_t n = pairs.size();
+  std::size_t i = 0, j = split;
+  while (i < split || j < n) {
+    if (j >= n || (i < split && pair_order_less(pairs[i], pairs[j]))) f(i++);
+    else f(j++);
+  }
+}
+
 // Calls f(const ElementPair&) on every pair of the list in (a, b) order, merging its two parts. A
 // sum over the pairs is then the same whenever the collider last rebuilt (restarts stay
 // byte-identical); the pair passes add in this order too.
 template <class F>
 void for_each_pair_in_order(const std::vector<ElementPair>& pairs, F&& f) {
-  const std::size_t n = pairs.size(), split = first_pair_run_end(pairs);
-  std::size_t i = 0, j = split;
-  while (i < split || j < n) {
-    if (j >= n || (i < split && pair_order_less(pairs[i], pairs[j]))) f(pairs[i++]);
-    else f(pairs[j++]);
-  }
+  for_each_pair_index_in_order(pairs, first_pair_run_end(pairs), [&](std::size_t i) { f(pairs[i]); });
 }
 
 // The periodic cell: columns of h are the edge vectors (m). The mean velocity gradient L (1/s)

@@ -232,7 +232,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     // The scene's grain order applies to the loaded grains too (the state keeps the numbering of
     // the run that wrote it). A resumed run's checkpoint is already in this run's order.
     if (set.spatial_grain_order) order_grains_spatially(s);
-  } else if (loaded.assembly && !opt.resume) { write_assembly_csv(*loaded.assembly, opt.out_dir / "assembly.csv");
+  } else if (loaded.assembly && !opt.resume) {
+    write_assembly_csv(*loaded.assembly, opt.out_dir / "assembly.csv");
   }
   setup_engines(s);
 

@@ -158,6 +158,8 @@ bool BiaxialProtocol::refine_observation(const Scene& scene, Observation& o) con
 }
 
 void BiaxialProtocol::setup(Scene& scene) {
+  // The servo's stiffness estimate in a periodic cell reads the laws' axis sums (servo_stiffness).
+  scene.axis_sums_requested = true;
   if (circular_) {
     if (scene.cell.periodic)
       throw InputError(scene.scene_file, "biaxial_protocol.boundary",

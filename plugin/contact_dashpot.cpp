@@ -29,28 +29,31 @@ DashpotCoefficients ContactDashpot::coefficients(const Scene& scene) const {
   return {2.0 * zeta_n_ * std::sqrt(scene.stiffness.kn), 2.0 * zeta_t_ * std::sqrt(scene.stiffness.ks), no_tension_};
 }
 
+template <bool AxisSums>
+double ContactDashpot::pair_pass(Scene& scene) {
+  PairTotals totals;
+  const DashpotCoefficients d = coefficients(scene);
+  // One touching pair; may run on several threads (pair_loop.hpp): reads only, the contribution
+  // carries the force. The pass visits the touching pairs alone (Scene::touching_pairs): the ~90 %
+  // of candidates apart cost nothing.
+  run_touching_pass<AxisSums>(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, double*, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
+    Vec2 image;
+    const Vec2 sep = pair_separation(scene, k, image);
+    const PairFrame f = pair_frame(scene, k, sep, image, norm(sep));
+    Vec2 force;
+    if (dashpot_pair(scene, d, f, p.normal_force, force, c.damped, c.viscosity)) set_pair_force(c, f, force);
+  });
+  if constexpr (AxisSums) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
+  return totals.damped;
+}
+
 void ContactDashpot::step(Scene& scene) {
   const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
   const auto& g = scene.grains;
   const double dt = scene.dt;
   double work = 0.0;
   const auto inv_mass = [&](int i) { return dashpot_inv_mass(g, i); };
-  if (!fused_) {
-    PairTotals totals;
-    const DashpotCoefficients d = coefficients(scene);
-    // One touching pair; may run on several threads (pair_loop.hpp): reads only, the contribution
-    // carries the force. The pass visits the touching pairs alone (Scene::touching_pairs): the ~90 %
-    // of candidates apart cost nothing.
-    run_touching_pass(scene, scratch_, totals, [&](PairKey& k, ElementPair& p, double*, PairContribution& c, double&) CLUMP2D_PAIR_KERNEL {
-      Vec2 image;
-      const Vec2 sep = pair_separation(scene, k, image);
-      const PairFrame f = pair_frame(scene, k, sep, image, norm(sep));
-      Vec2 force;
-      if (dashpot_pair(scene, d, f, p.normal_force, force, c.damped, c.viscosity)) set_pair_force(c, f, force);
-    });
-    work = totals.damped;
-    scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
-  }
+  if (!fused_) work = scene.axis_sums_requested ? pair_pass<true>(scene) : pair_pass<false>(scene);
   for (const WallPair& p : scene.wall_pairs) {
     if (!p.touching) continue;
     const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));

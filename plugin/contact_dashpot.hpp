@@ -56,6 +56,7 @@ class ContactDashpot final : public Engine {
   static std::vector<ParamSpec> param_specs();
   const char* type() const override { return "contact_dashpot"; }
   void step(Scene& scene) override;
+  ContactDashpot* as_fusable_dashpot() override { return this; }
 
   // Fusion into a spring law's pass (linear_spring listed directly before this engine, nothing in
   // between that could move the grains): the law evaluates dashpot_pair on the frame it has just
@@ -74,6 +75,11 @@ class ContactDashpot final : public Engine {
   bool no_tension_, fuse_;
   bool fused_ = false;  // set by the law's setup (run before this engine's, in the listed order)
   PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
+
+  // The element-pair dashpots in their own pass (not fused); AxisSums: book the servo's viscous
+  // terms (Scene::axis_sums_requested). Returns the energy they dissipate this step (J/m).
+  template <bool AxisSums>
+  double pair_pass(Scene& scene);
 };
 
 }  // namespace clump2d

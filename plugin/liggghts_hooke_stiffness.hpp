@@ -25,29 +25,113 @@
 // the normal dashpot's work (including the limitForce clip) is counted as dashpot dissipation.
 #pragma once
 
+#include <cmath>
+#include <type_traits>
 #include <vector>
 
-#include "core/engine.hpp"
-#include "plugin/pair_loop.hpp"
+#include "core/params.hpp"
+#include "plugin/contact_law.hpp"
 
 namespace clump2d {
 
-class LiggghtsHookeStiffness final : public Engine {
- public:
-  explicit LiggghtsHookeStiffness(ParamValues p);
+struct LiggghtsHookeStiffnessKernel {
+  static constexpr const char* kType = "liggghts_hooke_stiffness";
+  static constexpr bool kTouchAtContact = false;  // pair_gran_base: rsq < radsum^2
+  static constexpr bool kFusesDashpot = false;    // its damping is its own normal term (gamma_n)
   static std::vector<ParamSpec> param_specs();
-  const char* type() const override { return "liggghts_hooke_stiffness"; }
   // The tangential spring displacement (m), a vector: it flips with a pair.
-  std::vector<HistorySlot> history_slots() const override {
+  static std::vector<HistorySlot> history_slots() {
     return {{"shear_x", HistoryFlip::negate, "m"}, {"shear_y", HistoryFlip::negate, "m"}};
   }
-  void setup(Scene& scene) override;
-  void step(Scene& scene) override;
+  explicit LiggghtsHookeStiffnessKernel(const ParamValues& p);
+  double kn() const { return kn_; }
+  double ks() const { return kt_; }
+
+  struct Step {
+    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
+    bool remove_affine;      // periodic cell, affine_velocity = false: LIGGGHTS' remap x velocities
+  };
+  Step prepare(const Scene& scene) const;
+  template <class F>
+  void dispatch(F&& f) const {
+    f(std::false_type{});
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
+    return d2 < reach2;  // else surfacesClose zeroes the history
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
+    return distance < radius;
+  }
+  // LIGGGHTS drops the history of a pair that separates; its spring energy is not booked (the
+  // twin books what LIGGGHTS would: nothing).
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    h[0] = h[1] = 0.0;
+    return 0.0;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey&, double* h) const {
+    Vec2 v_rel = f.v_rel;
+    if (step.remove_affine) v_rel = v_rel - scene.cell.velocity_gradient * f.branch;
+    const double ma = scene.grains.mass[f.grain_a], mb = scene.grains.mass[f.grain_b];
+    return contact(f.n, f.overlap, v_rel, ma * mb / (ma + mb), step.mu, step.dt, h);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair&, double* h) const {
+    return contact(f.n, f.overlap, f.v_rel, scene.grains.mass[f.grain], step.wall_mu, step.dt, h);
+  }
 
  private:
+  // One contact in LIGGGHTS' order (normal model, then tangential history model); h: the spring
+  // displacement (m), updated in place. m_eff in kg/m.
+  CLUMP2D_HOT_INLINE ContactForce contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu, double dt, double* h) const;
+
   double kn_, kt_, gamma_n_, mu_, wall_mu_;
   bool limit_force_, affine_velocity_;
-  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
+
+using LiggghtsHookeStiffness = ContactLaw<LiggghtsHookeStiffnessKernel>;
+
+CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu,
+                                                   double dt, double* h) const {
+  ContactForce r;
+  const double vn = dot(v_rel, n);
+  const Vec2 vt = v_rel - vn * n;
+  const double fn_contact = kn_ * overlap;
+  double fn = fn_contact - gamma_n_ * m_eff * vn;
+  if (limit_force_ && fn < 0.0) fn = 0.0;
+
+  Vec2 shear{h[0], h[1]};
+  shear = shear + dt * vt;
+  shear = shear - dot(shear, n) * n;
+  const double shrmag = norm(shear);
+  Vec2 ft = -kt_ * shear;
+  const double ft_shear = kt_ * shrmag;
+  const double ft_friction = mu * std::fabs(fn);
+  if (ft_shear > ft_friction) {
+    if (shrmag != 0.0) {
+      ft = (ft_friction / ft_shear) * ft;
+      // Work of the force carried over the slip this step, limit * (|Ft_trial| - limit) / kt (as
+      // linear_spring): the trial-spring energy difference would also count the kt (vt dt)^2 / 2
+      // that was never work.
+      r.dissipated = ft_friction * (ft_shear - ft_friction) / kt_;
+      shear = (-1.0 / kt_) * ft;
+    } else {
+      ft = {0.0, 0.0};
+    }
+  }
+  h[0] = shear.x;
+  h[1] = shear.y;
+  r.force = fn * n + ft;
+  r.normal_force = fn;
+  r.shear_force = dot(ft, Vec2{-n.y, n.x});
+  r.dashpot_fn = fn;
+  r.elastic = 0.5 * kn_ * overlap * overlap + 0.5 * kt_ * dot(shear, shear);
+  // The normal dashpot's work, the limitForce clip included.
+  r.damped = -(fn - fn_contact) * vn * dt;
+  return r;
+}
 
 }  // namespace clump2d

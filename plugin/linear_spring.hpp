@@ -21,33 +21,122 @@
 //   walls       the same law with wall_mu (default mu); walls have infinite mass.
 #pragma once
 
+#include <cmath>
+#include <type_traits>
 #include <vector>
 
-#include "core/engine.hpp"
-#include "plugin/pair_loop.hpp"
+#include "core/params.hpp"
+#include "plugin/contact_law.hpp"
 
 namespace clump2d {
 
-class LinearSpring final : public Engine {
- public:
-  explicit LinearSpring(ParamValues p);
+struct LinearSpringKernel {
+  static constexpr const char* kType = "linear_spring";
+  static constexpr bool kTouchAtContact = false;
+  static constexpr bool kFusesDashpot = true;
   static std::vector<ParamSpec> param_specs();
-  const char* type() const override { return "linear_spring"; }
   // The shear spring, a scalar along t (turned round, the force on the new b and t both flip).
-  std::vector<HistorySlot> history_slots() const override { return {{"shear", HistoryFlip::keep, "N/m"}}; }
-  void setup(Scene& scene) override;
-  void step(Scene& scene) override;
+  static std::vector<HistorySlot> history_slots() { return {{"shear", HistoryFlip::keep, "N/m"}}; }
+  explicit LinearSpringKernel(const ParamValues& p);
+  double kn() const { return kn_; }
+  double ks() const { return ks_; }
+
+  struct Step {
+    double dt, mu;  // s; the friction in force this step (a protocol stage may override it)
+  };
+  Step prepare(const Scene& scene) const;
+  // The pass in two variants: with and without cohesion (a bond outlives the overlap).
+  template <class F>
+  void dispatch(F&& f) const {
+    if (cohesive_) f(std::true_type{});
+    else f(std::false_type{});
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool touching) {
+    return d2 < reach2 || (V::value && touching);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool touching) {
+    return !(distance >= radius && !(V::value && touching));
+  }
+  // The shear spring's energy goes with the contact, no force doing work on it: dissipated.
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    const double released = 0.5 * h[0] * h[0] / ks_;
+    h[0] = 0.0;
+    return released;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce pair(V cohesive, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key,
+                    double* h) const;
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce wall(V cohesive, const Step& step, const Scene& scene, const WallFrame& f, const WallPair& p,
+                    double* h) const;
 
  private:
-  template <bool Cohesive, bool Damped>
-  void run(Scene& scene);
+  // The spring's contact: normal kn delta, the scalar shear spring incremented and capped; a bond
+  // that breaks releases both springs' energy. mu: the pair's or the wall's friction.
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce contact(V cohesive, double dt, double overlap, Vec2 n, Vec2 t, Vec2 v_rel, double mu, double* h) const;
 
   double kn_, ks_, mu_, wall_mu_, cohesion_;
   bool cohesive_;
-  // The contact_dashpot listed directly after this law, whose element-pair dashpots this law's
-  // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
-  class ContactDashpot* fused_dashpot_ = nullptr;
-  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
+
+using LinearSpring = ContactLaw<LinearSpringKernel>;
+
+namespace detail {
+// Coulomb limit of the scalar shear spring: caps fs at +-limit and returns the slip work, the slip
+// times the force carried averaged over the step (trapezoid, like the work the contact does on the
+// grains in the leapfrog ledger): 1/2 (f_{n-1} + f_n) slip. With f_n alone the ledger was first
+// order in dt wherever the limit changes (1-4 % in the hard-case biaxial shears). `previous` is the
+// spring force of the last step (N/m). Shared by element pairs and element-wall pairs.
+inline double coulomb_cap(double& fs, double previous, double limit, double ks) {
+  if (std::fabs(fs) <= limit) return 0.0;
+  const double prev = std::copysign(1.0, fs) * previous;
+  const double work = 0.5 * (limit + prev) * (std::fabs(fs) - limit) / ks;
+  fs = std::copysign(limit, fs);
+  return work;
+}
+}  // namespace detail
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::contact(V, double dt, double overlap, Vec2 n, Vec2 t, Vec2 v_rel, double mu,
+                                         double* h) const {
+  ContactForce r;
+  double& shear = h[0];
+  const double fn = kn_ * overlap;
+  if (V::value && fn < -cohesion_) {  // the bond breaks: no force from now until it re-forms
+    // The springs' energy at this separation (>= c^2 / 2 kn) is released without work: dissipated.
+    r.dissipated = 0.5 * fn * fn / kn_ + 0.5 * shear * shear / ks_;
+    r.broken = true;
+    shear = 0.0;
+    return r;
+  }
+  double fs = shear - ks_ * dot(v_rel, t) * dt;
+  const double limit = mu * std::max(fn, 0.0) + cohesion_;
+  r.dissipated = detail::coulomb_cap(fs, shear, limit, ks_);
+  shear = fs;
+  r.normal_force = fn;
+  r.shear_force = fs;
+  r.dashpot_fn = fn;
+  r.elastic = 0.5 * fn * fn / kn_ + 0.5 * fs * fs / ks_;
+  r.force = fn * n + fs * t;
+  return r;
+}
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::pair(V cohesive, const Step& step, const Scene&, const PairFrame& f, const PairKey&,
+                                      double* h) const {
+  return contact(cohesive, step.dt, f.overlap, f.n, f.t, f.v_rel, step.mu, h);
+}
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::wall(V cohesive, const Step& step, const Scene&, const WallFrame& f, const WallPair&,
+                                      double* h) const {
+  // The wall is body "a": the element's material point moves by v_rel relative to it, and the
+  // tangential force on the element opposes that motion.
+  return contact(cohesive, step.dt, f.overlap, f.n, f.t, f.v_rel, wall_mu_, h);
+}
 
 }  // namespace clump2d

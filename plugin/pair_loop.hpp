@@ -85,7 +85,10 @@ CLUMP2D_HOT_INLINE bool overlapping_or_touching(const Scene& s, const PairKey& k
   return (touch_at_contact ? d2 <= r2 : d2 < r2) | (k.touching != 0);
 }
 
-// The serial half: adds one contribution (same operations as apply_pair_force).
+// The serial half: adds one contribution (same operations as apply_pair_force). AxisSums: add the
+// servo's stiffness and viscosity terms too (only when a protocol asked for them:
+// Scene::axis_sums_requested; nothing to add otherwise).
+template <bool AxisSums = true>
 CLUMP2D_HOT_INLINE void add_contribution(Scene& s, const PairContribution& c, PairTotals& t) {
   t.elastic += c.elastic;
   t.dissipated += c.dissipated;
@@ -103,10 +106,12 @@ CLUMP2D_HOT_INLINE void add_contribution(Scene& s, const PairContribution& c, Pa
   v.xy += c.force.x * c.branch.y;
   v.yx += c.force.y * c.branch.x;
   v.yy += c.force.y * c.branch.y;
-  t.stiffness.x += c.stiffness.x;
-  t.stiffness.y += c.stiffness.y;
-  t.viscosity.x += c.viscosity.x;
-  t.viscosity.y += c.viscosity.y;
+  if constexpr (AxisSums) {
+    t.stiffness.x += c.stiffness.x;
+    t.stiffness.y += c.stiffness.y;
+    t.viscosity.x += c.viscosity.x;
+    t.viscosity.y += c.viscosity.y;
+  }
 }
 
 // Kernels are lambdas called from two loops (serial and threaded): GCC then keeps them out of
@@ -181,7 +186,7 @@ inline void prefetch_for_write(const void* p) {
 // pair order), keeps in thread t's buffer the contributions that add something (a force, or energy),
 // then adds the buffers in thread order, which is pair order. Returns the team size (0 without
 // OpenMP, where the passes never call it).
-template <class Range>
+template <bool AxisSums, class Range>
 int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads, Range&& range) {
 #ifdef _OPENMP
   scratch.slot(static_cast<std::size_t>(threads) - 1);  // all slots exist before the team starts
@@ -201,7 +206,8 @@ int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)
-    for (const PairContribution& c : scratch.threads[static_cast<std::size_t>(t)].contributions) add_contribution(s, c, totals);
+    for (const PairContribution& c : scratch.threads[static_cast<std::size_t>(t)].contributions)
+      add_contribution<AxisSums>(s, c, totals);
   return team;
 #else
   (void)s, (void)scratch, (void)totals, (void)threads, (void)range;
@@ -219,7 +225,7 @@ struct PairPartCursor {
   std::size_t count = 0, taken = 0;
 };
 
-template <class Select, class Kernel>
+template <bool AxisSums = true, class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
   ElementPair* const pairs = s.pairs.data();
@@ -274,7 +280,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   s.touching_pairs.clear();
   if (threads <= 1 || n < min_parallel_items()) {
     for_active(scratch.slot(0), s.touching_pairs, 0, split, split, n, totals.max_overlap,
-               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
+               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums>(s, c, totals); });
     return;
   }
   // Thread t of T takes span t of the pair order: the larger part cut in T equal ranges, the other
@@ -300,7 +306,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
       other = std::max(other, o);
     }
   };
-  const int team = run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
+  const int team = run_team<AxisSums>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     PairThreadScratch& mine = scratch.threads[t];
     mine.touching.clear();
     std::size_t c0, o0, c1, o1;
@@ -320,7 +326,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
 // order, as run_pair_pass with select = touching would, without scanning the keys (the dashpot:
 // 1.4k touching of 14.5k candidates at 1000 grains; 15 MB of keys at 64k). The kernel must not
 // change `touching`. Threads take contiguous ranges of the list, as run_pair_pass.
-template <class Kernel>
+template <bool AxisSums = true, class Kernel>
 void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Kernel&& kernel) {
   s.ensure_pair_keys();
   ElementPair* const pairs = s.pairs.data();
@@ -345,10 +351,11 @@ void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, K
     }
   };
   if (threads <= 1 || n < min_parallel_items()) {
-    for_range(0, n, totals.max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution(s, c, totals); });
+    for_range(0, n, totals.max_overlap,
+              [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums>(s, c, totals); });
     return;
   }
-  run_team(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
+  run_team<AxisSums>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     for_range(n * t / nt, n * (t + 1) / nt, max_overlap, keep);
   });
 }

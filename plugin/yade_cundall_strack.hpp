@@ -26,30 +26,141 @@
 // cross-checked against YADE (the YADE mapping uses no walls).
 #pragma once
 
+#include <cmath>
+#include <type_traits>
 #include <vector>
 
-#include "core/engine.hpp"
-#include "plugin/pair_loop.hpp"
+#include "core/params.hpp"
+#include "plugin/contact_law.hpp"
 
 namespace clump2d {
 
-class YadeCundallStrack final : public Engine {
- public:
-  explicit YadeCundallStrack(ParamValues p);
+struct YadeCundallStrackKernel {
+  static constexpr const char* kType = "yade_cundall_strack";
+  static constexpr bool kTouchAtContact = true;   // YADE: d^2 <= (r_a + r_b)^2
+  static constexpr bool kFusesDashpot = false;    // a separate pass, as YADE's own order
   static std::vector<ParamSpec> param_specs();
-  const char* type() const override { return "yade_cundall_strack"; }
   // The shear-force vector on b (N/m) and the normal of the last evaluation: both flip with a pair.
-  std::vector<HistorySlot> history_slots() const override {
+  static std::vector<HistorySlot> history_slots() {
     return {{"shear_x", HistoryFlip::negate, "N/m"}, {"shear_y", HistoryFlip::negate, "N/m"},
             {"normal_x", HistoryFlip::negate, "-"}, {"normal_y", HistoryFlip::negate, "-"}};
   }
-  void setup(Scene& scene) override;
-  void step(Scene& scene) override;
+  explicit YadeCundallStrackKernel(const ParamValues& p);
+  double kn() const { return kn_; }
+  double ks() const { return ks_; }
+
+  struct Step {
+    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
+  };
+  Step prepare(const Scene& scene) const;
+  template <class F>
+  void dispatch(F&& f) const {
+    f(std::false_type{});
+  }
+  // YADE creates the contact when (r_a + r_b)^2 - d^2 >= 0 and erases it when delta < 0.
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
+    return !(d2 > reach2);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
+    return !(distance > radius);
+  }
+  // A contact that ends loses its history (YADE erases the interaction): no energy booked.
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    h[0] = h[1] = 0.0;
+    return 0.0;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair& p, double* h) const;
 
  private:
   double kn_, ks_, mu_, wall_mu_;
   bool avoid_ratcheting_;
-  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
 };
+
+using YadeCundallStrack = ContactLaw<YadeCundallStrackKernel>;
+
+namespace detail {
+// Coulomb by rescaling, as Law2_ScGeom_FrictPhys_CundallStrack: a shear-force vector longer than
+// max_fs is scaled back onto the limit, and the slip work is YADE's plasticDissipation, force
+// carried x slip, |S| (|S_trial| - |S|) / ks. Returns that work (J/m). Shared by element pairs and
+// element-wall pairs.
+inline double coulomb_rescale(Vec2& shear, double max_fs, double ks) {
+  const double s2 = dot(shear, shear);
+  if (s2 <= max_fs * max_fs) return 0.0;
+  const double ratio = max_fs / std::sqrt(s2);
+  const double work = max_fs * (std::sqrt(s2) - max_fs) / ks;
+  shear = ratio * shear;
+  return work;
+}
+}  // namespace detail
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::pair(V, const Step& step, const Scene& scene, const PairFrame& f,
+                                           const PairKey& key, double* h) const {
+  const auto& el = scene.elements;
+  const auto& gr = scene.grains;
+  const auto& radius = el.radius;
+  // h: shear_x, shear_y (N/m), normal_x, normal_y.
+  Vec2 shear{h[0], h[1]};
+  if (!key.touching) {
+    shear = {0.0, 0.0};
+  } else {
+    // ScGeom::rotate: S -= S x orthonormal_axis, orthonormal_axis = n_old x n (along z).
+    const double s = h[2] * f.n.y - h[3] * f.n.x;
+    shear = {shear.x - s * shear.y, shear.y + s * shear.x};
+  }
+  Vec2 v_rel;
+  if (avoid_ratcheting_) {
+    const int ga = f.grain_a, gb = f.grain_b;
+    const Vec2 oa{el.wx[key.a] - gr.x[ga], el.wy[key.a] - gr.y[ga]};
+    const Vec2 ob{el.wx[key.b] - gr.x[gb], el.wy[key.b] - gr.y[gb]};
+    const Vec2 va = Vec2{gr.vx[ga], gr.vy[ga]} + spin_cross(gr.omega[ga], oa);
+    const Vec2 vb = Vec2{gr.vx[gb], gr.vy[gb]} + spin_cross(gr.omega[gb], ob);
+    Vec2 dv = vb - va;
+    if (scene.cell.periodic) dv = dv + scene.cell.velocity_gradient * f.branch;
+    const double alpha = (radius[key.a] + radius[key.b]) / f.distance;
+    v_rel = alpha * dv - (gr.omega[gb] * radius[key.b] + gr.omega[ga] * radius[key.a]) * f.t;
+  } else {
+    v_rel = f.v_rel;
+  }
+  const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
+  shear = shear - (ks_ * step.dt) * vt;
+  const double fn = kn_ * std::max(f.overlap, 0.0);
+  ContactForce r;
+  r.dissipated = detail::coulomb_rescale(shear, step.mu * fn, ks_);
+  h[0] = shear.x;
+  h[1] = shear.y;
+  h[2] = f.n.x;
+  h[3] = f.n.y;
+  r.normal_force = fn;
+  r.shear_force = dot(shear, f.t);
+  r.elastic = 0.5 * fn * fn / kn_ + 0.5 * dot(shear, shear) / ks_;
+  r.force = fn * f.n + shear;
+  return r;
+}
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::wall(V, const Step& step, const Scene&, const WallFrame& f, const WallPair& p,
+                                           double* h) const {
+  // A fixed normal (no rotation term) and contact-point velocities.
+  Vec2 shear = p.touching ? Vec2{h[0], h[1]} : Vec2{0.0, 0.0};
+  const Vec2 vt = f.v_rel - dot(f.v_rel, f.n) * f.n;
+  shear = shear - (ks_ * step.dt) * vt;
+  const double fn = kn_ * std::max(f.overlap, 0.0);
+  ContactForce r;
+  r.dissipated = detail::coulomb_rescale(shear, step.wall_mu * fn, ks_);
+  h[0] = shear.x;
+  h[1] = shear.y;
+  r.normal_force = fn;
+  r.shear_force = dot(shear, f.t);
+  r.elastic = 0.5 * fn * fn / kn_ + 0.5 * dot(shear, shear) / ks_;
+  r.force = fn * f.n + shear;
+  return r;
+}
 
 }  // namespace clump2d

@@ -153,7 +153,13 @@ TEST(BiaxialStress, AffineStiffnessOfOneContact) {
   text += kEngines;
   LoadedScene ls = read_scene_text(text, "<stress>", ".");
   Scene& s = ls.scene;
+  // No protocol listed asks for the servo's sums: the law does not compute them.
   first_forces(s);
+  EXPECT_EQ(s.axis_stiffness_sum.x, 0.0);
+  // Asked for (as biaxial_protocol's setup does), the law's pass adds them.
+  s.axis_sums_requested = true;
+  s.reset_forces();
+  s.engines[1]->step(s);
   const Vec2 k = servo_stiffness(s, {}, true);
   EXPECT_NEAR(k.x, kKn * 0.09 * 0.09, 1e-9 * kKn * 0.0081);
   EXPECT_NEAR(k.y, 0.0, 1e-20);

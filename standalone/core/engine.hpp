@@ -17,6 +17,7 @@ struct Scene;
 struct Observation;
 class StateWriter;
 class StateReader;
+class ContactDashpot;
 
 
 class Engine {
@@ -69,6 +70,10 @@ class Engine {
   virtual std::vector<HistorySlot> history_slots() const { return {}; }
   void set_history_offset(std::size_t offset) { history_offset_ = offset; }
   std::size_t history_offset() const { return history_offset_; }
+
+  // The contact_dashpot a contact law listed directly before it may fuse into its own pass
+  // (plugin/contact_law.hpp); null for every other engine.
+  virtual ContactDashpot* as_fusable_dashpot() { return nullptr; }
 
   const ParamValues& params() const { return params_; }
 

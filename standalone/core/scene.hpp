@@ -284,6 +284,9 @@ struct Scene {
   // the elastic one alone its loop gain grew as 1/dt and the lateral rate alternated sign each step
   // at small safety factors. Reset with the forces.
   Vec2 axis_viscosity_sum{0.0, 0.0};
+  // Whether the laws and dashpots accumulate the two sums above: set by a protocol that reads them
+  // (biaxial_protocol's servo) at setup; without it the passes skip those terms (no cost).
+  bool axis_sums_requested = false;
   StiffnessHint stiffness;
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
   EnergyLedger energy;

@@ -1,0 +1,200 @@
+// ContactLaw<Kernel>: a contact law is its Kernel (the force model of one contact and its
+// parameters); this template owns what every law shares: the element-pair pass (pair_loop.hpp),
+// the end of a contact, the element-wall loop, the energy ledger, the servo's stiffness sums (only
+// when a protocol asks: Scene::axis_sums_requested) and the fusion of a contact_dashpot listed
+// directly after the law (for a kernel that allows it). Adding a law is a kernel in its file pair
+// and a registry row.
+//
+// A Kernel provides (see linear_spring.hpp for one):
+//   static constexpr const char* kType;           the scene keyword
+//   static constexpr bool kTouchAtContact;        the select also keeps a pair at exactly r_a + r_b (YADE)
+//   static constexpr bool kFusesDashpot;          a contact_dashpot listed after it joins its pass
+//   static std::vector<ParamSpec> param_specs();
+//   static std::vector<HistorySlot> history_slots();
+//   explicit Kernel(const ParamValues&);
+//   double kn() const, ks() const;                stiffness of the servo's estimate and of dt (N/m^2)
+//   struct Step;  Step prepare(const Scene&) const;    constants of this step (dt, friction in force)
+//   template <class F> void dispatch(F&& f) const;     calls f(variant) with a tag type of the pass
+//                                                      variant this step (e.g. cohesive or not)
+//   template <class V> static bool in_contact(V, double d2, double reach2, bool touching);
+//   template <class V> static bool wall_in_contact(V, double distance, double radius, bool touching);
+//   template <class V> double end(V, double* h) const;          a contact ends: zero its history,
+//                                                               return the energy it releases (J/m)
+//   template <class V> ContactForce pair(V, const Step&, const Scene&, const PairFrame&, const PairKey&,
+//                                        double* h) const;      one touching pair (h: its history)
+//   template <class V> ContactForce wall(V, const Step&, const Scene&, const WallFrame&, const WallPair&,
+//                                        double* h) const;      one element-wall contact
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "core/scene.hpp"
+#include "plugin/contact_dashpot.hpp"
+#include "plugin/contact_kinematics.hpp"
+#include "plugin/pair_loop.hpp"
+
+namespace clump2d {
+
+// What a kernel's contact gives (per unit thickness).
+struct ContactForce {
+  Vec2 force{};              // on b (on the element, against a wall), N/m
+  double normal_force = 0.0;  // recorded on the pair (ElementPair::normal_force), N/m
+  double shear_force = 0.0;   // recorded on the pair along t, N/m
+  double dashpot_fn = 0.0;    // the normal force a fused dashpot may not make attractive, N/m
+  double elastic = 0.0;       // stored in the springs now, J/m
+  double dissipated = 0.0;    // slip (or a broken bond) this step, J/m
+  double damped = 0.0;        // the kernel's own damping this step, J/m
+  bool broken = false;        // a bond broke: the contact ends (the kernel zeroed its history)
+};
+
+template <class Kernel>
+class ContactLaw final : public Engine {
+ public:
+  explicit ContactLaw(ParamValues p) : Engine(std::move(p)), kernel_(params_) {}
+  static std::vector<ParamSpec> param_specs() { return Kernel::param_specs(); }
+  const char* type() const override { return Kernel::kType; }
+  std::vector<HistorySlot> history_slots() const override { return Kernel::history_slots(); }
+  const Kernel& kernel() const { return kernel_; }
+
+  void setup(Scene& scene) override {
+    scene.stiffness.kn = std::max(scene.stiffness.kn, kernel_.kn());
+    scene.stiffness.ks = std::max(scene.stiffness.ks, kernel_.ks());
+    // A contact_dashpot listed directly after the law sees the same grains (no engine in between
+    // moves them) and the pairs this pass marks touching: its element-pair dashpots are evaluated
+    // here, on the frame the spring has just computed (contact_dashpot.hpp, "Fusion").
+    fused_ = nullptr;
+    if constexpr (Kernel::kFusesDashpot)
+      for (std::size_t i = 0; i + 1 < scene.engines.size(); ++i)
+        if (scene.engines[i].get() == this) {
+          ContactDashpot* next = scene.engines[i + 1]->as_fusable_dashpot();
+          if (next && next->fusable()) fused_ = next;
+        }
+    if (fused_) fused_->set_fused(true);
+  }
+
+  void step(Scene& scene) override {
+    kernel_.dispatch([&](auto variant) {
+      const bool sums = scene.axis_sums_requested;
+      if (fused_) {
+        if (sums) run<true, true>(scene, variant);
+        else run<true, false>(scene, variant);
+      } else {
+        if (sums) run<false, true>(scene, variant);
+        else run<false, false>(scene, variant);
+      }
+    });
+  }
+
+ private:
+  template <bool Damped, bool AxisSums, class V>
+  void run(Scene& scene, V variant) {
+    const auto& radius = scene.elements.radius;
+    const typename Kernel::Step step = kernel_.prepare(scene);
+    // A copy on the stack: the kernel's constants stay in registers across the pass (through
+    // `this` the compiler must reload them after every store to a pair record, which may alias).
+    const Kernel k = kernel_;
+    const double kn = k.kn(), ks = k.ks();
+    const std::size_t offset = history_offset_;
+    PairTotals totals;
+    totals.max_overlap = scene.max_overlap_ratio;
+    DashpotCoefficients dashpot;
+    if constexpr (Damped) dashpot = fused_->coefficients(scene);
+
+    // One pair: reads grains and elements, writes only its own record and history (run_pair_pass
+    // may call it from several threads).
+    run_pair_pass<AxisSums>(scene, scratch_, totals, [&](const PairKey& key) CLUMP2D_PAIR_KERNEL {
+      // Active: overlapping (touching the contact radius with kTouchAtContact), or touching at the
+      // last step (a contact to end, or a cohesive bond).
+      return overlapping_or_touching<Kernel::kTouchAtContact>(scene, key);
+    },
+        [&](PairKey& key, ElementPair& p, double* history, PairContribution& c, double& max_overlap) CLUMP2D_PAIR_KERNEL {
+      double* const h = history + offset;
+      Vec2 image;
+      const Vec2 sep = pair_separation(scene, key, image);
+      const double reach = radius[key.a] + radius[key.b];
+      const double d2 = dot(sep, sep);
+      if (!Kernel::in_contact(variant, d2, reach * reach, key.touching != 0)) {
+        // Most candidates are apart: their record is not read, and written only when a contact just
+        // ended, so the pass over the Verlet list streams the keys alone for them.
+        if (key.touching) {
+          c.dissipated = k.end(variant, h);
+          key.touching = p.touching = 0;
+          p.normal_force = p.shear_force = 0.0;
+        }
+        return;
+      }
+      const PairFrame f = pair_frame(scene, key, sep, image, std::sqrt(d2));
+      const ContactForce r = k.pair(variant, step, scene, f, key, h);
+      if (r.broken) {
+        c.dissipated = r.dissipated;
+        key.touching = p.touching = 0;
+        p.normal_force = p.shear_force = 0.0;
+        return;
+      }
+      key.touching = p.touching = 1;
+      p.normal_force = r.normal_force;
+      p.shear_force = r.shear_force;
+      c.elastic = r.elastic;
+      c.dissipated = r.dissipated;
+      c.damped = r.damped;
+      max_overlap = std::max(max_overlap, f.overlap / std::min(radius[key.a], radius[key.b]));
+      if constexpr (AxisSums) c.stiffness = pair_axis_stiffness(f, kn, ks);
+      Vec2 force = r.force;
+      if constexpr (Damped) {
+        Vec2 viscous;
+        if (dashpot_pair(scene, dashpot, f, r.dashpot_fn, viscous, c.damped, c.viscosity)) force = force + viscous;
+      }
+      set_pair_force(c, f, force);
+    });
+    double dissipated = totals.dissipated, elastic = totals.elastic, damped = totals.damped, max_overlap = totals.max_overlap;
+    if constexpr (AxisSums) {
+      scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+      if constexpr (Damped) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
+    }
+
+    scene.ensure_pair_keys();  // also checks the wall pairs' history rows
+    for (std::size_t w = 0; w < scene.wall_pairs.size(); ++w) {
+      WallPair& p = scene.wall_pairs[w];
+      double* const h = scene.wall_pair_history_row(w) + offset;
+      const double distance = wall_gap(scene, p);
+      const double r = radius[p.element];
+      if (!Kernel::wall_in_contact(variant, distance, r, p.touching != 0)) {
+        if (p.touching) dissipated += k.end(variant, h);
+        p.touching = 0;
+        p.normal_force = p.shear_force = 0.0;
+        continue;
+      }
+      const WallFrame f = wall_frame(scene, p, distance);
+      const ContactForce c = k.wall(variant, step, scene, f, p, h);
+      if (c.broken) {
+        dissipated += c.dissipated;
+        p.touching = 0;
+        p.normal_force = p.shear_force = 0.0;
+        continue;
+      }
+      p.touching = 1;
+      p.normal_force = c.normal_force;
+      p.shear_force = c.shear_force;
+      elastic += c.elastic;
+      dissipated += c.dissipated;
+      damped += c.damped;
+      max_overlap = std::max(max_overlap, f.overlap / r);
+      apply_wall_force(scene, f, p.wall, c.force);
+    }
+    scene.energy.friction_dissipation += dissipated;
+    scene.energy.dashpot_dissipation += damped;
+    scene.elastic_energy += elastic;
+    scene.max_overlap_ratio = max_overlap;
+  }
+
+  Kernel kernel_;
+  // The contact_dashpot listed directly after this law, whose element-pair dashpots this law's
+  // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
+  ContactDashpot* fused_ = nullptr;
+  PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
+};
+
+}  // namespace clump2d

@@ -60,9 +60,11 @@ void check_vertex_count(const Outline& o, const std::string& file) {
 
 }  // namespace
 
-Outline parse_vertex_list(const std::string& text, const std::string& file, double& unit_scale) {
+Outline parse_vertex_list(const std::string& text, const std::string& file, double& unit_scale,
+                          std::string* declared_units) {
   Outline out;
   unit_scale = 1.0;
+  if (declared_units) declared_units->clear();
   std::istringstream in(text);
   std::string line;
   int lineno = 0;
@@ -87,10 +89,14 @@ Outline parse_vertex_list(const std::string& text, const std::string& file, doub
         throw InputError(file, "", "line " + std::to_string(lineno) + ": expected two numbers 'x y', got '" + line + "'");
       std::string lower = line;
       for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      if (lower.find("_mm") != std::string::npos) unit_scale = 1e-3;
-      else if (lower.find("_um") != std::string::npos) unit_scale = 1e-6;
-      else if (lower.find("_m") != std::string::npos || lower.find('x') != std::string::npos) unit_scale = 1.0;
-      else throw InputError(file, "", "line " + std::to_string(lineno) + ": unrecognised header '" + line + "' (want x_mm,y_mm or x_m,y_m)");
+      std::string unit;  // "" for a header naming no unit ("x,y")
+      if (lower.find("_mm") != std::string::npos) unit = "mm";
+      else if (lower.find("_um") != std::string::npos) unit = "um";
+      else if (lower.find("_m") != std::string::npos) unit = "m";
+      else if (lower.find('x') == std::string::npos)
+        throw InputError(file, "", "line " + std::to_string(lineno) + ": unrecognised header '" + line + "' (want x_mm,y_mm or x_m,y_m)");
+      unit_scale = unit == "mm" ? 1e-3 : unit == "um" ? 1e-6 : 1.0;
+      if (declared_units) *declared_units = unit;
       continue;
     }
     if (fields >> extra)
@@ -225,12 +231,11 @@ void validate_outline(Outline& outline, const std::string& file) {
     throw InputError(file, "", "outline is not a simple polygon (" + message + ")");
 }
 
-Outline read_outline(const std::filesystem::path& file) {
+OutlineText read_outline_unscaled(const std::filesystem::path& file) {
   std::string text = read_text(file);
   std::string ext = file.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  Outline out;
-  double scale = 1.0;
+  OutlineText r;
   if (ext == ".svg") {
     auto p = text.find("<path");
     if (p == std::string::npos) throw InputError(file.string(), "", "SVG file has no <path> element");
@@ -239,20 +244,26 @@ Outline read_outline(const std::filesystem::path& file) {
     char quote = text[dpos + 3];
     auto end = text.find(quote, dpos + 4);
     if (end == std::string::npos) throw InputError(file.string(), "", "SVG <path> d attribute is not terminated");
-    out = parse_svg_path(text.substr(dpos + 4, end - dpos - 4), file.string());
-    scale = 1e-3;
+    r.outline = parse_svg_path(text.substr(dpos + 4, end - dpos - 4), file.string());
+    r.default_scale = 1e-3;
     // SVG's y axis points down: mirror so that the outline is seen as drawn.
-    for (Point& q : out.vertices) q.y = -q.y;
+    for (Point& q : r.outline.vertices) q.y = -q.y;
   } else if (ext == ".path") {
-    out = parse_svg_path(text, file.string());
-    scale = 1e-3;
-    for (Point& q : out.vertices) q.y = -q.y;
+    r.outline = parse_svg_path(text, file.string());
+    r.default_scale = 1e-3;
+    for (Point& q : r.outline.vertices) q.y = -q.y;
   } else {
-    out = parse_vertex_list(text, file.string(), scale);
+    r.outline = parse_vertex_list(text, file.string(), r.default_scale, &r.declared_units);
   }
+  return r;
+}
+
+Outline read_outline(const std::filesystem::path& file) {
+  OutlineText r = read_outline_unscaled(file);
+  Outline out = std::move(r.outline);
   for (Point& q : out.vertices) {
-    q.x *= scale;
-    q.y *= scale;
+    q.x *= r.default_scale;
+    q.y *= r.default_scale;
   }
   validate_outline(out, file.string());
   return out;

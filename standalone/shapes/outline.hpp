@@ -31,9 +31,23 @@ struct Outline {
 // Throws InputError(file, "", reason).
 Outline read_outline(const std::filesystem::path& file);
 
+// An outline file as written, before scaling and validation: vertices in the file's own units
+// (SVG mirrored to y up), the scale read_outline would apply (m per file unit: 1e-3 for "x_mm" and
+// SVG, 1e-6 for "x_um", else 1), and the unit the header names: "m", "mm", "um", or "" when it
+// names none (no header, "x,y", SVG). For callers that state the units themselves
+// ([[assembly.shape]] units) and must refuse a header that disagrees.
+struct OutlineText {
+  Outline outline;
+  double default_scale = 1.0;
+  std::string declared_units;
+};
+OutlineText read_outline_unscaled(const std::filesystem::path& file);
+
 // Parses the vertex-list format from a string (for tests and for read_outline). unit_scale is
-// set to 1e-3 for an "x_mm" header, 1 otherwise; the vertices are returned as written.
-Outline parse_vertex_list(const std::string& text, const std::string& file, double& unit_scale);
+// set to 1e-3 for an "x_mm" header, 1e-6 for "x_um", 1 otherwise; declared_units (optional) to the
+// unit the header names ("mm", "um", "m", or "" for none); the vertices are returned as written.
+Outline parse_vertex_list(const std::string& text, const std::string& file, double& unit_scale,
+                          std::string* declared_units = nullptr);
 
 // Parses an SVG path "d" attribute of straight segments into a polygon (units as written).
 Outline parse_svg_path(const std::string& d, const std::string& file);

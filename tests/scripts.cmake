@@ -135,6 +135,19 @@ add_test(NAME biaxial_circular_short_run
          COMMAND bash -c "sed 's/^steps = .*/steps = 3000/' ${CMAKE_SOURCE_DIR}/cases/biaxial/circular.toml > ${CMAKE_BINARY_DIR}/circular_short.toml && ($<TARGET_FILE:clump2d> run ${CMAKE_BINARY_DIR}/circular_short.toml --out ${CMAKE_BINARY_DIR}/circular_short; test $? -eq 4) && grep -q 'circular_layer_grains' ${CMAKE_BINARY_DIR}/circular_short/summary.json && grep -q '\"valid\": false' ${CMAKE_BINARY_DIR}/circular_short/summary.json && test $(wc -l < ${CMAKE_BINARY_DIR}/circular_short/series.csv) -ge 6")
 set_tests_properties(biaxial_circular_short_run PROPERTIES LABELS biaxial TIMEOUT 120)
 
+# Mixtures (cases/biaxial/mixture.toml: [[assembly.shape]] entries, an own outline, a library
+# outline given as a file and discs, by mass): the case parses and lists its grains; a short run
+# writes the mixture's assembly (v2: series=mixture, a "# shape" line per entry, the types file's
+# added columns) and a scene loading that file (`[assembly] file =`) runs to byte-identical series
+# and assembly files (tests/mixture_run_check.sh). ~10 s.
+add_test(NAME shapes_mixture_dry_run
+         COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/mixture.toml --dry-run)
+set_tests_properties(shapes_mixture_dry_run PROPERTIES LABELS shapes
+                     PASS_REGULAR_EXPRESSION "160 grains.*biaxial_protocol\\(boundary=\"periodic\"")
+add_test(NAME shapes_mixture_short_run
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mixture_run_check.sh $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/mixture_short)
+set_tests_properties(shapes_mixture_short_run PROPERTIES LABELS shapes TIMEOUT 180 PASS_REGULAR_EXPRESSION "PASS:")
+
 # Benchmarks as smoke tests (label cli, so the default ctest run has them): `clump2d bench speed` on
 # a 100-grain prepared assembly (prepared once into the build tree, ~10 s; then tiled 2 x 2) and the
 # Google Benchmark kernels briefly on the same kind of state. They print their figures; nothing

@@ -13,6 +13,7 @@
 #include "core/runner.hpp"
 #include "core/scene_reader.hpp"
 #include "core/state_io.hpp"
+#include "shapes/assembly.hpp"
 #include "bench_command.hpp"
 #include "compare_command.hpp"
 #include "export_command.hpp"
@@ -30,14 +31,20 @@ int print_help(const std::string& engine) {
     for (const EngineInfo& e : engine_registry())
       std::cout << "  " << e.name << " [" << e.category << "]  " << e.doc << "\n      counterpart: " << e.counterpart
                 << "\n";
-    std::cout << "\n`clump2d help ENGINE` prints an engine's parameters; `clump2d help scene` the scene sections.\n";
+    std::cout << "\n`clump2d help ENGINE` prints an engine's parameters; `clump2d help scene` the scene sections "
+                 "([scene], [cell], [[wall]], [[grain]], [assembly], [[assembly.shape]]).\n";
     return 0;
   }
   if (engine == "scene") {
     std::cout << "[scene]\n" << format_param_table(scene_section_specs()) << "\n[cell]\n"
               << format_param_table(cell_section_specs()) << "\n[[wall]]\n" << format_param_table(wall_section_specs())
               << "\n[[grain]]  (elements = [[x, y, r], ...] in metres, world frame; required)\n"
-              << format_param_table(grain_section_specs());
+              << format_param_table(grain_section_specs())
+              << "\n[assembly]  (shaped grains: generated from the outline library or [[assembly.shape]] entries, "
+                 "loaded with file, or swapped with from; standalone/shapes/README.md)\n"
+              << format_assembly_keys(assembly_keys())
+              << "\n[[assembly.shape]]  (one entry of a mixture: an own outline or a disc, and its fraction)\n"
+              << format_assembly_keys(assembly_shape_keys());
     return 0;
   }
   const EngineInfo* e = find_engine(engine);

@@ -131,6 +131,10 @@ void print_assembly(const Assembly& as) {
     std::cout << "swap: " << as.report.swap_overlapping_pairs << " overlapping pairs (largest "
               << as.report.swap_max_overlap * 1e3 << " mm), rule " << as.report.overlap_rule << ", expansion "
               << as.report.expansion << "\n";
+  for (const AssemblyShare& sh : as.report.shares)
+    std::cout << "shape " << sh.name << ": " << sh.grains << " grains, number fraction " << sh.number_fraction
+              << ", mass fraction " << sh.mass_fraction << " (target " << sh.target << " by " << as.report.fraction_by
+              << ")\n";
 }
 
 }  // namespace
@@ -228,12 +232,18 @@ void register_shapes_command(CLI::App& app) {
     });
   });
 
-  CLI::App* keys = shapes->add_subcommand("keys", "print the [assembly] keys (name, type, unit, default, bounds)");
+  CLI::App* keys = shapes->add_subcommand(
+      "keys", "print the [assembly] and [[assembly.shape]] keys (name, type, unit, default, bounds) as Markdown");
   keys->callback([] {
-    std::cout << "| key | type | unit | default | bounds | meaning |\n|---|---|---|---|---|---|\n";
-    for (const AssemblyKey& k : assembly_keys())
-      std::cout << "| `" << k.name << "` | " << k.type << " | " << k.unit << " | " << k.default_value << " | " << k.bounds
-                << " | " << k.meaning << " |\n";
+    auto table = [](const std::vector<AssemblyKey>& rows) {
+      std::cout << "| key | type | unit | default | bounds | meaning |\n|---|---|---|---|---|---|\n";
+      for (const AssemblyKey& k : rows)
+        std::cout << "| `" << k.name << "` | " << k.type << " | " << k.unit << " | " << k.default_value << " | "
+                  << k.bounds << " | " << k.meaning << " |\n";
+    };
+    table(assembly_keys());
+    std::cout << "\n[[assembly.shape]] entries:\n\n";
+    table(assembly_shape_keys());
   });
 }
 

@@ -33,6 +33,9 @@ int integer_field(const std::string& text) {
   return static_cast<int>(v);
 }
 
+// The columns a mixture's types file (v2) adds after the 13 of v1.
+const char* const kV2Columns[] = {"decomposition", "descriptor_tolerance", "units", "d_eq_m"};
+
 // Shape names become file names (<shape>_<series>.csv in the outline library): no directories.
 bool plain_name(const std::string& name) {
   return !name.empty() && name != "." && name != ".." && name.find_first_of(std::string("/\\\0", 3)) == std::string::npos;
@@ -53,6 +56,11 @@ SavedGrains read_grains_file(const std::filesystem::path& file) {
     ++lineno;
     if (line.empty()) continue;
     if (line[0] == '#') {
+      // A mixture's entry lines carry paths and names, not the cell: kept verbatim, not parsed.
+      if (line.rfind("# mixture ", 0) == 0 || line.rfind("# shape ", 0) == 0) {
+        s.notes.push_back(line.substr(2));
+        continue;
+      }
       std::istringstream kv(line.substr(1));
       std::string tok;
       while (kv >> tok) {
@@ -122,6 +130,7 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
   a.cell_y = s.cell_y;
   a.boundary = s.boundary;
   a.series = s.series;
+  a.notes = s.notes;
   std::filesystem::path tf = types_file_for(file);
   check_input_file(tf, "assembly types file", kMaxAssemblyBytes, scene_file.empty() ? tf.string() : scene_file,
                    scene_file.empty() ? "" : "assembly.file");
@@ -129,6 +138,8 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
   if (!in) throw InputError(scene_file.empty() ? tf.string() : scene_file, "", "cannot open the types file '" + tf.string() + "'");
   std::string line;
   std::vector<std::string> header;
+  std::size_t columns = 0;  // 13 (v1), or 17 (v2, a mixture's: the v1 columns, then kV2Columns)
+  std::vector<double> deq_of;  // v2: each type's drawn equivalent diameter, m
   int lineno = 0;
   auto fail = [&](const std::string& why) { return InputError(tf.string(), "", "line " + std::to_string(lineno) + ": " + why); };
   while (std::getline(in, line)) {
@@ -137,10 +148,14 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
     std::vector<std::string> f = split_csv_line(line);
     if (header.empty()) {
       header = f;
-      if (header.size() != 13) throw InputError(tf.string(), "", "unexpected header (want 13 columns)");
+      columns = header.size();
+      const bool v2 = columns == 17 && std::equal(std::begin(kV2Columns), std::end(kV2Columns), header.begin() + 13);
+      if (columns != 13 && !v2)
+        throw InputError(tf.string(), "", "unexpected header (want 13 columns, or 17 ending in "
+                                          "decomposition,descriptor_tolerance,units,d_eq_m)");
       continue;
     }
-    if (f.size() != 13) throw fail("want 13 fields");
+    if (f.size() != columns) throw fail("want " + std::to_string(columns) + " fields");
     Circle c;
     try {
       int id = integer_field(f[0]);
@@ -154,6 +169,14 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
         t.min_radius = number_field(f[6]);
         t.max_circles = integer_field(f[7]);
         t.scale = number_field(f[8]);
+        if (columns == 17) {
+          t.decomposition = f[13];
+          t.descriptor_tolerance = number_field(f[14]);
+          t.units = f[15];
+          const double deq = number_field(f[16]);
+          if (!(deq > 0.0 && deq <= kMaxCoordinate)) throw fail("d_eq_m must be in (0, 1e6] m");
+          deq_of.push_back(deq);
+        }
         a.types.push_back(t);
       } else if (a.types.empty() || id != static_cast<int>(a.types.size()) - 1) {
         throw fail("types must be numbered 0, 1, ... in order");
@@ -172,10 +195,12 @@ Assembly read_assembly_csv(const std::filesystem::path& file, const std::string&
                  " circles, the limit per grain (core/input_file.hpp)");
     a.types.back().circles.push_back(c);
   }
-  for (GrainType& t : a.types) {
+  for (std::size_t k = 0; k < a.types.size(); ++k) {
+    GrainType& t = a.types[k];
     UnionProperties u = disc_union_properties(t.circles);
     t.area = u.area;
-    t.equivalent_diameter = equivalent_diameter(u.area);
+    // v1 files have no d_eq of their own: that of the union, as always (saved runs stay byte-identical).
+    t.equivalent_diameter = deq_of.empty() ? equivalent_diameter(u.area) : deq_of[k];
     for (const Circle& c : t.circles) t.bounding_radius = std::max(t.bounding_radius, std::hypot(c.x, c.y) + c.r);
   }
   for (const SavedGrain& g : s.grains) {
@@ -211,13 +236,18 @@ std::filesystem::path checked_save_target(const std::string& save, const std::fi
 }
 
 void write_assembly_csv(const Assembly& a, const std::filesystem::path& file) {
+  // A mixture's files say which entry every grain is and how it was decomposed (types file v2);
+  // the library form keeps v1, byte for byte.
+  const bool v2 = a.series == "mixture";
   std::ostringstream g;
   g.precision(17);
-  g << "# clump2d assembly v1: one row per grain; world centroid (disc-union centroid) in m, angle in rad\n"
+  g << "# clump2d assembly " << (v2 ? "v2" : "v1")
+    << ": one row per grain; world centroid (disc-union centroid) in m, angle in rad\n"
     << "# cell_x_m=" << a.cell_x << " cell_y_m=" << a.cell_y << " boundary=" << a.boundary << " series=" << a.series
     << " grains=" << a.grains.size() << " types=" << a.types.size() << "\n"
-    << "# types and circles: " << types_file_for(file).filename().string() << "\n"
-    << "grain,type,shape,series,x_m,y_m,angle_rad,scale,d_eq_m\n";
+    << "# types and circles: " << types_file_for(file).filename().string() << "\n";
+  for (const std::string& note : a.notes) g << "# " << note << "\n";
+  g << "grain,type,shape,series,x_m,y_m,angle_rad,scale,d_eq_m\n";
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     const PlacedGrain& p = a.grains[i];
     const GrainType& t = a.types[p.type];
@@ -226,14 +256,23 @@ void write_assembly_csv(const Assembly& a, const std::filesystem::path& file) {
   }
   std::ostringstream t;
   t.precision(17);
-  t << "# clump2d grain types: one row per circle, body frame (origin at the disc-union centroid), m\n"
-    << "type,name,shape,series,outline_file,fidelity,min_radius,max_circles,scale,circle,x_m,y_m,r_m\n";
+  t << "# clump2d grain types" << (v2 ? " v2" : "")
+    << ": one row per circle, body frame (origin at the disc-union centroid), m\n"
+    << "type,name,shape,series,outline_file,fidelity,min_radius,max_circles,scale,circle,x_m,y_m,r_m";
+  if (v2)
+    for (const char* col : kV2Columns) t << "," << col;
+  t << "\n";
   for (std::size_t k = 0; k < a.types.size(); ++k) {
     const GrainType& ty = a.types[k];
-    for (std::size_t c = 0; c < ty.circles.size(); ++c)
+    for (std::size_t c = 0; c < ty.circles.size(); ++c) {
       t << k << "," << ty.name << "," << ty.shape << "," << ty.series << "," << ty.outline_file << "," << ty.fidelity
         << "," << ty.min_radius << "," << ty.max_circles << "," << ty.scale << "," << c << "," << ty.circles[c].x
-        << "," << ty.circles[c].y << "," << ty.circles[c].r << "\n";
+        << "," << ty.circles[c].y << "," << ty.circles[c].r;
+      if (v2)
+        t << "," << ty.decomposition << "," << ty.descriptor_tolerance << "," << ty.units << ","
+          << ty.equivalent_diameter;
+      t << "\n";
+    }
   }
   write_file_atomic(types_file_for(file), t.str());
   write_file_atomic(file, g.str());

@@ -19,6 +19,7 @@ struct SavedGrains {
   double cell_x = 0, cell_y = 0;
   std::string boundary = "periodic", series;
   std::vector<SavedGrain> grains;
+  std::vector<std::string> notes;  // a mixture's "# mixture ..." and "# shape ..." lines, without "# "
 };
 
 // The grains file alone (cell, boundary, series from its '#' lines; rows by header name).

@@ -1,6 +1,8 @@
-// The [assembly] keys, declared once: the reader checks against them, `clump2d shapes keys` prints
-// them, and standalone/shapes/README.md tabulates them.
+// The [assembly] and [[assembly.shape]] keys, declared once: the reader checks against them,
+// `clump2d help scene` and `clump2d shapes keys` print them, standalone/shapes/README.md tabulates them.
 #include "shapes/assembly.hpp"
+
+#include <string>
 
 namespace clump2d {
 
@@ -9,9 +11,10 @@ const std::vector<AssemblyKey>& assembly_keys() {
       {"shapes_dir", "string", "path", "\"cases/shapes\"", "directory holding <shape>_<series>.csv",
        "outline library; relative to the scene directory, then to the repository root"},
       {"series", "string", "-", "\"high\"", "high, medium, round, disc",
-       "angularity series of every grain; disc = one circle of the same equivalent diameter"},
+       "angularity series of every grain; disc = one circle of the same equivalent diameter (library form)"},
       {"shapes", "array of strings", "-", "all 16: g01 ... g16", "names present in shapes_dir",
-       "shape types drawn from, in equal numbers (shuffled)"},
+       "shape types drawn from, in equal numbers (shuffled; library form; own shapes and fractions: "
+       "[[assembly.shape]])"},
       {"fidelity", "float", "fraction of d_eq", "0.02", "[0.002, 0.2]",
        "target Hausdorff distance between clump boundary and outline"},
       {"min_radius", "float", "fraction of d_eq", "0.03", "[0.002, 0.5]", "smallest circle radius allowed"},
@@ -27,7 +30,8 @@ const std::vector<AssemblyKey>& assembly_keys() {
        "d in [0.001, 10000] mm strictly increasing; percent non-decreasing from 0 to 100, all finite",
        "grain size distribution by equivalent diameter; log-linear between rows"},
       {"sizing", "string", "-", "\"gsd\"", "gsd, native",
-       "gsd: sizes drawn from gsd; native: every grain at its library size (5-20 mm equivalent radius)"},
+       "gsd: sizes drawn from gsd; native: every grain at its library size (5-20 mm equivalent radius), or a "
+       "[[assembly.shape]] outline at its own size in its units (no discs)"},
       {"size_step", "float", "relative", "0.05", "[0, 0.5]",
        "diameters snapped to a geometric grid of this ratio - 1 so grains share types; 0 = no snapping"},
       {"solid_fraction", "float", "-", "0.40", "(0, 0.65]", "sum of grain areas / cell area of the loose assembly"},
@@ -41,15 +45,57 @@ const std::vector<AssemblyKey>& assembly_keys() {
       {"max_attempts", "integer", "-", "20000", "[1, 10000000]",
        "random placement trials per grain before giving up"},
       {"file", "string", "path", "none", "a grains CSV with its .types.csv",
-       "load a saved assembly as is (no other key allowed except save)"},
+       "load a saved assembly (library form or mixture) as is (no other key allowed except save)"},
       {"from", "string", "path", "none", "a grains CSV",
-       "take centroids, orientations and sizes from a saved assembly and give every grain the shape of `series`"},
+       "take centroids, orientations and sizes from a saved library-form assembly and give every grain the shape of "
+       "`series` (not of a saved mixture, not with [[assembly.shape]])"},
       {"overlap_rule", "string", "-", "\"expand\"", "expand, keep, error",
        "after a swap (from): expand = scale cell and centroids by the smallest factor (0.1 % steps) that removes "
        "every overlap; keep = leave overlaps for the engine; error = fail if any"},
       {"save", "string", "path", "none", "writable path", "write the built assembly (grains CSV + .types.csv)"},
+      {"shape", "array of tables", "-", "none", "1 to 1000 [[assembly.shape]] entries",
+       "a mixture of own outlines and discs, each with a fraction (keys below); replaces series, shapes and "
+       "shapes_dir; not with file or from"},
+      {"fraction_by", "string", "-", "\"number\"", "number, mass",
+       "basis of every [[assembly.shape]] fraction: share of the grain count, or of the mass (disc-union area x "
+       "the scene's density, one for every grain)"},
   };
   return keys;
+}
+
+const std::vector<AssemblyKey>& assembly_shape_keys() {
+  static const std::vector<AssemblyKey> keys = {
+      {"outline", "string", "path", "none (this or disc)", "an outline file: .csv/.txt vertex list or .svg path",
+       "the grain's outline, drawn at the assembly's sizes; relative to the scene directory, then to the data "
+       "directory"},
+      {"units", "string", "-", "none (required with outline)", "m, mm, um",
+       "unit of the outline's coordinates (SVG: of its user units); a vertex-list header naming a unit (x_m, x_mm, "
+       "x_um) must agree, else an error"},
+      {"disc", "boolean", "-", "false", "true",
+       "a disc (one circle) of the drawn equivalent diameter, instead of an outline"},
+      {"name", "string", "-", "the outline file's stem, or \"disc\"", "letters, digits, _ - . +; unique",
+       "the entry's name in the assembly CSV (shape column) and in its type names"},
+      {"fraction", "float", "-", "1 if the only entry, else required", "(0, 1]; all entries sum to 1 within 1e-9",
+       "share of the grains by number or by mass ([assembly] fraction_by)"},
+      {"fidelity", "float", "fraction of d_eq", "the [assembly] value", "[0.002, 0.2]",
+       "as in [assembly], for this entry's outline"},
+      {"min_radius", "float", "fraction of d_eq", "the [assembly] value", "[0.002, 0.5]",
+       "as in [assembly], for this entry's outline"},
+      {"max_circles", "integer", "-", "the [assembly] value", "[0, 1000]", "as in [assembly], for this entry's outline"},
+      {"decomposition", "string", "-", "the [assembly] value", "greedy, corners",
+       "as in [assembly], for this entry's outline"},
+      {"descriptor_tolerance", "float", "relative", "the [assembly] value", "[0.01, 1]",
+       "as in [assembly], for this entry's outline"},
+  };
+  return keys;
+}
+
+std::string format_assembly_keys(const std::vector<AssemblyKey>& keys) {
+  std::string o;
+  for (const AssemblyKey& k : keys)
+    o += std::string("  ") + k.name + " (" + k.type + ", " + k.unit + ")  default " + k.default_value + "  bounds " +
+         k.bounds + "\n      " + k.meaning + "\n";
+  return o;
 }
 
 }  // namespace clump2d

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace clump2d {
@@ -65,11 +66,16 @@ void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, do
     o << "<circle cx=\"" << margin + 0.5 * a.cell_x * s << "\" cy=\"" << margin + 0.5 * a.cell_y * s << "\" r=\""
       << 0.5 * a.cell_x * s << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"/>\n";
   const double oy = margin + a.cell_y * s;
+  // A mixture's entries have names of their own: a colour per entry, in order of first appearance.
+  std::map<std::string, int> entry_colour;
+  if (a.series == "mixture")
+    for (const GrainType& t : a.types) entry_colour.emplace(t.shape, static_cast<int>(entry_colour.size()) % 16);
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     const PlacedGrain& g = a.grains[i];
     const GrainType& t = a.types[g.type];
     int colour = 0;
-    if (t.shape.size() > 1) colour = (std::atoi(t.shape.c_str() + 1) + 15) % 16;
+    if (a.series == "mixture") colour = entry_colour[t.shape];
+    else if (t.shape.size() > 1) colour = (std::atoi(t.shape.c_str() + 1) + 15) % 16;
     // Periodic images: draw the grain again across each edge it straddles.
     for (int ix = -1; ix <= 1; ++ix)
       for (int iy = -1; iy <= 1; ++iy) {

@@ -269,8 +269,11 @@ TEST(ShapesMixture, GuardsNameTheKey) {
   std::string what = expect_error(one + "outline = \"flake.csv\"\nunits = \"m\"\nfraction = 0.5\n", dir, "assembly.shape[1].units");
   EXPECT_NE(what.find("flake.csv"), std::string::npos) << what;
   EXPECT_NE(what.find("x_mm"), std::string::npos) << what;
-  // Units are required with an outline, and one of m, mm, um.
+  // Units are required with an outline (with or without a header naming one), and one of m, mm, um.
   expect_error(one + "outline = \"flake.csv\"\nfraction = 0.5\n", dir, "assembly.shape[1].units");
+  write_flake(dir / "bare.csv", "", 1.0);
+  what = expect_error(one + "outline = \"bare.csv\"\nfraction = 0.5\n", dir, "assembly.shape[1].units");
+  EXPECT_NE(what.find("required with outline"), std::string::npos) << what;
   expect_error(one + "outline = \"flake.csv\"\nunits = \"inch\"\nfraction = 0.5\n", dir, "assembly.shape[1].units");
   // Fractions must sum to 1 within 1e-9.
   what = expect_error(one + "outline = \"flake.csv\"\nunits = \"mm\"\nfraction = 0.4\n", dir, "assembly.shape[*].fraction");

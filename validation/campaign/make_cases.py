@@ -65,7 +65,7 @@ PREP_MU = 0.0                  # friction in stages 1-2 (None: Table 1's mu, the
 CONFIGURATIONS = {
     "previous": {"library": "cases/shapes", "decomposition": "greedy", "fidelity": 0.02, "min_radius": 0.03,
                  "prep_mu": 0.0},
-    "chosen": {"library": "cases/shapes", "decomposition": "greedy", "fidelity": 0.02, "min_radius": 0.03,
+    "chosen": {"library": "cases/shapes", "decomposition": "corners", "fidelity": 0.02, "min_radius": 0.015,
                "prep_mu": 0.0},
 }
 CONFIGURATION = "chosen"

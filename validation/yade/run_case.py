@@ -53,7 +53,7 @@ COLUMNS = ("step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sx
 
 
 def import_clump2d():
-    """The native module, from $CLUMP2D_PYTHON or the first build*/python directory of the repo."""
+    """The native module, from $CLUMP2D_PYTHON, the first build*/python directory of the repo, or an installed one."""
     candidates = []
     if os.environ.get("CLUMP2D_PYTHON"):
         candidates.append(os.environ["CLUMP2D_PYTHON"])
@@ -65,8 +65,13 @@ def import_clump2d():
             sys.path.insert(0, c)
             import clump2d
             return clump2d
-    raise SystemExit("run_case.py: the clump2d Python module was not found; build it (target clump2d_py) "
-                     "or set CLUMP2D_PYTHON to its directory")
+    try:  # an installed module (cmake --install puts it on Debian's dist-packages path)
+        import clump2d
+        return clump2d
+    except ImportError:
+        pass
+    raise SystemExit("run_case.py: the clump2d Python module was not found; build it (target clump2d_py), "
+                     "install it, or set CLUMP2D_PYTHON to its directory")
 
 
 def parse_args(argv):

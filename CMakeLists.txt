@@ -25,8 +25,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the scene file (core/sha256.cpp)
 
-# One library for the core and every effect (STYLE.md): the CLI, the tests and the Python module
+# One library for the core and every effect (../shared/STYLE.md): the CLI, the tests and the Python module
 # all link it, so they run the same code. Sources are globbed so that adding an effect is one file
 # pair plus one row in plugin/registry.cpp.
 file(GLOB CLUMP2D_LIB_SOURCES CONFIGURE_DEPENDS
@@ -38,7 +39,8 @@ file(GLOB CLUMP2D_LIB_SOURCES CONFIGURE_DEPENDS
 list(FILTER CLUMP2D_LIB_SOURCES EXCLUDE REGEX ".*/plugin/python_module\\.cpp$")
 add_library(clump2d_lib STATIC ${CLUMP2D_LIB_SOURCES})
 target_include_directories(clump2d_lib PUBLIC ${CMAKE_SOURCE_DIR}/standalone ${CMAKE_SOURCE_DIR})
-target_link_libraries(clump2d_lib PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json Eigen3::Eigen Boost::headers)
+target_link_libraries(clump2d_lib PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json Eigen3::Eigen Boost::headers
+                      PRIVATE OpenSSL::Crypto)
 if(OpenMP_CXX_FOUND)
   target_link_libraries(clump2d_lib PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -5,6 +5,9 @@
 //     complete summary.json);
 //   - a run that fails in a directory that holds an earlier run leaves no old result looking
 //     current (summary.json and series.csv of the earlier run are gone);
+//   - a failure of the last write (summary.json) leaves the checkpoint and the partial series, so
+//     that --resume, as exit code 5 promises, finishes the run byte-identical to an uninterrupted
+//     one (it used to delete the series and keep the checkpoint: --resume was then refused);
 //   - after a run, no temporary or partial file is left (checkpoints included).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,6 +16,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -78,6 +82,34 @@ TEST(CliOutputIntegrity, AFailedWriteExitsFiveAndLeavesNothingComplete) {
   EXPECT_FALSE(fs::exists(out / "series.csv"));
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
+TEST(CliOutputIntegrity, AFailedLastWriteCanBeResumedExactly) {
+  std::string t = slurp(kScene);
+  const std::size_t s = t.find("steps = 30000");
+  ASSERT_NE(s, std::string::npos);
+  t.replace(s, 13, "steps = 30000\ncheckpoint_interval = 7000");
+  const fs::path scene = kRoot / "lastwrite.toml";
+  fs::create_directories(kRoot);
+  std::ofstream(scene) << t;
+  const fs::path whole = kRoot / "lastwrite_whole", failed = kRoot / "lastwrite_failed";
+  fs::remove_all(whole);
+  fs::remove_all(failed);
+  ASSERT_EQ(run({"run", scene.string(), "--out", whole.string(), "--quiet"}, kRoot / "lastwrite_whole.stderr"), 0);
+  ::setenv("CLUMP2D_TEST_FAIL_SUMMARY_WRITE", "1", 1);
+  const int code = run({"run", scene.string(), "--out", failed.string(), "--quiet"}, kRoot / "lastwrite_failed.stderr");
+  ::unsetenv("CLUMP2D_TEST_FAIL_SUMMARY_WRITE");
+  EXPECT_EQ(code, 5) << slurp(kRoot / "lastwrite_failed.stderr");
+  EXPECT_FALSE(fs::exists(failed / "summary.json"));
+  EXPECT_FALSE(fs::exists(failed / "series.csv"));
+  EXPECT_TRUE(fs::exists(failed / "checkpoint.state"));
+  EXPECT_TRUE(fs::exists(failed / ".series.csv.partial"));
+  const fs::path resumed_err = kRoot / "lastwrite_resume.stderr";
+  ASSERT_EQ(run({"run", scene.string(), "--out", failed.string(), "--quiet", "--resume"}, resumed_err), 0) << slurp(resumed_err);
+  for (const char* f : {"series.csv", "summary.json"}) {
+    ASSERT_TRUE(fs::exists(failed / f)) << f;
+    EXPECT_EQ(slurp(failed / f), slurp(whole / f)) << f << " differs after --resume";
+  }
 }
 
 TEST(CliOutputIntegrity, AFailedRunLeavesNoEarlierResultLookingCurrent) {

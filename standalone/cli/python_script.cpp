@@ -16,7 +16,8 @@ std::string repository_script(const std::string& relative, const char* env_overr
   const char* env = std::getenv(env_override);
   const std::string script = env ? env : data_path("validation/" + relative).string();
   if (!std::filesystem::exists(script)) {
-    std::cerr << "clump2d: error: script not found: " << script << " (set " << env_override << ")\n";
+    std::cerr << "clump2d: error: script not found: " << script << " (data directory: " << data_dir_text()
+              << "; set " << env_override << " to the script, or CLUMP2D_DATA_DIR to the data directory)\n";
     throw CLI::RuntimeError(1);
   }
   return script;

@@ -325,12 +325,17 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
       t["ns_per_element_step_wall"] =
           stepped > 0 && s.elements.size() > 0 ? 1e9 * wall / (static_cast<double>(stepped) * static_cast<double>(s.elements.size())) : 0.0;
       write_file_atomic(run.dir / "timing.json", t.dump(2) + "\n");
+      // Test hook (tests/test_cli_output_integrity.cpp): the last write fails, as on a full disk.
+      if (std::getenv("CLUMP2D_TEST_FAIL_SUMMARY_WRITE")) throw OutputError("cannot write summary.json (test hook)");
       write_file_atomic(run.dir / "summary.json", j.dump(2) + "\n");  // last: its presence means complete
     }
   } catch (const std::exception& ex) {
     std::error_code ec;
     for (const char* f : {"summary.json", "timing.json", "series.columns.json", "failure.json"}) fs::remove(run.dir / f, ec);
-    fs::remove(series, ec);
+    // A result's series goes back to being the partial one, beside the checkpoint: --resume needs
+    // both to continue (exit code 5 promises it), and a partial file is never read as a result.
+    if (!failed && !fs::exists(run.partial, ec) && fs::exists(series, ec)) fs::rename(series, run.partial, ec);
+    if (fs::exists(series, ec)) fs::remove(series, ec);
     throw OutputError(ex.what());
   }
   std::error_code ec;

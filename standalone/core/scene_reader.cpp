@@ -20,7 +20,7 @@ namespace clump2d {
 std::vector<ParamSpec> scene_section_specs() {
   return {
       choice("name", "scene", {}, "name of the case, copied to summary.json"),
-      integer("seed", 1, 0, 9.2e18, "seed of every random choice the scene makes (assembly generation)"),
+      integer("seed", 1, 0, 9.2e18, "a label recorded in summary.json and the export; the assembly draw has its own [assembly] seed"),
       positive("thickness", "m", 1.0, "slab thickness t: totals = per-unit-thickness values * t (3-D mappings)"),
       positive("density", "kg/m^3", 2000.0, "grain density rho (mass per unit thickness = rho * area)"),
       optional_number("dt", "s", 1e-300, 1e300, "fixed timestep; absent = set by a critical_timestep engine"),

@@ -140,6 +140,9 @@ Assembly build_assembly(const toml::table& table, const std::filesystem::path& s
     if (mixture && table.get("from"))
       throw ctx.error("from", "not allowed together with [[assembly.shape]]: a swap gives every saved grain the "
                               "library outline of `series` at its shape number; a mixture entry has no series to swap to");
+    if (!table.get("from") && table.get("overlap_rule"))
+      throw ctx.error("overlap_rule", "only with 'from' (it resolves the overlaps a swap of outlines creates; a "
+                                      "generated assembly has none)");
     Options o = read_options(ctx, table, mixture);
     a.boundary = o.boundary;
     a.series = o.series;
@@ -149,6 +152,9 @@ Assembly build_assembly(const toml::table& table, const std::filesystem::path& s
       for (const char* k : {"count", "gsd", "sizing", "size_step", "solid_fraction", "aspect", "boundary", "region", "seed",
                             "max_attempts"})
         if (table.get(k)) throw ctx.error(k, "not allowed together with 'from' (sizes and positions come from the saved assembly)");
+      if (table.get("shapes"))
+        throw ctx.error("shapes", "not allowed together with 'from' (every saved grain keeps its own shape number; "
+                                  "only its outline's series changes)");
       std::filesystem::path f = resolve(ctx, "from", get_string(ctx, table, "from"), true);
       check_input_file(f, "assembly file", kMaxAssemblyBytes, scene_file, "assembly.from");
       SavedGrains s = read_grains_file(f);

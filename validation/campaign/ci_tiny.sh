@@ -6,6 +6,7 @@
 #     (check_tiny.py: 300 dpi PNG + SVG, TINY watermark, legends, the paper's values overlaid);
 #   * a second invocation has nothing to do (finished runs are not redone);
 #   * a deleted run is the only job redone;
+#   * an interrupted run resumes through the workflow from its checkpoint, byte-identical;
 #   * the Slurm profile loads and, with everything done, plans no job (no change to the workflow);
 #   * cases/paper is what make_cases.py writes.
 #   ci_tiny.sh CLUMP2D_BINARY [WORK_DIR]
@@ -46,6 +47,16 @@ grep -Eq "^run_case +1 " "$WORK/run3.log" || { cat "$WORK/run3.log"; fail "expec
 grep -Eq "^total +4 " "$WORK/run3.log" || { cat "$WORK/run3.log"; fail "expected 4 jobs (run, compare p2, report, all)"; }
 "${SM[@]}" --cores 2 --quiet > "$WORK/run3b.log" 2>&1 || fail "redoing one run failed"
 [ -f "$WORK/results/runs/round_p2/summary.json" ] || fail "round_p2 not redone"
+
+# An interrupted run resumes through the workflow, byte-identical to the uninterrupted one (SIGTERM
+# half way through round_p2's rows: the job fails with a checkpoint, the next invocation resumes it).
+cp "$WORK/results/runs/round_p2/series.csv" "$WORK/round_p2.whole.csv"
+mid=$(awk -F, 'NR > 1 { n++; s[n] = $1 } END { print s[int(n / 2)] }' "$WORK/results/runs/round_p2/series.csv")
+rm "$WORK/results/runs/round_p2/summary.json" "$WORK/results/report/report.md"
+if CLUMP2D_TEST_INTERRUPT="term@$mid" "${SM[@]}" --cores 1 --quiet > "$WORK/run4.log" 2>&1; then fail "round_p2 was not interrupted at step $mid"; fi
+[ -f "$WORK/results/runs/round_p2/checkpoint.state" ] || fail "no checkpoint after interrupting round_p2 at step $mid"
+"${SM[@]}" --cores 2 --quiet > "$WORK/run4b.log" 2>&1 || { tail -20 "$WORK/run4b.log"; cat "$WORK/results/logs/round_p2.log"; fail "resuming round_p2 through the workflow failed"; }
+cmp -s "$WORK/results/runs/round_p2/series.csv" "$WORK/round_p2.whole.csv" || fail "round_p2 resumed through the workflow differs from the uninterrupted run"
 
 (cd "$WORK/meta" && "${SM[@]}" --profile "$HERE/slurm" -n > "$WORK/slurm.log" 2>&1) || { cat "$WORK/slurm.log"; fail "slurm profile dry run"; }
 grep -q "Nothing to be done" "$WORK/slurm.log" || { cat "$WORK/slurm.log"; fail "slurm profile plans jobs"; }

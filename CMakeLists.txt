@@ -26,26 +26,58 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP)
 
-# One library for the core and every effect (STYLE.md): the CLI, the tests and the Python module
-# all link it, so they run the same code. Sources are globbed so that adding an effect is one file
+# The codebase in layers (issue 17; README.md, Layout), one static library each, linking only the
+# layer below it (PUBLIC, so a user of one gets the lower ones too):
+#   geometry < core < shapes < effects (plugin/) < protocols < run < bench_state (bench/prepared_state)
+# The CLI, the tests and the Python module link them, so they all run the same code (the rule of
+# the codebases in ../shared/STYLE.md). Sources are globbed so that adding an effect is one file
 # pair plus one row in plugin/registry.cpp.
-file(GLOB CLUMP2D_LIB_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/standalone/core/*.cpp
-  ${CMAKE_SOURCE_DIR}/standalone/geometry/*.cpp
-  ${CMAKE_SOURCE_DIR}/standalone/shapes/*.cpp
-  ${CMAKE_SOURCE_DIR}/standalone/biaxial/*.cpp
-  ${CMAKE_SOURCE_DIR}/plugin/*.cpp)
-list(FILTER CLUMP2D_LIB_SOURCES EXCLUDE REGEX ".*/plugin/python_module\\.cpp$")
-add_library(clump2d_lib STATIC ${CLUMP2D_LIB_SOURCES})
-target_include_directories(clump2d_lib PUBLIC ${CMAKE_SOURCE_DIR}/standalone ${CMAKE_SOURCE_DIR})
-target_link_libraries(clump2d_lib PUBLIC PkgConfig::TOMLPP nlohmann_json::nlohmann_json Eigen3::Eigen Boost::headers)
+# Every layer compiles with the same flags, include roots, definitions and dependencies that the one
+# library had (clump2d_flags), so the objects and the results are those of before the split.
+add_library(clump2d_flags INTERFACE)
+target_include_directories(clump2d_flags INTERFACE ${CMAKE_SOURCE_DIR}/standalone ${CMAKE_SOURCE_DIR})
+target_link_libraries(clump2d_flags INTERFACE PkgConfig::TOMLPP nlohmann_json::nlohmann_json Eigen3::Eigen Boost::headers)
 if(OpenMP_CXX_FOUND)
-  target_link_libraries(clump2d_lib PUBLIC OpenMP::OpenMP_CXX)
+  target_link_libraries(clump2d_flags INTERFACE OpenMP::OpenMP_CXX)
 endif()
-# No source path is compiled into the library: an installed binary finds its data relative to
+target_compile_definitions(clump2d_flags INTERFACE CLUMP2D_VERSION="${PROJECT_VERSION}")
+
+# A link does not notice an include in the wrong direction (an inline function needs no symbol), so
+# the build checks the includes first: a file including a higher layer stops `make`, naming the
+# file, the line and both layers (cmake/check_layers.py; ctest check_layers plants one).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_custom_target(check_layers ALL
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/cmake/check_layers.py ${CMAKE_SOURCE_DIR}
+  COMMENT "Checking that every include points to the same or a lower layer" VERBATIM)
+
+set(CLUMP2D_LAYER_TARGETS "")  # every layer library, for fuzz/CMakeLists.txt's instrumentation
+# clump2d_layer(TARGET [DIRS dir...] [SOURCES file...] [BELOW lower_target]): a layer's library of
+# the .cpp files in DIRS (globbed) and SOURCES; it is built after the include check passes.
+function(clump2d_layer target)
+  cmake_parse_arguments(L "" "BELOW" "DIRS;SOURCES" ${ARGN})
+  set(sources ${L_SOURCES})
+  foreach(dir ${L_DIRS})
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+    list(APPEND sources ${dir_sources})
+  endforeach()
+  add_library(${target} STATIC ${sources})
+  target_link_libraries(${target} PUBLIC clump2d_flags ${L_BELOW})
+  add_dependencies(${target} check_layers)
+  set(CLUMP2D_LAYER_TARGETS ${CLUMP2D_LAYER_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+clump2d_layer(clump2d_geometry DIRS standalone/geometry)
+clump2d_layer(clump2d_core DIRS standalone/core BELOW clump2d_geometry)
+clump2d_layer(clump2d_shapes DIRS standalone/shapes BELOW clump2d_core)
+clump2d_layer(clump2d_effects DIRS plugin BELOW clump2d_shapes)
+clump2d_layer(clump2d_protocols DIRS standalone/protocols BELOW clump2d_effects)
+clump2d_layer(clump2d_run DIRS standalone/run BELOW clump2d_protocols)
+clump2d_layer(clump2d_bench_state SOURCES ${CMAKE_SOURCE_DIR}/bench/prepared_state.cpp BELOW clump2d_run)
+# Everything, under the one name the tests, the CLI and fuzz/ link.
+add_library(clump2d_lib INTERFACE)
+target_link_libraries(clump2d_lib INTERFACE clump2d_bench_state)
+# No source path is compiled into the libraries: an installed binary finds its data relative to
 # itself (standalone/core/data_dir.cpp), a build-tree binary through this file, which is never
 # installed. Tests and benchmarks (never installed) get CLUMP2D_SOURCE_DIR for their own cases.
-target_compile_definitions(clump2d_lib PUBLIC CLUMP2D_VERSION="${PROJECT_VERSION}")
 file(WRITE ${CMAKE_BINARY_DIR}/clump2d-source-dir "${CMAKE_SOURCE_DIR}\n")
 
 # The git commit of the source, known at configure time (`clump2d --version`, bench provenance).
@@ -88,13 +120,13 @@ if(CLUMP2D_FUZZ AND EXISTS ${CMAKE_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
 
-if(CLUMP2D_BUILD_PYTHON AND EXISTS ${CMAKE_SOURCE_DIR}/plugin/python_module.cpp)
+if(CLUMP2D_BUILD_PYTHON AND EXISTS ${CMAKE_SOURCE_DIR}/python/python_module.cpp)
   # YADE runs on Debian's /usr/bin/python3.11, not on whatever python3 is first on PATH.
   set(Python_EXECUTABLE /usr/bin/python3.11 CACHE FILEPATH "Interpreter the module is built for")
   find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(clump2d_py ${CMAKE_SOURCE_DIR}/plugin/python_module.cpp)
-  target_link_libraries(clump2d_py PRIVATE clump2d_lib)
+  pybind11_add_module(clump2d_py ${CMAKE_SOURCE_DIR}/python/python_module.cpp)
+  target_link_libraries(clump2d_py PRIVATE clump2d_run)  # python sits on run, beside the CLI
   set_target_properties(clump2d_py PROPERTIES OUTPUT_NAME clump2d LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
 endif()
 

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "biaxial/prepared_state.hpp"
+#include "bench/prepared_state.hpp"
 #include "core/engine.hpp"
 #include "core/parallel.hpp"
-#include "core/runner.hpp"
+#include "run/runner.hpp"
 
 
 using namespace clump2d;

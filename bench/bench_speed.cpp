@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "core/observables.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 using namespace clump2d;
 

@@ -3,7 +3,9 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "CLUMP2D_FUZZ needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
 endif()
-target_compile_options(clump2d_lib PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g)
+foreach(layer ${CLUMP2D_LAYER_TARGETS})  # clump2d_lib is an interface over the layer libraries
+  target_compile_options(${layer} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -g)
+endforeach()
 target_link_options(clump2d_lib INTERFACE -fsanitize=address,undefined)
 add_executable(fuzz_scene_reader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_scene_reader.cpp)
 target_compile_options(fuzz_scene_reader PRIVATE -fsanitize=fuzzer,address,undefined -g)

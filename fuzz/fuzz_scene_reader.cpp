@@ -14,7 +14,7 @@
 #include <string>
 
 #include "core/input_error.hpp"
-#include "core/scene_reader.hpp"
+#include "run/scene_reader.hpp"
 #include "shapes/outline.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/contact_kinematics.hpp"
 #include "core/scene.hpp"
-#include "plugin/contact_kinematics.hpp"
 #include "plugin/pair_loop.hpp"
 
 namespace clump2d {

@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/contact_kinematics.hpp"
 #include "core/engine.hpp"
-#include "plugin/contact_kinematics.hpp"
 #include "plugin/pair_loop.hpp"
 
 namespace clump2d {

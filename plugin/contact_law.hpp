@@ -30,10 +30,10 @@
 #include <cmath>
 #include <vector>
 
+#include "core/contact_kinematics.hpp"
 #include "core/engine.hpp"
 #include "core/scene.hpp"
 #include "plugin/contact_dashpot.hpp"
-#include "plugin/contact_kinematics.hpp"
 #include "plugin/pair_loop.hpp"
 
 namespace clump2d {

@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/contact_kinematics.hpp"
 #include "core/input_error.hpp"
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
-#include "plugin/contact_kinematics.hpp"
 
 namespace clump2d {
 

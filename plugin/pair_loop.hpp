@@ -22,10 +22,10 @@
 #include <omp.h>
 #endif
 
+#include "core/contact_kinematics.hpp"
 #include "core/math2.hpp"
 #include "core/parallel.hpp"
 #include "core/scene.hpp"
-#include "plugin/contact_kinematics.hpp"
 
 namespace clump2d {
 

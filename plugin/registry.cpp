@@ -1,8 +1,8 @@
-// The registry: one row per effect a scene may list. To add an effect, write its file pair in
-// plugin/ and add its row here; nothing else needs editing.
-#include "core/registry.hpp"
+// The effect rows of the registry: one row per effect a scene may list. To add an effect, write its
+// file pair in plugin/ and add its row here; nothing else needs editing. The protocols' rows live a
+// layer up (protocols/protocol_registry.cpp) and run/engine_registry.cpp joins the two lists.
+#include "plugin/registry.hpp"
 
-#include "plugin/biaxial_protocol.hpp"
 #include "plugin/contact_dashpot.hpp"
 #include "plugin/critical_timestep.hpp"
 #include "plugin/global_damping.hpp"
@@ -16,51 +16,36 @@
 
 namespace clump2d {
 
-namespace {
-template <class T>
-std::unique_ptr<Engine> make(ParamValues p) {
-  return std::make_unique<T>(std::move(p));
-}
-}  // namespace
-
-const std::vector<EngineInfo>& engine_registry() {
+const std::vector<EngineInfo>& effect_rows() {
   static const std::vector<EngineInfo> rows = {
       {"verlet_collider", "collider", "element-pair neighbour list: cell list + Verlet skin, periodic images",
-       "YADE InsertionSortCollider; LIGGGHTS neighbor bin", &VerletCollider::param_specs, &make<VerletCollider>},
+       "YADE InsertionSortCollider; LIGGGHTS neighbor bin", &VerletCollider::param_specs, &make_engine<VerletCollider>},
       {"linear_spring", "law", "linear normal/tangential springs, Coulomb friction, optional cohesion (native frame)",
        "YADE Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS gran hooke/stiffness", &LinearSpring::param_specs,
-       &make<LinearSpring>},
+       &make_engine<LinearSpring>},
       {"yade_cundall_strack", "law", "YADE's Law2_ScGeom_FrictPhys_CundallStrack term by term (shear vector rotated with n)",
        "YADE Ig2_Sphere_Sphere_ScGeom + Law2_ScGeom_FrictPhys_CundallStrack; LIGGGHTS none",
-       &YadeCundallStrack::param_specs, &make<YadeCundallStrack>},
+       &YadeCundallStrack::param_specs, &make_engine<YadeCundallStrack>},
       {"liggghts_hooke_stiffness", "law",
        "LIGGGHTS' hooke/stiffness + tangential history term by term (m_eff dashpot, projected shear displacement)",
        "YADE none; LIGGGHTS pair gran model hooke/stiffness tangential history limitForce on",
-       &LiggghtsHookeStiffness::param_specs, &make<LiggghtsHookeStiffness>},
+       &LiggghtsHookeStiffness::param_specs, &make_engine<LiggghtsHookeStiffness>},
       {"contact_dashpot", "damping", "normal and tangential viscous dashpots, fraction of critical",
-       "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs, &make<ContactDashpot>},
+       "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs,
+       &make_engine<ContactDashpot>},
       {"global_damping", "damping", "mass-proportional viscous damping alpha (1/s), as in BALL/DISC",
-       "YADE none; LIGGGHTS fix viscous", &GlobalDamping::param_specs, &make<GlobalDamping>},
+       "YADE none; LIGGGHTS fix viscous", &GlobalDamping::param_specs, &make_engine<GlobalDamping>},
       {"local_damping", "damping", "Cundall local non-viscous damping lambda",
-       "YADE NewtonIntegrator(damping); LIGGGHTS none", &LocalDamping::param_specs, &make<LocalDamping>},
+       "YADE NewtonIntegrator(damping); LIGGGHTS none", &LocalDamping::param_specs, &make_engine<LocalDamping>},
       {"gravity", "field", "uniform gravitational acceleration", "YADE GravityEngine; LIGGGHTS fix gravity",
-       &Gravity::param_specs, &make<Gravity>},
+       &Gravity::param_specs, &make_engine<Gravity>},
       {"leapfrog", "integrator", "central-difference Newton-Euler for x, y, theta of each grain; cell and walls move",
-       "YADE NewtonIntegrator; LIGGGHTS fix nve/sphere, fix rigid", &Leapfrog::param_specs, &make<Leapfrog>},
+       "YADE NewtonIntegrator; LIGGGHTS fix nve/sphere, fix rigid", &Leapfrog::param_specs, &make_engine<Leapfrog>},
       {"critical_timestep", "timestep", "dt = safety * critical timestep of translation and clump rotation",
-       "YADE GlobalStiffnessTimeStepper; LIGGGHTS none", &CriticalTimestep::param_specs, &make<CriticalTimestep>},
-      {"biaxial_protocol", "controller",
-       "four-stage biaxial test: compact, equilibrate, consolidate (servo to sigma0), shear at constant axial rate",
-       "YADE PeriTriaxController / TriaxialStressController; LIGGGHTS fix deform / fix wall/gran + servo",
-       &BiaxialProtocol::param_specs, &make<BiaxialProtocol>},
+       "YADE GlobalStiffnessTimeStepper; LIGGGHTS none", &CriticalTimestep::param_specs,
+       &make_engine<CriticalTimestep>},
   };
   return rows;
-}
-
-const EngineInfo* find_engine(std::string_view name) {
-  for (const EngineInfo& row : engine_registry())
-    if (name == row.name) return &row;
-  return nullptr;
 }
 
 }  // namespace clump2d

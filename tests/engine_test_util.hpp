@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "biaxial/prepared_state.hpp"
-#include "core/runner.hpp"
+#include "bench/prepared_state.hpp"
 #include "core/scene.hpp"
-#include "core/scene_reader.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace clump2d::test {
 

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
 #include "core/state_io.hpp"
-#include "plugin/biaxial_protocol.hpp"
+#include "protocols/biaxial_protocol.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 using namespace clump2d;
 namespace fs = std::filesystem;

@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "biaxial/circular_specimen.hpp"
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
-#include "plugin/biaxial_protocol.hpp"
+#include "protocols/biaxial_protocol.hpp"
+#include "protocols/circular_specimen.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 #include "shapes/assembly.hpp"
 #include "shapes/assembly_circle.hpp"
 

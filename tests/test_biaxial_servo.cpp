@@ -12,9 +12,9 @@
 #include <string>
 
 #include "core/observables.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
-#include "plugin/biaxial_protocol.hpp"
+#include "protocols/biaxial_protocol.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 using namespace clump2d;
 namespace fs = std::filesystem;

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <string>
 
-#include "biaxial/biaxial_measure.hpp"
 #include "core/engine.hpp"
 #include "core/observables.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
+#include "protocols/biaxial_measure.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 using namespace clump2d;
 

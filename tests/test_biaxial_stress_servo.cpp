@@ -12,7 +12,7 @@
 
 #include <cmath>
 
-#include "biaxial/stress_servo.hpp"
+#include "protocols/stress_servo.hpp"
 
 using namespace clump2d;
 

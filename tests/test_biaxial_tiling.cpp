@@ -1,4 +1,4 @@
-// tile_periodic (standalone/biaxial/prepared_state.*): the n x n tiling of a prepared periodic state
+// tile_periodic (bench/prepared_state.*): the n x n tiling of a prepared periodic state
 // is the same state in a larger cell: every copy of a grain feels the same force and torque, the
 // Love stress and the contact statistics per grain are unchanged, and stepping both keeps them equal.
 #include <gtest/gtest.h>
@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <vector>
 
-#include "biaxial/prepared_state.hpp"
+#include "bench/prepared_state.hpp"
 #include "core/observables.hpp"
-#include "core/runner.hpp"
 #include "engine_test_util.hpp"
+#include "run/runner.hpp"
 
 using namespace clump2d;
 

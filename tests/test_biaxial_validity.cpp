@@ -19,8 +19,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace {
 

@@ -12,13 +12,13 @@
 #include <numeric>
 #include <vector>
 
-#include "biaxial/prepared_state.hpp"
+#include "bench/prepared_state.hpp"
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
-#include "core/runner.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "engine_test_util.hpp"
+#include "run/runner.hpp"
 
 using namespace clump2d;
 

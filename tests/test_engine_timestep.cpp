@@ -16,10 +16,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine_test_util.hpp"
-#include "plugin/contact_kinematics.hpp"
-#include "plugin/critical_timestep.hpp"
+#include "core/contact_kinematics.hpp"
 #include "core/state_io.hpp"
+#include "engine_test_util.hpp"
+#include "plugin/critical_timestep.hpp"
 
 namespace clump2d {
 namespace {

@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "core/runner.hpp"
 #include "core/scene.hpp"
-#include "core/scene_reader.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace fs = std::filesystem;
 using namespace clump2d;

@@ -29,9 +29,9 @@
 #include <string>
 #include <vector>
 
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
 #include "plugin/critical_timestep.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace {
 

@@ -63,11 +63,11 @@
 #include <string>
 #include <vector>
 
+#include "core/contact_kinematics.hpp"
 #include "core/observables.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
-#include "plugin/biaxial_protocol.hpp"
-#include "plugin/contact_kinematics.hpp"
+#include "protocols/biaxial_protocol.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace clump2d {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "core/engine.hpp"
-#include "core/runner.hpp"
 #include "engine_test_util.hpp"
+#include "run/runner.hpp"
 
 namespace clump2d {
 namespace {

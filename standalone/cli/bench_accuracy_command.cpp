@@ -28,12 +28,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench/prepared_state.hpp"
 #include "bench_command.hpp"
-#include "biaxial/prepared_state.hpp"
 #include "core/data_dir.hpp"
-#include "core/runner.hpp"
 #include "core/state_io.hpp"
 #include "geometry/disc_union.hpp"
+#include "run/runner.hpp"
 #include "shapes/assembly.hpp"
 #include "shapes/shape_metrics.hpp"
 

@@ -15,12 +15,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench/prepared_state.hpp"
 #include "bench_command.hpp"
 #include "clump2d_build_info.hpp"  // generated: CLUMP2D_GIT_COMMIT
-#include "biaxial/prepared_state.hpp"
 #include "core/parallel.hpp"
-#include "core/runner.hpp"
 #include "core/state_io.hpp"
+#include "run/runner.hpp"
 
 
 namespace clump2d {

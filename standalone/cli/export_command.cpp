@@ -10,9 +10,9 @@
 
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
 #include "core/state_io.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace clump2d {
 

@@ -1,10 +1,11 @@
-// The table of every effect a scene may list. The rows live in plugin/registry.cpp (one row per
-// effect, written by hand, as LAMMPS' gran_sub_mod_register.cpp): no static self-registration,
-// which linkers drop from static libraries.
+// The row type of the table of every engine a scene may list. The rows live in plugin/registry.cpp
+// (effects) and protocols/protocol_registry.cpp (protocols), one row per engine, written by hand, as
+// LAMMPS' gran_sub_mod_register.cpp: no static self-registration, which linkers drop from static
+// libraries. The combined table and its lookup are run/engine_registry.hpp (they need both layers).
 #pragma once
 
 #include <memory>
-#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/engine.hpp"
@@ -21,7 +22,10 @@ struct EngineInfo {
   std::unique_ptr<Engine> (*create)(ParamValues);
 };
 
-const std::vector<EngineInfo>& engine_registry();
-const EngineInfo* find_engine(std::string_view name);
+// The `create` of a row: every engine is constructed from its parsed parameters.
+template <class T>
+std::unique_ptr<Engine> make_engine(ParamValues p) {
+  return std::make_unique<T>(std::move(p));
+}
 
 }  // namespace clump2d

@@ -7,7 +7,7 @@ import json
 import math
 from pathlib import Path
 
-# Columns of the native series.csv (standalone/core/runner.cpp kColumns); what LIGGGHTS cannot
+# Columns of the native series.csv (standalone/run/runner.cpp kColumns); what LIGGGHTS cannot
 # provide is written as "nan".
 SERIES_COLUMNS = ("step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,"
                   "coordination,unbalanced,kinetic,solid_fraction,elastic,boundary_work,gravity_work,"

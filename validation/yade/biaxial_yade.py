@@ -1,4 +1,4 @@
-# The YADE side of the native biaxial_protocol (plugin/biaxial_protocol.*), for run_case.py.
+# The YADE side of the native biaxial_protocol (standalone/protocols/biaxial_protocol.*), for run_case.py.
 #
 # Mapped: boundary = "periodic", start_stage = "shear" (the assembly-level cross-check starts both
 # engines from the same consolidated native state). Compaction, equilibration and consolidation

@@ -9,7 +9,7 @@
 # and then this shear: validation/split_route.py.)
 #
 # The scene is read twice: with tomllib (what the file says, to refuse what YADE cannot reproduce)
-# and with the clump2d Python module (plugin/python_module.cpp), which returns the scene as the
+# and with the clump2d Python module (python/python_module.cpp), which returns the scene as the
 # native engine builds it: element centres and radii, exact disc-union mass, centroid and polar
 # inertia, engine parameters with defaults. Nothing geometric is recomputed here.
 #

@@ -1,4 +1,4 @@
-#include "biaxial/stress_servo.hpp"
+#include "protocols/stress_servo.hpp"
 
 #include <algorithm>
 #include <cmath>

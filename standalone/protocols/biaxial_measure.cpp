@@ -1,8 +1,8 @@
-#include "biaxial/biaxial_measure.hpp"
+#include "protocols/biaxial_measure.hpp"
 
 #include <cmath>
 
-#include "plugin/contact_kinematics.hpp"
+#include "core/contact_kinematics.hpp"
 
 namespace clump2d {
 

@@ -11,7 +11,7 @@
 #include <functional>
 #include <string>
 
-#include "core/scene_reader.hpp"
+#include "run/scene_reader.hpp"
 
 namespace clump2d {
 

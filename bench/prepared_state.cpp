@@ -1,4 +1,4 @@
-#include "biaxial/prepared_state.hpp"
+#include "bench/prepared_state.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,12 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/data_dir.hpp"
 #include "core/engine.hpp"
 #include "core/observables.hpp"
-#include "core/data_dir.hpp"
-#include "core/runner.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
+#include "run/runner.hpp"
 #include "shapes/assembly.hpp"
 
 namespace clump2d {

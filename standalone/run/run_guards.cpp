@@ -1,4 +1,4 @@
-#include "core/run_guards.hpp"
+#include "run/run_guards.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/runner.hpp"
+#include "run/runner.hpp"
 
 #include <unistd.h>
 
@@ -17,11 +17,11 @@
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
 #include "core/parallel.hpp"
-#include "core/run_guards.hpp"
-#include "core/run_outputs.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "core/vtk_writer.hpp"
+#include "run/run_guards.hpp"
+#include "run/run_outputs.hpp"
 #include "shapes/assembly.hpp"
 
 namespace clump2d {

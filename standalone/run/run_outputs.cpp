@@ -1,4 +1,4 @@
-#include "core/run_outputs.hpp"
+#include "run/run_outputs.hpp"
 
 #include <algorithm>
 #include <cerrno>

@@ -13,7 +13,7 @@
 // open domain, no cell, no walls): the outer layer of grains (centroid beyond R - circular_layer
 // d_max) has x, y blocked and moves with v = L (x - c), L = diag(-rate_x, -rate_y); the interior is
 // free; the servo and the outputs read the Love average over an interior measurement circle
-// (standalone/biaxial/circular_specimen.hpp). The layer is selected when compaction ends: a layer
+// (standalone/protocols/circular_specimen.hpp). The layer is selected when compaction ends: a layer
 // driven affinely from the loose state jams against itself (neighbours of the random packing
 // overlap without end), so compaction uses a frictionless circle shrinking with the field instead
 // (a velocity constraint on the grains that reach it), and the dense outer layer is driven after. Friction may differ per stage (<stage>_mu overrides every
@@ -26,10 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "biaxial/biaxial_measure.hpp"
-#include "biaxial/circular_specimen.hpp"
-#include "biaxial/stress_servo.hpp"
 #include "core/engine.hpp"
+#include "protocols/biaxial_measure.hpp"
+#include "protocols/circular_specimen.hpp"
+#include "protocols/stress_servo.hpp"
 
 namespace clump2d {
 

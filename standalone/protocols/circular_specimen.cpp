@@ -1,10 +1,10 @@
-#include "biaxial/circular_specimen.hpp"
+#include "protocols/circular_specimen.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "core/contact_kinematics.hpp"
 #include "core/state_io.hpp"
-#include "plugin/contact_kinematics.hpp"
 
 namespace clump2d {
 

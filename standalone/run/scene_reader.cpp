@@ -1,4 +1,4 @@
-#include "core/scene_reader.hpp"
+#include "run/scene_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,10 @@
 
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
-#include "core/registry.hpp"
 #include "core/sha256.hpp"
 #include "core/spatial_order.hpp"
 #include "geometry/disc_union.hpp"
+#include "run/engine_registry.hpp"
 #include "shapes/assembly.hpp"
 
 namespace clump2d {

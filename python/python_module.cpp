@@ -19,10 +19,10 @@
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
-#include "core/registry.hpp"
-#include "core/runner.hpp"
-#include "core/scene_reader.hpp"
 #include "core/state_io.hpp"
+#include "run/engine_registry.hpp"
+#include "run/runner.hpp"
+#include "run/scene_reader.hpp"
 
 namespace py = pybind11;
 using namespace clump2d;

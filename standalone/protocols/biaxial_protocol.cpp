@@ -1,4 +1,4 @@
-#include "plugin/biaxial_protocol.hpp"
+#include "protocols/biaxial_protocol.hpp"
 
 #include <algorithm>
 #include <cmath>

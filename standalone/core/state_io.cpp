@@ -24,6 +24,9 @@ constexpr char kMagic[8] = {'C', 'L', 'U', 'M', 'P', '2', 'D', 'S'};
 // records whose history layout this build no longer has.
 constexpr std::uint64_t kVersion = 5;
 
+// FNV-1a style 64-bit checksum. The offset basis is one digit short of the published
+// 14695981039346656037 (a slip when it was written); it stays, because every saved state's checksum
+// uses it (a stock FNV-1a library will not reproduce these checksums: docs/output-format.md).
 std::uint64_t fnv1a(const char* p, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
   for (std::size_t i = 0; i < n; ++i) {
@@ -33,97 +36,6 @@ std::uint64_t fnv1a(const char* p, std::size_t n) {
   return h;
 }
 }  // namespace
-
-void StateWriter::bytes(const void* data, std::size_t n) { buf_.append(static_cast<const char*>(data), n); }
-void StateWriter::u64(std::uint64_t v) { bytes(&v, sizeof v); }
-void StateWriter::f64(double v) { bytes(&v, sizeof v); }
-void StateWriter::str(const std::string& s) {
-  u64(s.size());
-  bytes(s.data(), s.size());
-}
-void StateWriter::f64s(const std::vector<double>& v) {
-  u64(v.size());
-  bytes(v.data(), v.size() * sizeof(double));
-}
-void StateWriter::i32s(const std::vector<int>& v) {
-  u64(v.size());
-  bytes(v.data(), v.size() * sizeof(int));
-}
-void StateWriter::u8s(const std::vector<std::uint8_t>& v) {
-  u64(v.size());
-  bytes(v.data(), v.size());
-}
-
-void StateReader::bytes(void* data, std::size_t n) {
-  if (pos_ + n > buf_.size()) throw InputError(origin_, "", "state file is truncated or corrupt");
-  std::memcpy(data, buf_.data() + pos_, n);
-  pos_ += n;
-}
-std::uint64_t StateReader::u64() {
-  std::uint64_t v;
-  bytes(&v, sizeof v);
-  return v;
-}
-double StateReader::f64() {
-  double v;
-  bytes(&v, sizeof v);
-  return v;
-}
-std::string StateReader::str() {
-  const std::uint64_t n = u64();
-  if (n > buf_.size()) throw InputError(origin_, "", "state file is corrupt (string length)");
-  std::string s(n, '\0');
-  bytes(s.data(), n);
-  return s;
-}
-std::vector<double> StateReader::f64s() {
-  const std::uint64_t n = u64();
-  if (n > buf_.size()) throw InputError(origin_, "", "state file is corrupt (array length)");
-  std::vector<double> v(n);
-  bytes(v.data(), n * sizeof(double));
-  return v;
-}
-std::vector<int> StateReader::i32s() {
-  const std::uint64_t n = u64();
-  if (n > buf_.size()) throw InputError(origin_, "", "state file is corrupt (array length)");
-  std::vector<int> v(n);
-  bytes(v.data(), n * sizeof(int));
-  return v;
-}
-std::vector<std::uint8_t> StateReader::u8s() {
-  const std::uint64_t n = u64();
-  if (n > buf_.size()) throw InputError(origin_, "", "state file is corrupt (array length)");
-  std::vector<std::uint8_t> v(n);
-  bytes(v.data(), n);
-  return v;
-}
-
-void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());  // as the shapes callers expect
-  const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw OutputError("cannot write " + path.string() + ": " + what + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
-  };
-  {
-    errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot create " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) fail("short write");
-    out.close();
-    if (!out) fail("close failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw OutputError("cannot write " + path.string() + ": rename failed (" + ec.message() + ")");
-  }
-}
 
 std::uint64_t state_format_version() { return kVersion; }
 

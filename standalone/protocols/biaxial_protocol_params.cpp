@@ -1,0 +1,117 @@
+// BiaxialProtocol: its parameters (the scene keys, their defaults and checks) and construction.
+#include "protocols/biaxial_protocol.hpp"
+
+#include <string>
+
+#include "core/input_error.hpp"
+
+namespace clump2d {
+
+namespace {
+int stage_of(const std::string& name) {
+  for (int i = 0; i < 4; ++i)
+    if (name == BiaxialProtocol::kStageNames[i]) return i;
+  return 0;
+}
+double optional_or(const ParamValues& p, const char* key, double fallback) {
+  return p.given(key) ? p.number(key) : fallback;
+}
+}  // namespace
+
+BiaxialProtocol::BiaxialProtocol(ParamValues p)
+    : Engine(std::move(p)),
+      periodic_(params_.string("boundary") == "periodic"),
+      circular_(params_.string("boundary") == "circular"),
+      circ_layer_(params_.number("circular_layer")),
+      circ_margin_(params_.number("circular_margin")),
+      circ_servo_time_(params_.number("circular_servo_time")),
+      start_stage_(stage_of(params_.string("start_stage"))),
+      check_interval_(params_.integer("check_interval")),
+      stiffness_interval_(params_.integer("stiffness_interval")),
+      compact_rate_(params_.number("compact_rate")),
+      compact_p_(optional_or(params_, "compact_p", -1.0)),
+      compact_sf_(optional_or(params_, "compact_solid_fraction", -1.0)),
+      compact_steps_(params_.integer("compact_steps")),
+      eq_unbalanced_(params_.number("equilibrate_unbalanced")),
+      eq_steps_(params_.integer("equilibrate_steps")),
+      sigma0_(params_.number("sigma0")),
+      cons_tol_(params_.number("consolidate_tolerance")),
+      cons_unbalanced_(params_.number("consolidate_unbalanced")),
+      cons_steps_(params_.integer("consolidate_steps")),
+      cons_hold_(params_.integer("consolidate_hold")),
+      cons_max_rate_(params_.number("consolidate_max_rate")),
+      shear_rate_(params_.number("shear_rate")),
+      shear_strain_(params_.number("shear_strain")),
+      kinetic_(params_.boolean("kinetic_stress")),
+      wall_control_(params_.string("wall_stress") == "wall_force"),
+      allow_unjammed_(params_.boolean("allow_unjammed_equilibrium")) {
+  const char* mu_keys[4] = {"compact_mu", "equilibrate_mu", "consolidate_mu", "shear_mu"};
+  for (int i = 0; i < 4; ++i) mu_[i] = optional_or(params_, mu_keys[i], -1.0);
+  ServoSettings s;
+  s.gain = params_.number("servo_gain");
+  s.integral_gain = optional_or(params_, "servo_integral_gain", -1.0);
+  s.max_rate = params_.number("servo_max_rate");
+  shear_max_rate_ = s.max_rate;
+  servo_x_ = StressServo(s);
+  servo_y_ = StressServo(s);
+  specimen_.layer = circ_layer_;
+  specimen_.margin = circ_margin_;
+}
+
+std::vector<ParamSpec> BiaxialProtocol::param_specs() {
+  const double inf = 1e300;
+  return {
+      choice("boundary", "periodic", {"periodic", "walls", "circular"},
+             "periodic cell driven by its velocity gradient; the box of walls left/right/bottom/top; or circular: an "
+             "open disc of grains (no [cell], no [[wall]]; [assembly] region = \"circle\") whose outer layer moves with "
+             "v = L (x - c), the stress being the Love average over an interior measurement circle"),
+      choice("start_stage", "compact", {"compact", "equilibrate", "consolidate", "shear"},
+             "first stage to run (e.g. consolidate or shear when starting --from a saved state)"),
+      integer("check_interval", 100, 1, 1e12, "steps between checks of the unbalanced-force criteria (O(N) each)"),
+      integer("stiffness_interval", 1, 1, 1e12, "steps between updates of the servo's stiffness estimate (O(contacts))"),
+      positive("compact_rate", "1/s", 2.0, "stage 1: isotropic compression strain rate of both axes"),
+      integer("compact_steps", 200000, 0, 1e12, "stage 1: step cap"),
+      optional_number("compact_p", "Pa", 0.0, inf, "stage 1: stop when the mean Love stress reaches this"),
+      optional_number("compact_solid_fraction", "-", 0.0, 1.0, "stage 1: stop when the solid fraction reaches this"),
+      optional_number("compact_mu", "-", 0.0, 100.0, "stage 1: inter-element friction (absent = the law's mu)"),
+      number("equilibrate_unbalanced", "-", 0.01, 0.0, 1.0,
+             "stage 2: unbalanced-force ratio to reach; 0 = relax for equilibrate_steps (the count is the criterion)"),
+      integer("equilibrate_steps", 50000, 0, 1e12, "stage 2: step cap"),
+      optional_number("equilibrate_mu", "-", 0.0, 100.0, "stage 2: friction (absent = the law's mu)"),
+      boolean("allow_unjammed_equilibrium", false,
+              "stage 2 may end with no contact left (a fast compaction unjams at zero strain rate and stage 3 "
+              "closes the packing again) without making the run invalid; false: that end is a degenerate state"),
+      positive("sigma0", "Pa", 1e6, "stages 3-4: isotropic confining stress (paper: 0.1-4 MPa)"),
+      positive("consolidate_tolerance", "-", 0.01, "stage 3: |sigma_ii / sigma0 - 1| to reach on both axes"),
+      number("consolidate_unbalanced", "-", 0.01, 0.0, 1.0, "stage 3: unbalanced-force ratio to reach as well"),
+      integer("consolidate_steps", 200000, 0, 1e12, "stage 3: step cap"),
+      integer("consolidate_hold", 3, 1, 1e9, "stage 3: consecutive checks that must meet the criteria"),
+      positive("consolidate_max_rate", "1/s", 1.0, "stage 3: rate limit of the servo while consolidating (slow, quasi-static approach)"),
+      optional_number("consolidate_mu", "-", 0.0, 100.0, "stage 3: friction (absent = the law's mu)"),
+      positive("shear_rate", "1/s", 0.5,
+               "stage 4: axial compression strain rate; keep I = rate d sqrt(rho/sigma0) < 1e-3 (printed)"),
+      number("shear_strain", "-", 0.2, 0.0, 2.0, "stage 4: axial strain (log, from the start of shear) that ends the test",
+             true),
+      optional_number("shear_mu", "-", 0.0, 100.0, "stage 4: friction (absent = the law's mu)"),
+      number("servo_gain", "-", 0.8, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
+             true),
+      optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
+      positive("servo_max_rate", "1/s", 20.0,
+               "stage 4: largest |lateral strain rate| the servo may impose (rate limit; reached only in stress drops)"),
+      boolean("kinetic_stress", false, "add the kinetic term (1/A) sum m v (x) v to the stress the servo reads"),
+      choice("wall_stress", "wall_force", {"wall_force", "love"},
+             "walls: the servo reads the wall force / length (default) or the Love stress of the box"),
+      number("circular_layer", "d_max", 1.0, 0.0, 20.0,
+             "circular: driven outer layer = grains whose centroid lies beyond R - circular_layer * d_max (R: outer "
+             "radius of the grains, d_max: largest area-equivalent diameter), selected when compaction ends",
+             true),
+      number("circular_margin", "d_max", 1.0, 0.0, 20.0,
+             "circular: measurement circle radius = R - (circular_layer + circular_margin) * d_max (grain centroids "
+             "inside it; the affine image of that circle once sheared)"),
+      positive("circular_servo_time", "-", 20.0,
+               "circular: servo response time in units of the specimen's wave transit time R / sqrt(E / rho) (the "
+               "interior stress answers the boundary only after the waves cross it)"),
+  };
+}
+
+}  // namespace clump2d

@@ -1,0 +1,118 @@
+// BiaxialProtocol: its state in checkpoints and stage-end states, and what it reports (validity,
+// summary.json).
+#include "protocols/biaxial_protocol.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/state_io.hpp"
+
+namespace clump2d {
+
+void BiaxialProtocol::save_state(StateWriter& w) const {
+  w.i64(stage_);
+  w.i64(pending_stage_);
+  w.str(pending_reason_);
+  w.i64(stage_steps_);
+  w.i64(hold_);
+  servo_x_.save(w);
+  servo_y_.save(w);
+  for (double v : {stiffness_.x, stiffness_.y, rate_x_, rate_y_, err_max_, err_max_settled_, err_sum_, err_sq_,
+                   last_unbalanced_, shear_start_solid_fraction_})
+    w.f64(v);
+  if (circular_) specimen_.save(w);
+  w.i64(err_n_);
+  for (const StageRecord& r : records_) {
+    w.i64(r.start_step);
+    w.i64(r.end_step);
+    w.str(r.end_reason);
+    w.f64(r.p_end);
+    w.f64(r.solid_fraction_end);
+    w.f64(r.unbalanced_end);
+    w.str(r.failure);
+  }
+}
+
+void BiaxialProtocol::load_state(StateReader& r) {
+  stage_ = static_cast<int>(r.i64());
+  pending_stage_ = static_cast<int>(r.i64());
+  pending_reason_ = r.str();
+  stage_steps_ = r.i64();
+  hold_ = r.i64();
+  servo_x_.load(r);
+  servo_y_.load(r);
+  for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_,
+                    &err_sq_, &last_unbalanced_, &shear_start_solid_fraction_})
+    *v = r.f64();
+  if (circular_) specimen_.load(r);
+  err_n_ = r.i64();
+  for (StageRecord& rec : records_) {
+    rec.start_step = r.i64();
+    rec.end_step = r.i64();
+    rec.end_reason = r.str();
+    rec.p_end = r.f64();
+    rec.solid_fraction_end = r.f64();
+    rec.unbalanced_end = r.f64();
+    rec.failure = r.str();
+  }
+  // The rate limit belongs to the stage, not to the checkpoint.
+  const double limit = stage_ == Consolidate ? cons_max_rate_ : shear_max_rate_;
+  servo_x_.set_max_rate(limit);
+  servo_y_.set_max_rate(limit);
+}
+
+std::vector<std::string> BiaxialProtocol::invalid_reasons() const {
+  std::vector<std::string> out;
+  for (const StageRecord& r : records_)
+    if (!r.failure.empty()) out.push_back(r.failure);
+  if (stage_ >= 0 && records_[stage_].failure.empty() && records_[Shear].end_step < 0)
+    out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage_] + " (from step " +
+                  std::to_string(records_[stage_].start_step) + ") was still running when the run ended");
+  return out;
+}
+
+std::string BiaxialProtocol::summary_json() const {
+  nlohmann::ordered_json j;
+  j["boundary"] = periodic_ ? "periodic" : (circular_ ? "circular" : "walls");
+  if (circular_) {
+    j["circular_radius_m"] = specimen_.radius;
+    j["circular_d_max_m"] = specimen_.d_max;
+    j["circular_layer_grains"] = specimen_.layer_grains;
+    j["circular_measure_radius_m"] = specimen_.measure_radius();
+  }
+  j["sigma0_Pa"] = sigma0_;
+  j["shear_rate_per_s"] = shear_rate_;
+  j["mean_grain_diameter_m"] = mean_diameter_;
+  j["inertial_number"] = inertial_number_;
+  j["inertial_number_ok"] = inertial_number_ <= 1e-3;
+  j["final_stage"] = kStageNames[stage_ < 0 ? 0 : stage_];
+  j["solid_fraction_at_shear_start"] = shear_start_solid_fraction_;
+  if (err_n_ > 0) {
+    j["servo_max_rel_error_shear"] = err_max_;
+    j["servo_max_rel_error_shear_after_1pct"] = err_max_settled_;
+    j["servo_mean_rel_error_shear"] = err_sum_ / static_cast<double>(err_n_);
+    j["servo_rms_rel_error_shear"] = std::sqrt(err_sq_ / static_cast<double>(err_n_));
+  }
+  nlohmann::ordered_json stages = nlohmann::ordered_json::array();
+  for (int i = 0; i < 4; ++i) {
+    const StageRecord& r = records_[i];
+    if (r.start_step < 0) continue;
+    nlohmann::ordered_json s;
+    s["name"] = kStageNames[i];
+    s["start_step"] = r.start_step;
+    if (r.end_step >= 0) {
+      s["end_step"] = r.end_step;
+      s["end_reason"] = r.end_reason;
+      s["criterion_met"] = r.failure.empty();
+      s["p_end_Pa"] = r.p_end;
+      s["solid_fraction_end"] = r.solid_fraction_end;
+      s["unbalanced_end"] = r.unbalanced_end;
+    }
+    stages.push_back(s);
+  }
+  j["stages"] = stages;
+  return j.dump();
+}
+
+}  // namespace clump2d

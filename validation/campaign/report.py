@@ -53,6 +53,7 @@ class Results:
         self.manifest = json.loads(((cases or root / "cases") / "manifest.json").read_text())
         self.summary: dict[str, dict] = {}
         self.invalid: dict[str, list] = {}  # cases whose summary says "valid": false, with the reasons
+        self.failed: dict[str, str] = {}  # cases stopped by a numerical guard (failure.json), with the reason
         for c in self.manifest["cases"]:
             p = root / "runs" / c["name"] / "summary.json"
             if p.exists():
@@ -62,6 +63,9 @@ class Results:
                 else:
                     # Never a result: not in the tables, figures or trend checks; listed with why.
                     self.invalid[c["name"]] = s.get("invalid_reasons") or ["invalid"]
+            elif (f := root / "runs" / c["name"] / "failure.json").exists():
+                # Stopped by a numerical guard (exit 3): no summary, never a result; listed with why.
+                self.failed[c["name"]] = json.loads(f.read_text()).get("reason", "numerical failure")
 
     def phi_max(self, case: str):
         s = self.summary.get(case)
@@ -287,7 +291,8 @@ def main(argv):
     blocks = []  # ("h"/"p"/"table"/"img", ...)
 
     blocks.append(("h1", "clump2d: the seed paper's campaign re-measured"))
-    missing = [c["name"] for c in res.manifest["cases"] if c["name"] not in res.summary and c["name"] not in res.invalid]
+    missing = [c["name"] for c in res.manifest["cases"]
+               if c["name"] not in res.summary and c["name"] not in res.invalid and c["name"] not in res.failed]
     intro = (f"Results in `{a.results}`. {len(res.summary)} of {len(res.manifest['cases'])} runs present"
              + (f" (missing: {', '.join(missing)})" if missing else "") + ". "
              "Shear stage only; φ_max = asin(max sin φ_mob); dilation = ε_v at ε_a = 18 % (Tables 3, 5). "
@@ -298,6 +303,9 @@ def main(argv):
               "the assemblies at critical density; cases/paper/README.md, \"Friction in stages 1-2\")"
               if res.manifest.get("prep_mu") is not None else "; Table 1's friction in every stage") +
              ". Nothing is fitted to the paper's values.")
+    if res.failed:
+        intro += (f" **{len(res.failed)} run(s) FAILED** (stopped by a numerical guard, exit 3; no result): " +
+                  "; ".join(f"{name}: {r}" for name, r in sorted(res.failed.items())) + ".")
     if res.invalid:
         intro += (f" **{len(res.invalid)} run(s) INVALID** (a stage did not end on its criterion; left out of every "
                   "table, figure and trend check): " +
@@ -337,9 +345,9 @@ def main(argv):
     blocks.append(("p", f"Configuration `{cfg.get('name', '?')}`: outlines `{cfg.get('library', 'cases/shapes')}`, "
                    f"decomposition `{cfg.get('decomposition', 'greedy')}` (fidelity {cfg.get('fidelity', 0.02)}, "
                    f"min_radius {cfg.get('min_radius', 0.03)}), friction {cfg.get('prep_mu')} in stages 1-2. "
-                   f"Chosen on the calibration cases {', '.join(cal) or '(none)'} (cases/paper/README.md, \"The "
-                   "configuration and how it was chosen\"); every other case is a prediction. `results.csv` holds "
-                   "one row per case with its role."))
+                   f"Calibration set: {', '.join(cal) or '(none)'}; cases/paper/README.md (\"The configuration and "
+                   "how it was chosen\") states the rule and whether any parameter was adjusted to these cases. "
+                   "Every other case is a prediction. `results.csv` holds one row per case with its role."))
     rows = [[f"{r['series']} {r['sigma3_mpa']} MPa μ={r['mu']}", r["role"] + (" (INVALID)" if r["invalid"] else ""),
              fmt(r["phi_max_deg"]), fmt(r["paper_phi_max_deg"]), fmt(r["dilation_at_18"]), fmt(r["paper_dilation_at_18"]),
              fmt(r["circles_per_grain"]), fmt(r["outline_roundness"], "{:.3f}"), fmt(r["clump_roundness"], "{:.3f}"),
@@ -433,7 +441,7 @@ def main(argv):
                                      "<style>table{border-collapse:collapse}td,th{border:1px solid #999;padding:2px 6px}"
                                      "</style></head><body>\n" + body + "</body></html>\n")
     (out / "report.json").write_text(json.dumps({"tables": tabs, "trends": checks, "missing": missing, "tiny": tiny,
-                                                 "targets": goals, "cost": spend, "invalid": res.invalid},
+                                                 "targets": goals, "cost": spend, "invalid": res.invalid, "failed": res.failed},
                                                 indent=2, ensure_ascii=False) + "\n")
     print(f"report.py: {out / 'report.md'} ({len(res.summary)} runs, {held}/{len(checks)} trend checks held)")
     return 0

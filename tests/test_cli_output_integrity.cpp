@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_spawn_util.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,27 +42,16 @@ std::string slurp(const fs::path& p) {
 
 // Runs clump2d with the given arguments; file_limit > 0 sets RLIMIT_FSIZE (bytes) in the child.
 int run(const std::vector<std::string>& args, const fs::path& err, rlim_t file_limit = 0) {
-  std::fflush(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
+  std::vector<std::string> a = {kBinary.string()};
+  a.insert(a.end(), args.begin(), args.end());
+  const pid_t pid = cli_spawn::spawn(std::move(a), err, false, [file_limit] {
     if (file_limit > 0) {
       ::signal(SIGXFSZ, SIG_IGN);
       struct rlimit lim{file_limit, file_limit};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen(err.c_str(), "w", stderr);
-    std::vector<std::string> a = {kBinary.string()};
-    a.insert(a.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  });
+  return cli_spawn::wait_exit(pid).code;
 }
 
 TEST(CliOutputIntegrity, AFailedWriteExitsFiveAndLeavesNothingComplete) {

@@ -24,6 +24,8 @@
 #include <thread>
 #include <vector>
 
+#include "cli_spawn_util.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -93,26 +95,15 @@ struct Fixture {
 };
 
 pid_t start(const fs::path& scene, const fs::path& out, bool resume) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen((out.string() + ".stderr").c_str(), "a", stderr);
-    std::vector<std::string> a = {kBinary.string(), "run", scene.string(), "--out", out.string(), "--quiet"};
-    if (resume) a.push_back("--resume");
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  return pid;
+  std::vector<std::string> a = {kBinary.string(), "run", scene.string(), "--out", out.string(), "--quiet"};
+  if (resume) a.push_back("--resume");
+  return cli_spawn::spawn(std::move(a), out.string() + ".stderr", true);
 }
 
 int wait_exit(pid_t pid, int* signal_no = nullptr) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (signal_no) *signal_no = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const cli_spawn::Exit e = cli_spawn::wait_exit(pid);
+  if (signal_no) *signal_no = e.signal;
+  return e.code;
 }
 
 // Waits until `file` exists (the run wrote its first checkpoint); false if the run ended first.

@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include "cli_spawn_util.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -64,33 +66,16 @@ std::string scene_text(const std::string& start_stage = "") {
   return t;
 }
 
-struct Exit {
-  int code = -1;    // exit status, -1 if killed
-  int signal = 0;   // the signal that killed it
-};
+using cli_spawn::Exit;
 
 Exit run(const fs::path& scene, const fs::path& out, const std::vector<std::string>& extra, const std::string& interrupt = "") {
-  std::fflush(nullptr);  // else the child flushes this process's buffered output again
-  const pid_t pid = ::fork();
-  if (pid == 0) {
+  std::vector<std::string> a = {kBinary.string(), "run", scene.string(), "--out", out.string(), "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  const pid_t pid = cli_spawn::spawn(std::move(a), out.string() + ".stderr", true, [&interrupt] {
     if (!interrupt.empty()) ::setenv("CLUMP2D_TEST_INTERRUPT", interrupt.c_str(), 1);
     else ::unsetenv("CLUMP2D_TEST_INTERRUPT");
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen((out.string() + ".stderr").c_str(), "a", stderr);
-    std::vector<std::string> a = {kBinary.string(), "run", scene.string(), "--out", out.string(), "--quiet"};
-    a.insert(a.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::_Exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Exit e;
-  if (WIFEXITED(status)) e.code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
-  return e;
+  });
+  return cli_spawn::wait_exit(pid);
 }
 
 // The reference: the whole run uninterrupted, and its stage boundaries.

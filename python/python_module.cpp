@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "core/observables.hpp"
 #include "core/state_io.hpp"
 #include "run/engine_registry.hpp"
+#include "run/result_schema.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 
@@ -64,7 +66,7 @@ py::dict scene_dict(const LoadedScene& ls) {
   py::dict out;
   out["name"] = ls.settings.name;
   out["scene_file"] = s.scene_file;
-  out["scene_sha256"] = s.scene_hash;
+  out["case_sha256"] = s.scene_hash;  // the key summary.json and `clump2d export` use
   out["seed"] = s.seed;
   out["thickness"] = s.thickness;
   out["density"] = s.density;
@@ -336,7 +338,7 @@ returns a dict of numpy arrays (SI, per unit thickness):
   walls:    list of {name, point, normal, velocity}
   engines:  list of {type, params} in the listed order (params include defaults; _given lists
             the keys written in the file)
-  dt, thickness, density, steps, output_interval, name, seed, scene_sha256, pipeline
+  dt, thickness, density, steps, output_interval, name, seed, case_sha256, pipeline
 state: a native state file loaded into the scene first, as `clump2d run --from` loads it (the
 mechanical state and the clock; engines with the same type and parameters restored).)doc");
 
@@ -389,6 +391,38 @@ state: start from a native state file (mechanical state only).)doc");
         return l;
       },
       "The registry: every engine a scene may list.");
+
+  // The result schema (run/result_schema.hpp): what a driver of another engine writes and computes.
+  m.def("series_columns", &series_column_names, "The series.csv columns, in order.");
+  m.def(
+      "series_units", []() { return py::module_::import("json").attr("loads")(kSeriesUnits); },
+      "series.columns.json as a dict: column -> unit and meaning.");
+  m.def(
+      "shear_metrics",
+      [](const std::vector<std::string>& stage, const std::vector<double>& eps_a, const std::vector<double>& eps_v,
+         const std::vector<double>& sin_phi) -> py::object {
+        if (eps_a.size() != stage.size() || eps_v.size() != stage.size() || sin_phi.size() != stage.size())
+          throw py::value_error("shear_metrics: stage, eps_a, eps_v and sin_phi must have one value per row");
+        std::vector<SeriesRow> rows(stage.size());
+        for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = {static_cast<long long>(i), eps_a[i], eps_v[i], sin_phi[i], stage[i]};
+        const std::optional<ShearMetrics> sm = shear_metrics(rows);
+        if (!sm) return py::none();
+        py::dict d;
+        d["sin_phi_max"] = sm->sin_phi_max;
+        d["phi_max_deg"] = sm->phi_max_deg;
+        d["eps_a_at_peak"] = sm->eps_a_at_peak;
+        d["dilation_at_18"] = sm->dilation_at_18 ? py::object(py::float_(*sm->dilation_at_18)) : py::object(py::none());
+        d["phi_residual_deg"] = sm->phi_residual_deg;
+        d["eps_a_final"] = sm->eps_a_final;
+        d["eps_v_final"] = sm->eps_v_final;
+        return d;
+      },
+      py::arg("stage"), py::arg("eps_a"), py::arg("eps_v"), py::arg("sin_phi"),
+      R"doc(The shear results of a series, as summary.json carries them (the same function the native
+runner uses): sin_phi_max, phi_max_deg, eps_a_at_peak (the row of largest sin(phi)),
+dilation_at_18 (eps_v at eps_a = 18 %, linear between rows; None when not reached),
+phi_residual_deg (mean sin(phi) over the last 2 % of eps_a), eps_a_final, eps_v_final.
+Rows of stage "shear" only are used; None when there is none.)doc");
 
   py::class_<Simulation>(m, "Simulation", "A native scene kept in memory: run it in pieces, look at it, save it.")
       .def(py::init<const std::string&, const std::string&, bool>(), py::arg("path"), py::arg("state") = "",

@@ -12,11 +12,12 @@ set_tests_properties(cli_unknown_engine_fails PROPERTIES LABELS cli WILL_FAIL TR
 
 # YADE cross-check, particle level (validation/yade/compare_particles.py): native yade_cundall_strack
 # and YADE 2023.02a trajectories (x, y, theta, v, omega every 5 steps) agree to 1e-4 relative.
-# Measured: ~1e-12 or better; the native linear_spring law differs from YADE by ~1e-3 in omega on
-# the same cases, so the tolerance separates the law variants. Needs yade and the Python module.
+# dimer_global_damping checks the global_damping mapping (a PyRunner; validation/README.md). Measured:
+# ~1e-12 or better; the native linear_spring law differs from YADE by ~1e-3 in omega on the same
+# cases, so the tolerance separates the law variants. Needs yade and the Python module.
 find_program(CLUMP2D_YADE_EXECUTABLE yade)
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
-  foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped)
+  foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped dimer_global_damping)
     add_test(NAME yade_particle_${case}
              COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_particles.py --tol 1e-4
                      --out ${CMAKE_BINARY_DIR}/yade_particles ${CMAKE_SOURCE_DIR}/validation/yade/cases/${case}.toml)
@@ -197,6 +198,13 @@ if(TARGET clump2d_py)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_module_guards.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_module_guards)
   set_tests_properties(python_module_guards PROPERTIES LABELS stability PASS_REGULAR_EXPRESSION "python_module_guards: ok")
+  # The result schema the YADE and LIGGGHTS drivers take from the module (run/result_schema.cpp):
+  # columns, units and shear metrics equal to the native runner's (tests/python/test_result_schema.py).
+  add_test(NAME python_result_schema
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_result_schema.py
+                   $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_result_schema)
+  set_tests_properties(python_result_schema PROPERTIES LABELS cli TIMEOUT 300
+                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}" PASS_REGULAR_EXPRESSION "python_result_schema: ok")
 endif()
 
 # `clump2d --version` (issue 18, part 5): the version and the commit the build was configured from
@@ -238,3 +246,11 @@ endif()
 add_test(NAME check_layers
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/check_layers_test.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(check_layers PROPERTIES LABELS unit)
+
+# The campaign report lists a run stopped by a numerical guard (failure.json) as FAILED and an
+# invalid run as INVALID, with their reasons, marks both in its table and leaves both out of
+# results.csv, instead of calling them missing or showing a value (validation/campaign/check_report_lists.py).
+add_test(NAME campaign_report_lists
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/campaign/check_report_lists.py
+                 --work ${CMAKE_BINARY_DIR}/campaign_report_lists)
+set_tests_properties(campaign_report_lists PROPERTIES LABELS cli TIMEOUT 300)

@@ -170,10 +170,10 @@ def write_variant(scene: Path, out: Path, overrides: dict[str, dict[str, float]]
 
 
 def compare(clump2d: str, out: Path, native: list[Path], other: tuple[str, Path], python: str,
-            max_strain: float = 0.1, plot: bool = True) -> tuple[int, dict]:
+            max_strain: float = 0.1, plot: bool = True, tolerance: Path = TOLERANCE) -> tuple[int, dict]:
     """`clump2d compare --ensembles` of the native replicas (label native) against one other run
     (label other[0]); returns (exit code, compare.json). Exit 1 = a widened bound failed."""
-    cmd = [clump2d, "compare", "--ensembles", "--tolerance", str(TOLERANCE), "--max-strain", str(max_strain),
+    cmd = [clump2d, "compare", "--ensembles", "--tolerance", str(tolerance), "--max-strain", str(max_strain),
            "--out", str(out), "--python", python]
     if not plot:
         cmd.append("--no-plot")

@@ -86,39 +86,48 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
 
   // Coordination: distinct touching grain pairs.
   scratch.clear();
-  double sum_contact = 0.0;
-  long long n_contacts = 0;
   const auto& eg = s.elements.grain;
   const long long ng = static_cast<long long>(s.grains.size());
   for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (!p.touching) return;
     const long long a = eg[p.a], b = eg[p.b];
     scratch.push_back(std::min(a, b) * ng + std::max(a, b));
-    sum_contact += std::hypot(p.normal_force, p.shear_force);
-    ++n_contacts;
   });
   std::sort(scratch.begin(), scratch.end());
   const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
-  for (const WallPair& p : s.wall_pairs) {
-    if (!p.touching) continue;
-    sum_contact += std::hypot(p.normal_force, p.shear_force);
-    ++n_contacts;
-  }
   o.coordination = ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
-  // Over grains free to translate: a blocked grain's net force is its driver's reaction, not an
-  // imbalance (the driven layer of a circular specimen carries the confining load).
-  double sum_net = 0.0;
-  long long n_free = 0;
-  for (std::size_t g = 0; g < s.grains.size(); ++g) {
-    if ((s.grains.blocked[g] & 3) == 3) continue;
-    sum_net += std::hypot(s.grains.fx[g], s.grains.fy[g]);
-    ++n_free;
-  }
-  o.unbalanced = (n_contacts > 0 && sum_contact > 0.0 && n_free > 0)
-                     ? (sum_net / static_cast<double>(n_free)) / (sum_contact / static_cast<double>(n_contacts))
-                     : 0.0;
+  o.unbalanced = unbalanced_ratio(s);
   o.kinetic = s.kinetic_energy();
   return o;
+}
+
+double unbalanced_ratio(const Scene& scene) {
+  double contact = 0.0;
+  long long n = 0;
+  for_each_pair_in_order(scene.pairs, [&](const ElementPair& p) {
+    if (p.touching) {
+      contact += std::hypot(p.normal_force, p.shear_force);
+      ++n;
+    }
+  });
+  for (const WallPair& p : scene.wall_pairs)
+    if (p.touching) {
+      contact += std::hypot(p.normal_force, p.shear_force);
+      ++n;
+    }
+  const auto& g = scene.grains;
+  if (n == 0 || !(contact > 0.0) || g.size() == 0) return 0.0;
+  // Over grains free to translate: a blocked grain's net force is its driver's reaction, not an
+  // imbalance (the driven layer of a circular specimen carries the confining load).
+  double net = 0.0;
+  long long free = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if ((g.blocked[i] & 3) == 3) continue;
+    net += std::hypot(g.fx[i], g.fy[i]);
+    ++free;
+  }
+  if (free == 0) return 0.0;
+  return (net / static_cast<double>(free)) / (contact / static_cast<double>(n));
 }
 
 }  // namespace clump2d

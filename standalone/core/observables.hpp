@@ -31,6 +31,11 @@ bool domain_size(const Scene& scene, double& width, double& height);
 // `scratch` is reused between calls (no allocation in steady state).
 Observation observe(const Scene& scene, std::vector<long long>& scratch);
 
+// Mean |net force| over grains free to translate (x and y not both blocked) / mean |contact
+// force| over touching element and wall contacts (0 when none): the series' `unbalanced` and the
+// biaxial protocol's equilibrium criterion.
+double unbalanced_ratio(const Scene& scene);
+
 // Principal stresses of a 2x2 symmetric tensor: s1 >= s3.
 void principal(double sxx, double syy, double sxy, double& s1, double& s3);
 

@@ -91,32 +91,4 @@ Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic) {
   return {(count[0] + count[1]) * kn * size.x / (4.0 * size.y), (count[2] + count[3]) * kn * size.y / (4.0 * size.x)};
 }
 
-double unbalanced_ratio(const Scene& scene) {
-  double contact = 0.0;
-  long long n = 0;
-  for_each_pair_in_order(scene.pairs, [&](const ElementPair& p) {
-    if (p.touching) {
-      contact += std::hypot(p.normal_force, p.shear_force);
-      ++n;
-    }
-  });
-  for (const WallPair& p : scene.wall_pairs)
-    if (p.touching) {
-      contact += std::hypot(p.normal_force, p.shear_force);
-      ++n;
-    }
-  const auto& g = scene.grains;
-  if (n == 0 || !(contact > 0.0) || g.size() == 0) return 0.0;
-  // Grains free to translate only (as observe()): a driven grain's net force is the driver's reaction.
-  double net = 0.0;
-  long long free = 0;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    if ((g.blocked[i] & 3) == 3) continue;
-    net += std::hypot(g.fx[i], g.fy[i]);
-    ++free;
-  }
-  if (free == 0) return 0.0;
-  return (net / static_cast<double>(free)) / (contact / static_cast<double>(n));
-}
-
 }  // namespace clump2d

@@ -38,8 +38,4 @@ Stress2 wall_stress(const Scene& scene, const WallBox& box);
 // by eps W / 2), likewise for yy; an upper bound of the box's response (the packing is in series).
 Vec2 servo_stiffness(const Scene& scene, const WallBox& box, bool periodic);
 
-// Mean |net force| over grains free to translate (x and y not both blocked) / mean |contact
-// force| over touching contacts (0 when none).
-double unbalanced_ratio(const Scene& scene);
-
 }  // namespace clump2d

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "run/result_schema.hpp"  // the columns and SeriesRow
 
 namespace clump2d {
 
@@ -26,16 +27,6 @@ enum ExitCode : int {
   kExitTerminate = 143,   // SIGTERM: the same
 };
 
-extern const char* const kSeriesColumns;  // the header of series.csv
-extern const char* const kSeriesUnits;    // series.columns.json
-
-// One series row as the results are computed from it, at full precision (the text in series.csv
-// has 10 significant digits; a resumed run's peak must not be re-read from it).
-struct SeriesRow {
-  long long step = 0;
-  double eps_a = 0.0, eps_v = 0.0, sin_phi = 0.0;
-  std::string stage;
-};
 
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error);
 

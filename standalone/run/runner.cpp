@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -21,6 +22,7 @@
 #include "core/state_io.hpp"
 #include "core/vtk_writer.hpp"
 #include "run/run_guards.hpp"
+#include "run/result_schema.hpp"
 #include "run/run_outputs.hpp"
 #include "shapes/assembly.hpp"
 
@@ -33,42 +35,10 @@ namespace fs = std::filesystem;
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
-// Peak, dilation at 18 % and residual from the shear-stage rows, so the summary always agrees
-// with the series it sits beside.
+// Peak, dilation at 18 % and residual from the shear-stage rows (run/result_schema.cpp), so the
+// summary always agrees with the series it sits beside.
 void biaxial_results(const std::vector<SeriesRow>& rows, nlohmann::ordered_json& j) {
-  std::vector<const SeriesRow*> shear;
-  for (const SeriesRow& r : rows)
-    if (r.stage == "shear") shear.push_back(&r);
-  if (shear.empty()) return;
-  const SeriesRow* peak = shear.front();
-  for (const SeriesRow* r : shear)
-    if (r->sin_phi > peak->sin_phi) peak = r;
-  const double rad2deg = 180.0 / M_PI;
-  j["sin_phi_max"] = peak->sin_phi;
-  j["phi_max_deg"] = std::asin(std::clamp(peak->sin_phi, -1.0, 1.0)) * rad2deg;
-  j["eps_a_at_peak"] = peak->eps_a;
-  // Dilation at eps_a = 18 %: linear interpolation between the bracketing rows.
-  j["dilation_at_18"] = nullptr;
-  for (std::size_t i = 1; i < shear.size(); ++i) {
-    const SeriesRow *a = shear[i - 1], *b = shear[i];
-    if (a->eps_a <= 0.18 && b->eps_a >= 0.18 && b->eps_a > a->eps_a) {
-      const double w = (0.18 - a->eps_a) / (b->eps_a - a->eps_a);
-      j["dilation_at_18"] = a->eps_v + w * (b->eps_v - a->eps_v);
-      break;
-    }
-  }
-  // Residual: mean sin(phi) over the last 2 % of axial strain.
-  const double last = shear.back()->eps_a;
-  double sum = 0.0;
-  int n = 0;
-  for (const SeriesRow* r : shear)
-    if (r->eps_a >= last - 0.02) {
-      sum += r->sin_phi;
-      ++n;
-    }
-  j["phi_residual_deg"] = n ? std::asin(std::clamp(sum / n, -1.0, 1.0)) * rad2deg : 0.0;
-  j["eps_a_final"] = last;
-  j["eps_v_final"] = shear.back()->eps_v;
+  if (const std::optional<ShearMetrics> m = shear_metrics(rows)) write_shear_metrics(*m, j);
 }
 
 class Progress {

@@ -67,6 +67,12 @@ CONFIGURATIONS = {
                  "prep_mu": 0.0},
     "chosen": {"library": "cases/shapes", "decomposition": "corners", "fidelity": 0.02, "min_radius": 0.015,
                "prep_mu": 0.0},
+    # The chosen model with one stated rule for the overlap limit at 2-4 MPa (cases/paper/README.md,
+    # "The stiffness-level floor"): the stiffness level kappa = kn / sigma3 of a test never falls below
+    # its value in the calibration cases (Table 1's kn at 1 MPa, 2450), kn = ks = max(2.45e9, 2450
+    # sigma3). Cases at or below 1 MPa are the chosen configuration's, unchanged.
+    "chosen_kappa": {"library": "cases/shapes", "decomposition": "corners", "fidelity": 0.02, "min_radius": 0.015,
+                     "prep_mu": 0.0, "kappa_floor": KN / 1e6},
 }
 CONFIGURATION = "chosen"
 # The rule's calibration set: the three 1 MPa, mu = 0.5 cases; every other case is a prediction.
@@ -135,9 +141,12 @@ def assembly_table(series: str, assembly_csv: dict, tiny: bool, generate: bool, 
     return "\n".join(lines) + "\n"
 
 
-def engines(mu: float, damping: dict, protocol: list[str]) -> str:
+def engines(mu: float, damping: dict, protocol: list[str], kn: float = KN) -> str:
+    stiff = ([f"kn = {KN:g}              # N/m (Table 1)", f"ks = {KS:g}"] if kn == KN else
+             [f"kn = {kn:g}              # N/m: Table 1's 2.45e9 raised by the stiffness-level floor kn >= 2450 sigma3",
+              f"ks = {kn:g}"])
     out = ["[[engine]]", 'type = "verlet_collider"', "",
-           "[[engine]]", 'type = "linear_spring"', f"kn = {KN:g}              # N/m (Table 1)", f"ks = {KS:g}",
+           "[[engine]]", 'type = "linear_spring"'] + stiff + [
            f"mu = {mu:g}", "",
            "[[engine]]", 'type = "contact_dashpot"     # the 0.01 of "5 & 0.01": fraction of critical damping',
            f"zeta_n = {damping['zeta']:g}", f"zeta_t = {damping['zeta']:g}", "",
@@ -224,7 +233,7 @@ def build(out: Path, results: str, tiny: bool, count: int = 0, strain: float = 0
                         "consolidate_tolerance = 0.01",
                         "consolidate_steps = 2000000",
                         f"shear_rate = {rate:g}          # 1/s (paper {rate / PAPER_TO_PER_SECOND:g})",
-                        f"shear_strain = {shear_strain:g}"]))
+                        f"shear_strain = {shear_strain:g}"], kn=max(KN, cfg.get("kappa_floor", 0.0) * p_mpa * 1e6)))
             files[cname + ".toml"] = text
             role = ("sensitivity" if damping_key != "chosen" else
                     "calibration" if cname in CALIBRATION_CASES else "prediction")

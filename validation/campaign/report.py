@@ -348,7 +348,7 @@ def main(argv):
                    f"Calibration set: {', '.join(cal) or '(none)'}; cases/paper/README.md (\"The configuration and "
                    "how it was chosen\") states the rule and whether any parameter was adjusted to these cases. "
                    "Every other case is a prediction. `results.csv` holds one row per case with its role."))
-    rows = [[f"{r['series']} {r['sigma3_mpa']} MPa μ={r['mu']}", r["role"] + (" (INVALID)" if r["invalid"] else ""),
+    rows = [[f"{r['series']} {r['sigma3_mpa']} MPa μ={r['mu']}", r["role"] + (" (INVALID)" if r["invalid"] else " (FAILED)" if r.get("failed") else ""),
              fmt(r["phi_max_deg"]), fmt(r["paper_phi_max_deg"]), fmt(r["dilation_at_18"]), fmt(r["paper_dilation_at_18"]),
              fmt(r["circles_per_grain"]), fmt(r["outline_roundness"], "{:.3f}"), fmt(r["clump_roundness"], "{:.3f}"),
              fmt(r["cpu_s"], "{:.0f}")] for r in table]

@@ -77,7 +77,7 @@ def rows(res, results: Path, tables) -> list[dict]:
             "role": c.get("role", "prediction"),
             "circles_per_grain": summ["elements"] / summ["grains"] if summ else None,
             "outline_roundness": roundness[s][0], "clump_roundness": roundness[s][1],
-            "cpu_s": cpu, "case": c["name"], "invalid": c["name"] in res.invalid,
+            "cpu_s": cpu, "case": c["name"], "invalid": c["name"] in res.invalid, "failed": c["name"] in res.failed,
         })
     return out
 

@@ -5,14 +5,15 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
 from pathlib import Path
 
-# Columns of the native series.csv (standalone/run/runner.cpp kColumns); what LIGGGHTS cannot
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the module and the result schema)
+
+# Columns of the native series.csv (run/result_schema.cpp, from the module); what LIGGGHTS cannot
 # provide is written as "nan".
-SERIES_COLUMNS = ("step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,"
-                  "coordination,unbalanced,kinetic,solid_fraction,elastic,boundary_work,gravity_work,"
-                  "friction_dissipation,viscous_dissipation,local_damping_dissipation,dashpot_dissipation,"
-                  "energy_error,dt,max_overlap_ratio").split(",")
+SERIES_COLUMNS = clump2d_module.import_clump2d().series_columns()
 
 
 def rot(theta: float, x: float, y: float) -> tuple[float, float]:
@@ -155,23 +156,5 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
 
 
 def biaxial_results(rows: list[dict]) -> dict:
-    """Same keys as runner.cpp biaxial_results, from the shear-stage rows."""
-    shear = [r for r in rows if r["stage"] == "shear" and r["sin_phi"] != "nan"]
-    if not shear:
-        return {}
-    f = lambda r, k: float(r[k])
-    peak = max(shear, key=lambda r: f(r, "sin_phi"))
-    res = {"sin_phi_max": f(peak, "sin_phi"),
-           "phi_max_deg": math.degrees(math.asin(max(-1, min(1, f(peak, "sin_phi"))))),
-           "eps_a_at_peak": f(peak, "eps_a"), "dilation_at_18": None}
-    for a, b in zip(shear, shear[1:]):
-        if f(a, "eps_a") <= 0.18 <= f(b, "eps_a") and f(b, "eps_a") > f(a, "eps_a"):
-            w = (0.18 - f(a, "eps_a")) / (f(b, "eps_a") - f(a, "eps_a"))
-            res["dilation_at_18"] = f(a, "eps_v") + w * (f(b, "eps_v") - f(a, "eps_v"))
-            break
-    last = f(shear[-1], "eps_a")
-    tail = [f(r, "sin_phi") for r in shear if f(r, "eps_a") >= last - 0.02]
-    res["phi_residual_deg"] = math.degrees(math.asin(max(-1, min(1, sum(tail) / len(tail)))))
-    res["eps_a_final"] = last
-    res["eps_v_final"] = f(shear[-1], "eps_v")
-    return res
+    """Same keys as the native summary.json, by the native runner's function (rows of sin_phi nan left out)."""
+    return clump2d_module.shear_metrics(rows)

@@ -21,16 +21,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 
 
-def find_module_dir():
-    if os.environ.get("CLUMP2D_PYTHON"):
-        return os.environ["CLUMP2D_PYTHON"]
-    for d in sorted(os.listdir(REPO)):
-        p = os.path.join(REPO, d, "python")
-        if d.startswith("build") and os.path.isdir(p) and any(f.startswith("clump2d.") for f in os.listdir(p)):
-            return p
-    raise SystemExit("compare_particles.py: clump2d module not found (build target clump2d_py or set CLUMP2D_PYTHON)")
-
-
 def run_yade(scene, out, interval):
     env = dict(os.environ, CLUMP2D_PYTHON=MODULE_DIR)
     cmd = ["yade", "-n", "-j1", "-x", os.path.join(HERE, "run_case.py"), scene, "--out", out,
@@ -103,7 +93,12 @@ def main():
     sys.exit(0 if ok else 1)
 
 
-MODULE_DIR = find_module_dir()
+sys.path.insert(0, os.path.dirname(HERE))
+import clump2d_module  # noqa: E402  (validation/clump2d_module.py)
+
+MODULE_DIR = clump2d_module.module_dir()
+if MODULE_DIR is None:
+    raise SystemExit("compare_particles.py: clump2d module not found (build target clump2d_py or set CLUMP2D_PYTHON)")
 sys.path.insert(0, MODULE_DIR)
 
 if __name__ == "__main__":

@@ -46,40 +46,34 @@ _REPO = os.path.dirname(os.path.dirname(_HERE))
 # it (nothing random is needed today; any future jitter must use RNG).
 RNG = random.Random(12345)
 
-COLUMNS = ("step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,coordination,"
-           "unbalanced,kinetic,solid_fraction,elastic,boundary_work,gravity_work,friction_dissipation,"
-           "viscous_dissipation,local_damping_dissipation,dashpot_dissipation,energy_error,dt,"
-           "max_overlap_ratio").split(",")
+sys.path.insert(0, os.path.dirname(_HERE))
+import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the module and the result schema)
+from clump2d_module import import_clump2d  # noqa: E402
+
+# The native series.csv columns (run/result_schema.cpp), from the module.
+COLUMNS = tuple(import_clump2d().series_columns())
 
 
-def import_clump2d():
-    """The native module, from $CLUMP2D_PYTHON, the first build*/python directory of the repo, or an installed one."""
-    candidates = []
-    if os.environ.get("CLUMP2D_PYTHON"):
-        candidates.append(os.environ["CLUMP2D_PYTHON"])
-    for d in sorted(os.listdir(_REPO)):
-        if d.startswith("build"):
-            candidates.append(os.path.join(_REPO, d, "python"))
-    for c in candidates:
-        if os.path.isdir(c) and any(f.startswith("clump2d.") and f.endswith(".so") for f in os.listdir(c)):
-            sys.path.insert(0, c)
-            import clump2d
-            return clump2d
-    try:  # an installed module (cmake --install puts it on Debian's dist-packages path)
-        import clump2d
-        return clump2d
-    except ImportError:
-        pass
-    raise SystemExit("run_case.py: the clump2d Python module was not found; build it (target clump2d_py), "
-                     "install it, or set CLUMP2D_PYTHON to its directory")
+# Effects a run may leave out on purpose (--omit; recorded in summary.json yade_mapping.omitted):
+# contact_dashpot has no term-by-term YADE twin with Cundall-Strack (ViscElPhys is another law: its
+# shear dashpot acts only while sticking and its cn is per material, not 2 zeta sqrt(m_eff kn) per
+# pair). Whether leaving it out matters is for the caller to measure (validation/yade/campaign_case.py
+# runs native ensembles with and without it).
+OMITTABLE = ("contact_dashpot",)
 
 
 def parse_args(argv):
     args = {"scene": None, "out": None, "state": "", "steps": None, "interval": None, "trajectory": False,
-            "stage": "", "split": False, "clump2d": ""}
+            "stage": "", "split": False, "clump2d": "", "omit": []}
     i = 0
     while i < len(argv):
         a = argv[i]
+        if a == "--omit":
+            if i + 1 >= len(argv):
+                raise SystemExit("run_case.py: --omit needs an engine type")
+            args["omit"].append(argv[i + 1])
+            i += 2
+            continue
         if a in ("--out", "--state", "--from", "--steps", "--interval", "--stage", "--clump2d"):
             if i + 1 >= len(argv):
                 raise SystemExit("run_case.py: %s needs a value" % a)
@@ -92,17 +86,22 @@ def parse_args(argv):
             args["split"] = True
         elif a.startswith("--"):
             raise SystemExit("run_case.py: unknown option %s (valid: --out --state/--from --steps --interval "
-                             "--trajectory --stage shear --split --clump2d)" % a)
+                             "--trajectory --stage shear --split --clump2d --omit)" % a)
         else:
             args["scene"] = a
         i += 1
     if not args["scene"] or not args["out"]:
         raise SystemExit("usage: yade -n -j1 -x validation/yade/run_case.py SCENE.toml --out DIR "
-                         "[--state FILE] [--steps N] [--interval N] [--trajectory] [--stage shear] [--split]")
+                         "[--state FILE] [--steps N] [--interval N] [--trajectory] [--stage shear] [--split] "
+                         "[--omit ENGINE]...")
     if args["stage"] not in ("", "shear"):
         raise SystemExit("run_case.py: --stage takes 'shear' (the only biaxial stage mapped)")
     if args["stage"] and not args["state"]:
         raise SystemExit("run_case.py: --stage shear needs the consolidated state (--state / --from)")
+    for k in args["omit"]:
+        if k not in OMITTABLE:
+            raise SystemExit("run_case.py: --omit takes %s (an effect YADE cannot reproduce term by term, left "
+                             "out on purpose and recorded in summary.json), not '%s'" % (", ".join(OMITTABLE), k))
     for k in ("steps", "interval"):
         if args[k] is not None:
             args[k] = int(args[k])
@@ -156,7 +155,7 @@ def centroid_weights(p, c, w0):
 
 
 class YadeCase:
-    def __init__(self, scene_path, state_path="", stage="", out=""):
+    def __init__(self, scene_path, state_path="", stage="", out="", omit=()):
         self.clump2d = import_clump2d()
         self.path = os.path.abspath(scene_path)
         with open(self.path, "rb") as f:
@@ -171,15 +170,27 @@ class YadeCase:
         self.ori0 = []
         self.protocol = None
         self.stage_override, self.out = stage, out
+        self.omit = tuple(omit)
         self._check_engines()
 
     # ---- engines ---------------------------------------------------------------------------
     def _check_engines(self):
         self.law = None
         self.damping = 0.0
+        self.global_alpha = 0.0
+        self.viscous_dissipation = 0.0   # J (slab), booked by the global damping runner
         self.gravity = (0.0, 0.0)
+        self.mapping["omitted"] = []
+        listed = {e["type"] for e in self.sc["engines"]}
+        for k in self.omit:
+            if k not in listed:
+                raise SystemExit("run_case.py: --omit %s but the scene lists no such engine" % k)
         for e in self.sc["engines"]:
             typ, prm = e["type"], e["params"]
+            if typ in self.omit:
+                self.mapping["omitted"].append(typ)
+                self.mapping["notes"].append("%s left out (--omit): not simulated in YADE" % typ)
+                continue
             if typ in ("yade_cundall_strack", "linear_spring"):
                 if self.law is not None:
                     raise SystemExit("run_case.py: only one contact law can be mapped")
@@ -199,6 +210,11 @@ class YadeCase:
                         % prm.get("velocity"))
             elif typ == "gravity":
                 self.gravity = tuple(prm["acceleration"])
+            elif typ == "global_damping":
+                self.global_alpha = float(prm["alpha"])
+                self.mapping["notes"].append(
+                    "global_damping: a PyRunner before NewtonIntegrator adds -alpha m v and -alpha I omega to each "
+                    "clump, v the fluctuation velocity (vel - velGrad pos, as the native grain velocity), every step")
             elif typ in ("verlet_collider", "leapfrog", "critical_timestep"):
                 pass
             elif typ == "biaxial_protocol":
@@ -216,7 +232,7 @@ class YadeCase:
                     sys.exit(2)
             else:
                 raise SystemExit("run_case.py: engine '%s' has no YADE mapping (mapped: verlet_collider, "
-                                 "yade_cundall_strack, linear_spring, local_damping, gravity, leapfrog, "
+                                 "yade_cundall_strack, linear_spring, local_damping, global_damping, gravity, leapfrog, "
                                  "critical_timestep, biaxial_protocol)" % typ)
         if self.law is None:
             raise SystemExit("run_case.py: the scene lists no contact law")
@@ -306,6 +322,8 @@ class YadeCase:
             from biaxial_yade import make_protocol  # noqa: E402  (validation/yade/biaxial_yade.py)
             self.protocol_driver = make_protocol(self, self.protocol)
             engines += self.protocol_driver.engines()
+        if self.global_alpha > 0.0:
+            engines.append(self._global_damping_runner())
         engines.append(NewtonIntegrator(damping=self.damping,
                                         gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
         O.engines = engines
@@ -321,6 +339,38 @@ class YadeCase:
             self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
         else:
             self.ref_size = None
+
+    def _global_damping_runner(self):
+        """native global_damping (plugin/global_damping.cpp) in YADE: F = -alpha m v, T = -alpha I omega on
+        each free DOF, with v the velocity relative to the cell's affine field, from the forces' step
+        (the velocity of the last half step, as the leapfrog's). Mass and inertia are the slab's (rho A t,
+        rho J t), so the forces are t times the native N/m. The dissipated energy is booked here."""
+        alpha = self.global_alpha
+        items = []
+        for g, bid in enumerate(self.grain_body):
+            st = O.bodies[bid].state
+            bl = int(self.sc["grains"]["blocked"][g])
+            items.append((bid, 0.0 if bl & 1 else alpha * st.mass, 0.0 if bl & 2 else alpha * st.mass,
+                          0.0 if bl & 4 else alpha * st.inertia[2]))
+        forces, bodies = O.forces, O.bodies
+
+        def damp():
+            L = O.cell.velGrad if O.periodic else None
+            work = 0.0
+            for bid, cmx, cmy, cit in items:
+                st = bodies[bid].state
+                v = st.vel - L * st.pos if L is not None else st.vel
+                w = st.angVel[2]
+                cx, cy, ct = cmx * v[0], cmy * v[1], cit * w
+                forces.addF(bid, Vector3(-cx, -cy, 0.0))
+                forces.addT(bid, Vector3(0.0, 0.0, -ct))
+                work += cx * v[0] + cy * v[1] + ct * w
+            self.viscous_dissipation += work * O.dt
+
+        import __main__  # PyRunner commands run in the namespace of yade's __main__
+        __main__._run_case_global_damping = damp
+        # initRun: also at the first step (a PeriodicEngine skips it by default).
+        return PyRunner(command="_run_case_global_damping()", iterPeriod=1, initRun=True, label="global_damping")
 
     def _transfer_contacts(self):
         """Starts YADE with the native tangential forces of a loaded state.
@@ -427,6 +477,7 @@ class YadeCase:
         en = dict(O.energy.items())
         row["friction_dissipation"] = en.get("plastDissip", 0.0) / t
         row["local_damping_dissipation"] = en.get("nonviscDamp", 0.0) / t
+        row["viscous_dissipation"] = self.viscous_dissipation / t
         row["gravity_work"] = -en.get("gravWork", 0.0) / t
         row["boundary_work"] = float("nan")
         row["energy_error"] = float("nan")
@@ -495,7 +546,7 @@ class YadeCase:
         sc = self.sc
         last = rows[-1]
         j = {
-            "scene": sc["name"], "scene_file": sc["scene_file"], "case_sha256": sc["scene_sha256"],
+            "scene": sc["name"], "scene_file": sc["scene_file"], "case_sha256": sc["case_sha256"],
             "seed": sc["seed"], "version": "yade " + _yade_version(), "steps": O.iter, "time_s": O.time,
             "dt_s": O.dt, "wall_time_s": wall, "grains": len(self.grain_body), "elements": len(sc["elements"]["r"]),
             "stop_reason": stop_reason, "pipeline": [str(type(e).__name__) for e in O.engines],
@@ -522,24 +573,8 @@ class YadeCase:
 
 
 def biaxial_results(rows):
-    """The same peak / dilation / residual keys as the native runner (runner.cpp biaxial_results)."""
-    shear = [r for r in rows if r["stage"] == "shear"]
-    if not shear:
-        return {}
-    peak = max(shear, key=lambda r: r["sin_phi"])
-    d = {"sin_phi_max": peak["sin_phi"], "phi_max_deg": math.degrees(math.asin(max(-1, min(1, peak["sin_phi"])))),
-         "eps_a_at_peak": peak["eps_a"], "dilation_at_18": None}
-    for a, b in zip(shear, shear[1:]):
-        if a["eps_a"] <= 0.18 <= b["eps_a"] and b["eps_a"] > a["eps_a"]:
-            w = (0.18 - a["eps_a"]) / (b["eps_a"] - a["eps_a"])
-            d["dilation_at_18"] = a["eps_v"] + w * (b["eps_v"] - a["eps_v"])
-            break
-    last = shear[-1]["eps_a"]
-    res = [r["sin_phi"] for r in shear if r["eps_a"] >= last - 0.02]
-    d["phi_residual_deg"] = math.degrees(math.asin(max(-1, min(1, sum(res) / len(res))))) if res else 0.0
-    d["eps_a_final"] = last
-    d["eps_v_final"] = shear[-1]["eps_v"]
-    return d
+    """The same peak / dilation / residual keys as the native runner, by its own function."""
+    return clump2d_module.shear_metrics(rows)
 
 
 def _yade_version():
@@ -558,7 +593,7 @@ def main():
         import split_route  # noqa: E402  (validation/split_route.py)
         sys.exit(split_route.run("yade", route_command(), Path(os.path.abspath(args["scene"])),
                                  Path(os.path.abspath(args["out"])), find_clump2d(args["clump2d"])))
-    case = YadeCase(args["scene"], args["state"], args["stage"], args["out"])
+    case = YadeCase(args["scene"], args["state"], args["stage"], args["out"], args["omit"])
     case.build()
     case.run(args["out"], args["steps"], args["interval"], args["trajectory"])
     print("run_case.py: %s, %d steps, outputs in %s" % (case.sc["name"], O.iter, args["out"]))

@@ -1,0 +1,81 @@
+#include "run/result_schema.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace clump2d {
+
+const char* const kSeriesColumns =
+    "step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,coordination,unbalanced,"
+    "kinetic,solid_fraction,elastic,boundary_work,gravity_work,friction_dissipation,viscous_dissipation,"
+    "local_damping_dissipation,dashpot_dissipation,energy_error,dt,max_overlap_ratio";
+
+const char* const kSeriesUnits = R"JSON({
+  "step": "-", "time": "s", "stage": "name of the protocol stage",
+  "eps_xx": "- (logarithmic, compression positive, from the reference size)", "eps_yy": "-",
+  "eps_a": "- (axial = y, compression positive)", "eps_v": "- ((A - A_ref)/A_ref, dilation positive)",
+  "sxx": "Pa (Love-Weber, grain-centroid branch vectors, compression positive)", "syy": "Pa", "sxy": "Pa",
+  "p": "Pa ((s1+s3)/2)", "q": "Pa ((s1-s3)/2)", "sin_phi": "- (q/p)",
+  "sxx_wall": "Pa (mean wall force of the left/right pair / length, wall box only)", "syy_wall": "Pa (bottom/top)",
+  "coordination": "- (grain-grain contacts per grain)", "unbalanced": "- (mean net force / mean contact force)",
+  "kinetic": "J/m (per unit thickness; fluctuation)", "solid_fraction": "-", "elastic": "J/m",
+  "boundary_work": "J/m (cumulative)", "gravity_work": "J/m", "friction_dissipation": "J/m",
+  "viscous_dissipation": "J/m", "local_damping_dissipation": "J/m", "dashpot_dissipation": "J/m",
+  "energy_error": "- ((initial + work in - stored - dissipated) / max(initial + work in, stored + dissipated))",
+  "dt": "s", "max_overlap_ratio": "- (largest overlap / smaller radius this step)"
+})JSON";
+
+std::vector<std::string> series_column_names() {
+  std::vector<std::string> names;
+  std::istringstream in(kSeriesColumns);
+  for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+  return names;
+}
+
+std::optional<ShearMetrics> shear_metrics(const std::vector<SeriesRow>& rows) {
+  std::vector<const SeriesRow*> shear;
+  for (const SeriesRow& r : rows)
+    if (r.stage == "shear") shear.push_back(&r);
+  if (shear.empty()) return std::nullopt;
+  ShearMetrics m;
+  const SeriesRow* peak = shear.front();
+  for (const SeriesRow* r : shear)
+    if (r->sin_phi > peak->sin_phi) peak = r;
+  const double rad2deg = 180.0 / M_PI;
+  m.sin_phi_max = peak->sin_phi;
+  m.phi_max_deg = std::asin(std::clamp(peak->sin_phi, -1.0, 1.0)) * rad2deg;
+  m.eps_a_at_peak = peak->eps_a;
+  for (std::size_t i = 1; i < shear.size(); ++i) {
+    const SeriesRow *a = shear[i - 1], *b = shear[i];
+    if (a->eps_a <= kDilationStrain && b->eps_a >= kDilationStrain && b->eps_a > a->eps_a) {
+      const double w = (kDilationStrain - a->eps_a) / (b->eps_a - a->eps_a);
+      m.dilation_at_18 = a->eps_v + w * (b->eps_v - a->eps_v);
+      break;
+    }
+  }
+  const double last = shear.back()->eps_a;
+  double sum = 0.0;
+  int n = 0;
+  for (const SeriesRow* r : shear)
+    if (r->eps_a >= last - kResidualWindow) {
+      sum += r->sin_phi;
+      ++n;
+    }
+  m.phi_residual_deg = n ? std::asin(std::clamp(sum / n, -1.0, 1.0)) * rad2deg : 0.0;
+  m.eps_a_final = last;
+  m.eps_v_final = shear.back()->eps_v;
+  return m;
+}
+
+void write_shear_metrics(const ShearMetrics& m, nlohmann::ordered_json& j) {
+  j["sin_phi_max"] = m.sin_phi_max;
+  j["phi_max_deg"] = m.phi_max_deg;
+  j["eps_a_at_peak"] = m.eps_a_at_peak;
+  j["dilation_at_18"] = m.dilation_at_18 ? nlohmann::ordered_json(*m.dilation_at_18) : nlohmann::ordered_json(nullptr);
+  j["phi_residual_deg"] = m.phi_residual_deg;
+  j["eps_a_final"] = m.eps_a_final;
+  j["eps_v_final"] = m.eps_v_final;
+}
+
+}  // namespace clump2d

@@ -1,0 +1,53 @@
+"""The clump2d Python module (python/python_module.cpp) for the validation drivers, found in one place.
+
+Search order: $CLUMP2D_PYTHON, the first build*/python directory of this repository holding the
+compiled module, then an installed module (cmake --install puts it on Debian's dist-packages path).
+The drivers take the result schema from it (series_columns, series_units, shear_metrics: the same
+functions the native runner writes with), so no driver keeps its own copy."""
+from __future__ import annotations
+
+import os
+import sys
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def module_dir() -> str | None:
+    """The directory to put on sys.path (None: rely on an installed module)."""
+    if os.environ.get("CLUMP2D_PYTHON"):
+        return os.environ["CLUMP2D_PYTHON"]
+    for d in sorted(os.listdir(REPO)):
+        p = os.path.join(REPO, d, "python")
+        if d.startswith("build") and os.path.isdir(p) and any(
+                f.startswith("clump2d.") and f.endswith(".so") for f in os.listdir(p)):
+            return p
+    return None
+
+
+def import_clump2d():
+    d = module_dir()
+    if d and d not in sys.path:
+        sys.path.insert(0, d)
+    try:
+        import clump2d
+    except ImportError as e:
+        raise SystemExit("the clump2d Python module was not found (%s); build it (target clump2d_py), install it, "
+                         "or set CLUMP2D_PYTHON to its directory" % e)
+    return clump2d
+
+
+def shear_metrics(rows: list[dict]) -> dict:
+    """summary.json's shear keys from series rows (dicts with stage, eps_a, eps_v, sin_phi; rows whose
+    sin_phi is not a number are left out), computed by the native runner's function; {} without shear."""
+    import math
+    ok = []
+    for r in rows:
+        try:
+            vals = [float(r[k]) for k in ("eps_a", "eps_v", "sin_phi")]
+        except (TypeError, ValueError):
+            continue
+        if all(math.isfinite(v) for v in vals):
+            ok.append((str(r["stage"]), vals))
+    m = import_clump2d().shear_metrics([s for s, _ in ok], [v[0] for _, v in ok], [v[1] for _, v in ok],
+                                       [v[2] for _, v in ok])
+    return m or {}

@@ -16,7 +16,16 @@ option(CLUMP2D_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CLUMP2D_BUILD_PYTHON "Build the Python module for YADE's interpreter" ON)
 option(CLUMP2D_BUILD_BENCH "Build the Google Benchmark kernels" ON)
 
-add_compile_options(-Wall -Wextra)
+option(CLUMP2D_WERROR "Treat compiler warnings as errors (.ci/run turns it on)" OFF)
+
+# -Wconversion: an implicit narrowing (size_t -> double, double -> int) is written out where it is
+# meant; -Wshadow: no name hides another in scope. Third-party headers come in as system headers.
+add_compile_options(-Wall -Wextra -Wshadow -Wconversion -Wpedantic)
+if(CLUMP2D_WERROR)
+  # GCC 12 at -O3 reports std::string's operator+ as an overlapping memcpy (-Wrestrict, GCC bug
+  # 105329, a false positive inside libstdc++): it stays a warning.
+  add_compile_options(-Werror -Wno-error=restrict)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)

@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     const double ns_step = 1e9 * sec / static_cast<double>(steps);
     std::printf("%s,%d,%zu,%lld,%zu,%.4g,%lld,%lld,%.1f,%.2f,%.2f,%.1f,-,%.1f\n", series.c_str(), n, s.elements.size(),
                 contacts, s.pairs.size(), s.dt, compaction, steps, ns_step, ns_step / static_cast<double>(s.elements.size()),
-                contacts > 0 ? ns_step / static_cast<double>(contacts) : 0.0, steps / sec, peak_rss_kib() / 1024.0);
+                contacts > 0 ? ns_step / static_cast<double>(contacts) : 0.0, static_cast<double>(steps) / sec, static_cast<double>(peak_rss_kib()) / 1024.0);
     std::fflush(stdout);
   }
   return 0;

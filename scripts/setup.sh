@@ -25,5 +25,5 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCLUMP2D_WERROR="${CLUMP2D_WERROR:-OFF}"
 cmake --build build -j"$jobs"

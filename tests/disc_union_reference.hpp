@@ -233,7 +233,7 @@ inline std::vector<Circle> random_ten() {
       c.push_back({0.0, 0.0, r});
       continue;
     }
-    const Circle& p = c[static_cast<std::size_t>(u() * c.size())];
+    const Circle& p = c[static_cast<std::size_t>(u() * static_cast<double>(c.size()))];
     const double ang = 2.0 * kPi * u();
     const double dist = 0.9 * (p.r + r) * (0.3 + 0.7 * u());
     c.push_back({p.x + dist * std::cos(ang), p.y + dist * std::sin(ang), r});

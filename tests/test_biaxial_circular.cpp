@@ -256,9 +256,9 @@ const RunRecord& record() {
     }
   }
   if (r.shear_steps > 0) {
-    r.servo_mean = sum_err / r.shear_steps;
-    r.love_p_mean = sum_love / r.shear_steps;
-    r.boundary_p_mean = sum_boundary / r.shear_steps;
+    r.servo_mean = sum_err / static_cast<double>(r.shear_steps);
+    r.love_p_mean = sum_love / static_cast<double>(r.shear_steps);
+    r.boundary_p_mean = sum_boundary / static_cast<double>(r.shear_steps);
   }
   const EnergyLedger& e = s.energy;
   const double in = e.initial + e.boundary_work + e.gravity_work;

@@ -119,8 +119,8 @@ TEST(BiaxialServo, WallBoxConsolidatesOnWallStress) {
   ASSERT_TRUE(consolidated);
   ASSERT_GT(n, 1000);
   std::printf("walls: max |sxx_wall/sigma0 - 1| = %.3f %%, mean %.4f %% over %lld shear steps\n", 100 * worst,
-              100 * sum / n, n);
-  EXPECT_LT(sum / n, 0.005);
+              100 * sum / static_cast<double>(n), n);
+  EXPECT_LT(sum / static_cast<double>(n), 0.005);
   EXPECT_LT(worst, 0.05);
 }
 

@@ -214,7 +214,7 @@ TEST(CliResume, FromAStageEndContinuesBitForBit) {
   ASSERT_EQ(e.code, 0) << slurp(out.string() + ".stderr");
   // The shear rows: every column but the energy ledger's (it starts again with the new run).
   auto rows = [](const fs::path& f) {
-    std::vector<std::vector<std::string>> out;
+    std::vector<std::vector<std::string>> shear;
     std::istringstream in(slurp(f));
     std::string line;
     std::getline(in, line);
@@ -222,9 +222,9 @@ TEST(CliResume, FromAStageEndContinuesBitForBit) {
       std::vector<std::string> fields;
       std::istringstream ls(line);
       for (std::string x; std::getline(ls, x, ',');) fields.push_back(x);
-      if (fields.size() > 2 && fields[2] == "shear") out.push_back(fields);
+      if (fields.size() > 2 && fields[2] == "shear") shear.push_back(fields);
     }
-    return out;
+    return shear;
   };
   const auto a = rows(ref.out / "series.csv"), b = rows(out / "series.csv");
   ASSERT_GT(a.size(), 10u);

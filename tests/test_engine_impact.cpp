@@ -83,7 +83,9 @@ TEST(EngineImpact, TwoEqualDiscsMatchTheLinearOscillatorAndConverge) {
     // cos(omega_h dt) = 1 - (omega dt)^2 / 2, i.e. omega_h = omega (1 + (omega dt)^2 / 24 + ...),
     // so the contact is shorter by (omega dt)^2 / 24 relative. Within 1 % of that constant (the
     // next term is (omega dt)^2 / 640 relative to it, < 1e-4 here): second order, right constant.
-    if (i > 0) EXPECT_GT(e_t[i - 1], 3.5 * e_t[i]) << "duration, N=" << per_contact[i];
+    if (i > 0) {
+      EXPECT_GT(e_t[i - 1], 3.5 * e_t[i]) << "duration, N=" << per_contact[i];
+    }
     EXPECT_NEAR(e_t[i] / (h2 / 24.0), 1.0, 0.01) << "duration, N=" << per_contact[i];
     // Peak overlap: the largest sample of a cosine peak is at most dt/2 from it, (omega dt)^2 / 8
     // low, plus the integrator's (omega dt)^2 / 24: a second-order envelope (omega dt)^2 / 6 that

@@ -122,8 +122,8 @@ TEST(SpatialOrder, RenumberedStateIsTheSameState) {
   // 400 grains); in bands (20 bands of 20 grains here) 90 % lie within the next band (30). A
   // Morton order fails this: its tail reaches G/2.
   const double before = index_distance_p90(a), after = index_distance_p90(b);
-  EXPECT_GT(before, 0.2 * G) << "the test needs a state numbered far from spatially; after: " << after;
-  EXPECT_LT(after, 0.1 * G) << "90th percentile of |grain(b) - grain(a)| over touching pairs: " << before << " -> " << after;
+  EXPECT_GT(before, 0.2 * static_cast<double>(G)) << "the test needs a state numbered far from spatially; after: " << after;
+  EXPECT_LT(after, 0.1 * static_cast<double>(G)) << "90th percentile of |grain(b) - grain(a)| over touching pairs: " << before << " -> " << after;
 
   // Same dynamics: forces, torques and the Love stress agree to round-off after 1 and 51 steps.
   std::size_t touching_a = 0, touching_b = 0;

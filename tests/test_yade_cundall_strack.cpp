@@ -72,7 +72,6 @@ TEST(YadeCundallStrack, ShearVectorRotatesLikeScGeomRotate) {
   LoadedScene ls = two_discs(1.9, 100.0);
   Scene& s = ls.scene;
   law_step(s);
-  ElementPair& p = s.pairs[0];
   hist(s)[0] = 0.3;
   hist(s)[1] = 5.0;
   const double phi = 0.05;
@@ -92,7 +91,6 @@ TEST(YadeCundallStrack, CoulombRescalesTheVector) {
   LoadedScene ls = two_discs(1.9, 0.1);
   Scene& s = ls.scene;
   law_step(s);
-  ElementPair& p = s.pairs[0];
   hist(s)[0] = 300.0;
   hist(s)[1] = 4000.0;
   law_step(s);

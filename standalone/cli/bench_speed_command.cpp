@@ -148,11 +148,11 @@ void run_speed(const SpeedArgs& a) {
                       "rebld", "ns/step_cpu", "ns/step_wal", "ns/el_cpu", "ns/el_wal", "ns/ct_cpu", "steps/s", "peak_MiB");
           header_done = true;
         }
-        const double ns_cpu = 1e9 * r.cpu / steps, ns_wall = 1e9 * r.wall / steps;
+        const double ns_cpu = 1e9 * r.cpu / static_cast<double>(steps), ns_wall = 1e9 * r.wall / static_cast<double>(steps);
         std::printf("%-7s %-8s %6d %8zu %9zu %9zu %9zu %10.4g %3d %7lld %5lld %11.0f %11.0f %9.2f %9.2f %9.2f %10.1f %9.1f\n",
                     series.c_str(), order.c_str(), tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, steps, r.rebuilds, ns_cpu,
-                    ns_wall, ns_cpu / r.elements, ns_wall / r.elements, r.contacts ? ns_cpu / r.contacts : 0.0,
-                    steps / r.wall, r.rss);
+                    ns_wall, ns_cpu / static_cast<double>(r.elements), ns_wall / static_cast<double>(r.elements), r.contacts ? ns_cpu / static_cast<double>(r.contacts) : 0.0,
+                    static_cast<double>(steps) / r.wall, r.rss);
         std::fflush(stdout);
       }
   }
@@ -167,19 +167,19 @@ void run_speed(const SpeedArgs& a) {
   j["damping"] = a.damping;
   j["rows"] = nlohmann::ordered_json::array();
   for (const SpeedRow& r : rows) {
-    const double nw = 1e9 * r.wall / r.steps, nc = 1e9 * r.cpu / r.steps;
+    const double nw = 1e9 * r.wall / static_cast<double>(r.steps), nc = 1e9 * r.cpu / static_cast<double>(r.steps);
     const double ct = r.contacts ? static_cast<double>(r.contacts) : 1.0;
     char line[512];
     std::snprintf(line, sizeof line, "%s,%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
                   r.series.c_str(), r.order.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
-                  r.rebuilds, r.wall, r.cpu, nw, nc, nw / r.elements, nc / r.elements, nw / ct, nc / ct, r.steps / r.wall, r.rss);
+                  r.rebuilds, r.wall, r.cpu, nw, nc, nw / static_cast<double>(r.elements), nc / static_cast<double>(r.elements), nw / ct, nc / ct, static_cast<double>(r.steps) / r.wall, r.rss);
     csv << line;
     j["rows"].push_back({{"series", r.series}, {"order", r.order}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
                          {"contacts", r.contacts}, {"candidate_pairs", r.candidates}, {"dt_s", r.dt},
                          {"threads", r.threads}, {"steps", r.steps}, {"collider_rebuilds", r.rebuilds}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
-                         {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / r.elements},
-                         {"ns_per_element_step_cpu", nc / r.elements}, {"ns_per_contact_step_cpu", nc / ct},
-                         {"steps_per_s_wall", r.steps / r.wall}, {"peak_rss_MiB", r.rss}});
+                         {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / static_cast<double>(r.elements)},
+                         {"ns_per_element_step_cpu", nc / static_cast<double>(r.elements)}, {"ns_per_contact_step_cpu", nc / ct},
+                         {"steps_per_s_wall", static_cast<double>(r.steps) / r.wall}, {"peak_rss_MiB", r.rss}});
   }
   std::filesystem::path out = a.out;
   if (out.extension() == ".json") out.replace_extension(".csv");

@@ -138,8 +138,8 @@ int run_compare(const CompareArgs& args) {
         ms += interp(runs[m].c, runs[m].c.s, grid[i]);
         mv += interp(runs[m].c, runs[m].c.v, grid[i]);
       }
-      ms /= n;
-      mv /= n;
+      ms /= static_cast<double>(n);
+      mv /= static_cast<double>(n);
       g.mean.s[i] = ms;
       g.mean.v[i] = mv;
       if (n > 1) {
@@ -148,8 +148,8 @@ int run_compare(const CompareArgs& args) {
           qs += std::pow(interp(runs[m].c, runs[m].c.s, grid[i]) - ms, 2);
           qv += std::pow(interp(runs[m].c, runs[m].c.v, grid[i]) - mv, 2);
         }
-        g.sd_s[i] = std::sqrt(qs / (n - 1));
-        g.sd_v[i] = std::sqrt(qv / (n - 1));
+        g.sd_s[i] = std::sqrt(qs / static_cast<double>(n - 1));
+        g.sd_v[i] = std::sqrt(qv / static_cast<double>(n - 1));
       }
     }
     std::vector<Scalars> sc;
@@ -157,10 +157,10 @@ int run_compare(const CompareArgs& args) {
     for (const char* k : scalar_keys) {
       double mean = 0, q = 0;
       for (const Scalars& s : sc) mean += scalar_value(s, k);
-      mean /= n;
+      mean /= static_cast<double>(n);
       for (const Scalars& s : sc) q += std::pow(scalar_value(s, k) - mean, 2);
       g.avg[k] = mean;
-      g.sd[k] = n > 1 ? std::sqrt(q / (n - 1)) : 0.0;
+      g.sd[k] = n > 1 ? std::sqrt(q / static_cast<double>(n - 1)) : 0.0;
     }
   }
 

@@ -142,7 +142,7 @@ double initial_overlap(const Scene& s, int& ga, int& gb) {
     y1 = std::max(y1, el.wy[e]);
   }
   const double cs = 2.0 * rmax;
-  const long long cap = static_cast<long long>(std::sqrt(4.0 * n)) + 1;
+  const long long cap = static_cast<long long>(std::sqrt(4.0 * static_cast<double>(n))) + 1;
   // Open domain: cells tile the elements' bounding box. Periodic cell: cells tile the unit square of
   // reduced coordinates and neighbours wrap, so overlaps through the boundary are found too. Either
   // way a cell is at least `cs` wide (floor, not floor + 1, else overlaps two cells apart are missed).
@@ -156,13 +156,13 @@ double initial_overlap(const Scene& s, int& ga, int& gb) {
   }
   const long long nx = std::clamp(static_cast<long long>(span_x / cs), 1LL, cap);
   const long long ny = std::clamp(static_cast<long long>(span_y / cs), 1LL, cap);
-  const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
+  const double sx = (x1 - x0) / static_cast<double>(nx) + 1e-300, sy = (y1 - y0) / static_cast<double>(ny) + 1e-300;
   std::vector<std::vector<int>> cells(static_cast<std::size_t>(nx * ny));
   auto cell_of = [&](std::size_t e, long long& cx, long long& cy) {
     if (periodic) {
       const Vec2 r = hinv * Vec2{el.wx[e], el.wy[e]};
-      cx = std::min(nx - 1, static_cast<long long>((r.x - std::floor(r.x)) * nx));
-      cy = std::min(ny - 1, static_cast<long long>((r.y - std::floor(r.y)) * ny));
+      cx = std::min(nx - 1, static_cast<long long>((r.x - std::floor(r.x)) * static_cast<double>(nx)));
+      cy = std::min(ny - 1, static_cast<long long>((r.y - std::floor(r.y)) * static_cast<double>(ny)));
       return;
     }
     cx = std::clamp(static_cast<long long>((el.wx[e] - x0) / sx), 0LL, nx - 1);

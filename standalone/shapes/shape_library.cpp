@@ -149,25 +149,25 @@ Outline make_high_angular(std::uint64_t seed, int index, const OutlineGenerator&
         notched.push_back({0.5 * (a.x + b.x) - gen.notch_depth * deq_now * dy / l,
                            0.5 * (a.y + b.y) + gen.notch_depth * deq_now * dx / l});
       }
-      Outline n{notched};
+      Outline notched_outline{notched};
       try {
-        validate_outline(n, "generated notched");
+        validate_outline(notched_outline, "generated notched");
       } catch (const std::exception&) {
         continue;
       }
-      const double s2 = std::sqrt(signed_area(out.vertices) / signed_area(n.vertices));
-      const Point cn = centroid(n.vertices);
-      n.vertices = transformed(n.vertices, s2, 0.0, {-cn.x * s2, -cn.y * s2});
+      const double s2 = std::sqrt(signed_area(out.vertices) / signed_area(notched_outline.vertices));
+      const Point cn = centroid(notched_outline.vertices);
+      notched_outline.vertices = transformed(notched_outline.vertices, s2, 0.0, {-cn.x * s2, -cn.y * s2});
       bool keeps_notched = true;
       for (const std::string& series : {std::string("medium"), std::string("round")}) {
         try {
-          make_series(n, series);
+          make_series(notched_outline, series);
         } catch (const std::exception&) {
           keeps_notched = false;
         }
       }
       if (!keeps_notched) continue;
-      out = n;
+      out = notched_outline;
     }
     return out;
   }

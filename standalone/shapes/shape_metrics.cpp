@@ -116,8 +116,8 @@ double kasa_radius(const std::vector<Point>& pts) {
     mx += p.x;
     my += p.y;
   }
-  mx /= pts.size();
-  my /= pts.size();
+  mx /= static_cast<double>(pts.size());
+  my /= static_cast<double>(pts.size());
   double suu = 0, svv = 0, suv = 0, suuu = 0, svvv = 0, suvv = 0, svuu = 0;
   for (const Point& p : pts) {
     double u = p.x - mx, v = p.y - my;
@@ -133,7 +133,7 @@ double kasa_radius(const std::vector<Point>& pts) {
   if (std::abs(det) < 1e-30) return std::numeric_limits<double>::infinity();
   double b1 = 0.5 * (suuu + suvv), b2 = 0.5 * (svvv + svuu);
   double uc = (b1 * svv - b2 * suv) / det, vc = (suu * b2 - suv * b1) / det;
-  return std::sqrt(uc * uc + vc * vc + (suu + svv) / pts.size());
+  return std::sqrt(uc * uc + vc * vc + (suu + svv) / static_cast<double>(pts.size()));
 }
 
 }  // namespace

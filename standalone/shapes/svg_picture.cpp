@@ -36,7 +36,7 @@ void write_shapes_svg(const std::vector<ShapePanel>& panels, int columns, const 
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   for (std::size_t k = 0; k < panels.size(); ++k) {
     const ShapePanel& p = panels[k];
-    double ox = (k % columns) * cell + cell / 2, oy = (k / columns) * (cell + caption) + cell / 2;
+    double ox = static_cast<double>(k % columns) * cell + cell / 2, oy = static_cast<double>(k / columns) * (cell + caption) + cell / 2;
     o << "<g>\n";
     for (const Circle& c : p.circles)
       o << "<circle cx=\"" << ox + s * c.x << "\" cy=\"" << oy - s * c.y << "\" r=\"" << s * c.r

@@ -30,6 +30,7 @@
 
 #include "bench/prepared_state.hpp"
 #include "bench_command.hpp"
+#include "core/csv.hpp"
 #include "core/data_dir.hpp"
 #include "core/state_io.hpp"
 #include "geometry/disc_union.hpp"
@@ -111,19 +112,11 @@ void energy_columns(const fs::path& series_csv, double& final_err, double& max_a
   std::ifstream in(series_csv);
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> head;
-  {
-    std::istringstream ls(line);
-    std::string f;
-    while (std::getline(ls, f, ',')) head.push_back(f);
-  }
+  const std::vector<std::string> head = split_csv_line(line);
   const auto col = static_cast<std::size_t>(std::find(head.begin(), head.end(), "energy_error") - head.begin());
   final_err = max_abs = 0.0;
   while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string f;
-    std::vector<std::string> v;
-    while (std::getline(ls, f, ',')) v.push_back(f);
+    const std::vector<std::string> v = split_csv_line(line);
     if (v.size() <= col || v[2] != "shear") continue;
     final_err = std::stod(v[col]);
     max_abs = std::max(max_abs, std::fabs(final_err));
@@ -137,22 +130,14 @@ double smoothed_phi_max(const fs::path& series_csv, double half_window) {
   std::ifstream in(series_csv);
   std::string line;
   if (!std::getline(in, line)) return NAN;
-  std::vector<std::string> head;
-  {
-    std::istringstream ls(line);
-    std::string f;
-    while (std::getline(ls, f, ',')) head.push_back(f);
-  }
+  const std::vector<std::string> head = split_csv_line(line);
   auto index = [&](const char* name) {
     return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
   };
   const std::size_t ce = index("eps_a"), cs = index("sin_phi"), cst = index("stage");
   std::vector<double> e, sp;
   while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string f;
-    std::vector<std::string> v;
-    while (std::getline(ls, f, ',')) v.push_back(f);
+    const std::vector<std::string> v = split_csv_line(line);
     if (v.size() <= std::max({ce, cs, cst}) || v[cst] != "shear") continue;
     e.push_back(std::stod(v[ce]));
     sp.push_back(std::stod(v[cs]));

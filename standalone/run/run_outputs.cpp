@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/csv.hpp"
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
 #include "core/observables.hpp"
@@ -74,14 +75,15 @@ std::string kept_series_text(const std::filesystem::path& partial, const std::ve
   std::getline(in, line);
   if (line != kSeriesColumns) throw InputError(partial.string(), "", "partial series has another header: not this run's");
   std::size_t k = 0;
-  const long long columns = std::count(line.begin(), line.end(), ',') + 1;
+  const std::size_t columns = split_csv_line(line).size();
   while (std::getline(in, line)) {
     // A torn last line (the kill came mid-write; only rows after the checkpoint's can be) has
     // fewer fields: it ends the rows to keep.
-    if (std::count(line.begin(), line.end(), ',') + 1 != columns) break;
+    const std::vector<std::string> fields = split_csv_line(line);
+    if (fields.size() != columns) break;
     long long st = -1;
     try {
-      st = std::stoll(line.substr(0, line.find(',')));
+      st = std::stoll(fields[0]);
     } catch (const std::exception&) {
       st = -1;
     }

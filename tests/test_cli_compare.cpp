@@ -265,6 +265,37 @@ TEST(CliCompare, EnsemblesMeanAndBand) {
   EXPECT_NEAR(pair_of(r2.j, "ensemble")["inside_band_sin_phi"].get<double>(), 0.0, 1e-15);
 }
 
+// An ensemble's scalars are its members' means: three native members with the same peak 0.6 at
+// eps_a 0.04, 0.10 and 0.16 (a narrow triangle on 0.3) have a mean curve that peaks near 0.4, and a
+// single run peaking at 0.6 must come out with d_sin_phi_peak 0 (it came out +0.2 when the peak
+// was the mean curve's).
+TEST(CliCompare, EnsembleScalarsAreTheMembersMeans) {
+  const fs::path d = scratch("ens_peaks");
+  std::vector<std::string> args;
+  auto peak_at = [](double x0) {
+    return [x0](double x) { return 0.3 + 0.3 * std::max(0.0, 1.0 - std::fabs(x - x0) / 0.02); };
+  };
+  for (double x0 : {0.04, 0.10, 0.16}) {
+    const fs::path p = d / ("native_" + std::to_string(static_cast<int>(std::lround(x0 * 100))));
+    write_run(p, 0.2, peak_at(x0), f_epsv);
+    args.push_back(p.string());
+  }
+  const fs::path other = d / "other";
+  write_run(other, 0.2, peak_at(0.07), f_epsv, {{"engine", "LIGGGHTS 3.8.0"}});
+  args.push_back(other.string());
+  write_tolerance(d / "tol.toml", "[tolerance]\npeak_sin_phi = 0.01\n[compare]\nband_sigma = 2.0\n");
+  args.insert(args.end(), {"--ensembles", "--tolerance", (d / "tol.toml").string()});
+  const Result r = compare(args, d / "out");
+  ASSERT_TRUE(r.j.is_object()) << r.out;
+  const auto& e = pair_of(r.j, "ensemble");
+  ASSERT_FALSE(e.is_null()) << r.out;
+  EXPECT_NEAR(e["sin_phi_peak_a"].get<double>(), 0.6, 1e-9);
+  EXPECT_NEAR(e["d_sin_phi_peak"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(e["d_eps_a_at_peak"].get<double>(), 0.07 - 0.10, 1e-9);
+  EXPECT_EQ(e["verdict"], "pass") << r.out;
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
 TEST(CliCompare, BadInputExitsTwo) {
   const fs::path d = scratch("bad");
   write_run(d / "a", 0.2, f_sin, f_epsv);

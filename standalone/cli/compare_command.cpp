@@ -189,6 +189,22 @@ int run_compare(const CompareArgs& args) {
         const Group &A = groups[i], &B = groups[j];
         Pair p = compare_curves(A.mean, B.mean, set, glo, ghi);
         p.kind = "ensemble";
+        // The scalars of an ensemble are its members' means, not its mean curve's: members that
+        // peak at different strains have a mean curve whose peak lies below their mean peak, so a
+        // single run would read high against it (validation/README_compare.md). The curve metrics
+        // (RMS, max, bands) stay on the mean curves.
+        const std::map<std::string, std::pair<const char*, bool>> member_scalar = {
+            {"sin_phi_peak_a", {"sin_phi_max", false}}, {"sin_phi_peak_b", {"sin_phi_max", true}},
+            {"dilation_a", {"dilation", false}},        {"dilation_b", {"dilation", true}}};
+        const std::map<std::string, const char*> member_difference = {
+            {"d_sin_phi_peak", "sin_phi_max"}, {"d_phi_max_deg", "phi_max_deg"}, {"d_eps_a_at_peak", "eps_a_at_peak"},
+            {"d_dilation", "dilation"},        {"d_phi_residual_deg", "phi_residual_deg"}};
+        for (auto& [name, value] : p.metrics) {
+          if (const auto it = member_scalar.find(name); it != member_scalar.end())
+            value = (it->second.second ? B : A).avg.at(it->second.first);
+          else if (const auto d = member_difference.find(name); d != member_difference.end())
+            value = B.avg.at(d->second) - A.avg.at(d->second);
+        }
         p.a = A.label + " (n=" + std::to_string(A.members.size()) + ")";
         p.b = B.label + " (n=" + std::to_string(B.members.size()) + ")";
         // Inside-band fractions: |mean_B - mean_A| <= k sqrt(sd_A^2 + sd_B^2) per grid point.

@@ -323,7 +323,8 @@ class YadeCase:
             self.protocol_driver = make_protocol(self, self.protocol)
             engines += self.protocol_driver.engines()
         if self.global_alpha > 0.0:
-            engines.append(self._global_damping_runner())
+            from yade_global_damping import global_damping_runner  # noqa: E402  (validation/yade/)
+            engines.append(global_damping_runner(self))
         engines.append(NewtonIntegrator(damping=self.damping,
                                         gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
         O.engines = engines
@@ -339,38 +340,6 @@ class YadeCase:
             self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
         else:
             self.ref_size = None
-
-    def _global_damping_runner(self):
-        """native global_damping (plugin/global_damping.cpp) in YADE: F = -alpha m v, T = -alpha I omega on
-        each free DOF, with v the velocity relative to the cell's affine field, from the forces' step
-        (the velocity of the last half step, as the leapfrog's). Mass and inertia are the slab's (rho A t,
-        rho J t), so the forces are t times the native N/m. The dissipated energy is booked here."""
-        alpha = self.global_alpha
-        items = []
-        for g, bid in enumerate(self.grain_body):
-            st = O.bodies[bid].state
-            bl = int(self.sc["grains"]["blocked"][g])
-            items.append((bid, 0.0 if bl & 1 else alpha * st.mass, 0.0 if bl & 2 else alpha * st.mass,
-                          0.0 if bl & 4 else alpha * st.inertia[2]))
-        forces, bodies = O.forces, O.bodies
-
-        def damp():
-            L = O.cell.velGrad if O.periodic else None
-            work = 0.0
-            for bid, cmx, cmy, cit in items:
-                st = bodies[bid].state
-                v = st.vel - L * st.pos if L is not None else st.vel
-                w = st.angVel[2]
-                cx, cy, ct = cmx * v[0], cmy * v[1], cit * w
-                forces.addF(bid, Vector3(-cx, -cy, 0.0))
-                forces.addT(bid, Vector3(0.0, 0.0, -ct))
-                work += cx * v[0] + cy * v[1] + ct * w
-            self.viscous_dissipation += work * O.dt
-
-        import __main__  # PyRunner commands run in the namespace of yade's __main__
-        __main__._run_case_global_damping = damp
-        # initRun: also at the first step (a PeriodicEngine skips it by default).
-        return PyRunner(command="_run_case_global_damping()", iterPeriod=1, initRun=True, label="global_damping")
 
     def _transfer_contacts(self):
         """Starts YADE with the native tangential forces of a loaded state.

@@ -58,7 +58,7 @@ COLUMNS = tuple(import_clump2d().series_columns())
 # contact_dashpot has no term-by-term YADE twin with Cundall-Strack (ViscElPhys is another law: its
 # shear dashpot acts only while sticking and its cn is per material, not 2 zeta sqrt(m_eff kn) per
 # pair). Whether leaving it out matters is for the caller to measure (validation/yade/campaign_case.py
-# runs native ensembles with and without it).
+# runs the campaign's model and YADE's term-by-term twin as native ensembles).
 OMITTABLE = ("contact_dashpot",)
 
 

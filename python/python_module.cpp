@@ -7,6 +7,7 @@
 //
 // Units: SI per unit thickness (mass kg/m, inertia kg m, forces N/m), as in the Scene. A YADE slab
 // of thickness t multiplies the extensive quantities by t; validation/yade/run_case.py does that.
+#include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -407,15 +408,11 @@ state: start from a native state file (mechanical state only).)doc");
         for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = {static_cast<long long>(i), eps_a[i], eps_v[i], sin_phi[i], stage[i]};
         const std::optional<ShearMetrics> sm = shear_metrics(rows);
         if (!sm) return py::none();
-        py::dict d;
-        d["sin_phi_max"] = sm->sin_phi_max;
-        d["phi_max_deg"] = sm->phi_max_deg;
-        d["eps_a_at_peak"] = sm->eps_a_at_peak;
-        d["dilation_at_18"] = sm->dilation_at_18 ? py::object(py::float_(*sm->dilation_at_18)) : py::object(py::none());
-        d["phi_residual_deg"] = sm->phi_residual_deg;
-        d["eps_a_final"] = sm->eps_a_final;
-        d["eps_v_final"] = sm->eps_v_final;
-        return d;
+        // The keys as summary.json writes them (write_shear_metrics), not a second list of them;
+        // the JSON text round-trips every double exactly.
+        nlohmann::ordered_json j;
+        write_shear_metrics(*sm, j);
+        return py::module_::import("json").attr("loads")(j.dump());
       },
       py::arg("stage"), py::arg("eps_a"), py::arg("eps_v"), py::arg("sin_phi"),
       R"doc(The shear results of a series, as summary.json carries them (the same function the native

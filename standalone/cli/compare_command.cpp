@@ -172,10 +172,10 @@ std::vector<Pair> compare_pairs(const CompareArgs& args, const Settings& set, co
         // peak at different strains have a mean curve whose peak lies below their mean peak, so a
         // single run would read high against it (validation/README_compare.md). The curve metrics
         // (RMS, max, bands) stay on the mean curves.
-        const std::map<std::string, std::pair<const char*, bool>> member_scalar = {
+        static const std::map<std::string, std::pair<const char*, bool>> member_scalar = {
             {"sin_phi_peak_a", {"sin_phi_max", false}}, {"sin_phi_peak_b", {"sin_phi_max", true}},
             {"dilation_a", {"dilation", false}},        {"dilation_b", {"dilation", true}}};
-        const std::map<std::string, const char*> member_difference = {
+        static const std::map<std::string, const char*> member_difference = {
             {"d_sin_phi_peak", "sin_phi_max"}, {"d_phi_max_deg", "phi_max_deg"}, {"d_eps_a_at_peak", "eps_a_at_peak"},
             {"d_dilation", "dilation"},        {"d_phi_residual_deg", "phi_residual_deg"}};
         for (auto& [name, value] : p.metrics) {

@@ -18,6 +18,8 @@
 //                                                      variant this step (e.g. cohesive or not)
 //   template <class V> static bool in_contact(V, double d2, double reach2, bool touching);
 //   template <class V> static bool wall_in_contact(V, double distance, double radius, bool touching);
+//   double slip_limit(const Step&, double fn, bool wall) const;  |Fs| at which a pair (a wall contact)
+//                                                      with normal force fn slides
 //   template <class V> double end(V, double* h) const;          a contact ends: zero its history,
 //                                                               return the energy it releases (J/m)
 //   template <class V> ContactForce pair(V, const Step&, const Scene&, const PairFrame&, const PairKey&,
@@ -58,6 +60,9 @@ class ContactLaw final : public Engine {
   const char* type() const override { return Kernel::kType; }
   std::vector<HistorySlot> history_slots() const override { return Kernel::history_slots(); }
   const Kernel& kernel() const { return kernel_; }
+  double slip_limit(const Scene& scene, double normal_force, bool wall) const override {
+    return kernel_.slip_limit(kernel_.prepare(scene), normal_force, wall);
+  }
 
   void setup(Scene& scene) override {
     scene.stiffness.kn = std::max(scene.stiffness.kn, kernel_.kn());

@@ -52,6 +52,11 @@ struct LiggghtsHookeStiffnessKernel {
     bool remove_affine;      // periodic cell, affine_velocity = false: LIGGGHTS' remap x velocities
   };
   Step prepare(const Scene& scene) const;
+  // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
+  // (ContactLaw::slip_limit).
+  double slip_limit(const Step& step, double fn, bool wall) const {
+    return (wall ? step.wall_mu : step.mu) * std::fabs(fn);
+  }
   template <class F>
   void dispatch(F&& f) const {
     f(std::false_type{});

@@ -45,6 +45,12 @@ struct LinearSpringKernel {
     double dt, mu;  // s; the friction in force this step (a protocol stage may override it)
   };
   Step prepare(const Scene& scene) const;
+  // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
+  // (ContactLaw::slip_limit).
+  double slip_limit(const Step& step, double fn, bool wall) const {
+    // As contact(): cohesion is 0 unless given; the walls keep wall_mu whatever a stage overrides.
+    return (wall ? wall_mu_ : step.mu) * (fn > 0.0 ? fn : 0.0) + cohesion_;
+  }
   // The pass in two variants: with and without cohesion (a bond outlives the overlap).
   template <class F>
   void dispatch(F&& f) const {

@@ -53,6 +53,11 @@ struct YadeCundallStrackKernel {
     double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
   };
   Step prepare(const Scene& scene) const;
+  // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
+  // (ContactLaw::slip_limit).
+  double slip_limit(const Step& step, double fn, bool wall) const {
+    return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
+  }
   template <class F>
   void dispatch(F&& f) const {
     f(std::false_type{});

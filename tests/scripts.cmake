@@ -180,7 +180,7 @@ set_tests_properties(cli_report_bad_dir PROPERTIES LABELS cli)
 # only file that may differ, holds the wall time and the thread count). The scene's step cap ends
 # it inside the protocol, so the run is marked invalid (exit 4) with every output written.
 add_test(NAME cli_threads_byte_identical
-         COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE CLUMP2D_MIN_PARALLEL_ITEMS=2048 $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet || test $? -eq 4; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtk); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
+         COMMAND bash -c "set -e; d=${CMAKE_BINARY_DIR}/threads_determinism; rm -rf $d; for t in 1 2; do OMP_WAIT_POLICY=PASSIVE CLUMP2D_MIN_PARALLEL_ITEMS=2048 $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/threads_determinism.toml --out $d/t$t --threads $t --quiet || test $? -eq 4; done; n=0; for f in series.csv summary.json $(cd $d/t1 && ls *.state *.vtp); do cmp $d/t1/$f $d/t2/$f; n=$((n+1)); done; grep -q '\"threads\": 2' $d/t2/timing.json; echo \"byte-identical: $n files\"")
 set_tests_properties(cli_threads_byte_identical PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "byte-identical: [3-9] files")
 
 # The 400-grain fidelity ensemble (validation/accuracy/fidelity_ensemble.py, docs/accuracy.md) as a
@@ -206,6 +206,21 @@ if(TARGET clump2d_py)
   set_tests_properties(python_result_schema PROPERTIES LABELS cli TIMEOUT 300
                        ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}" PASS_REGULAR_EXPRESSION "python_result_schema: ok")
 endif()
+
+# The progress display (issue 18, part 4): stage changes with their reasons, and the stage's
+# progress toward its target instead of the step cap (tests/check_progress.sh).
+add_test(NAME cli_progress
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/check_progress.sh $<TARGET_FILE:clump2d> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/cli_progress)
+set_tests_properties(cli_progress PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "cli_progress: ok")
+
+# The VTK output (issue 18, part 1), read back with VTK's own reader (Debian python3-vtk9, which
+# scripts/setup.sh installs): collections, arrays, counts, contact geometry and forces, the force
+# balance of each grain, unwrapped displacements (tests/python/test_vtk_output.py).
+add_test(NAME vtk_output
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_vtk_output.py $<TARGET_FILE:clump2d>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/vtk_output)
+set_tests_properties(vtk_output PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "vtk_output: ok")
 
 # `clump2d --version` (issue 18, part 5): the version and the commit the build was configured from
 # (CMakeLists.txt, CLUMP2D_GIT_COMMIT; "unknown" outside git), and the data directory it reads.

@@ -154,7 +154,7 @@ TEST(BiaxialRun, FrictionGivesPeakAndDilationAndSummaryMatchesSeries) {
   // Snapshots at the end of every stage, and a restart from the consolidated state (what
   // `clump2d run ... --from STATE` does): the new run starts in shear at sigma0 with zero strain.
   for (const char* f : {"state_0_compact.state", "state_1_equilibrate.state", "state_2_consolidate.state",
-                        "state_3_shear.state", "snapshot_2_consolidate.vtk"})
+                        "state_3_shear.state", "snapshot_2_consolidate_grains.vtp"})
     EXPECT_TRUE(fs::exists(rough / f)) << f;
   std::ifstream in(case_file("small_mu05.toml"));
   std::stringstream text;

@@ -17,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -56,7 +57,7 @@ std::string replace(std::string text, const std::string& from, const std::string
 // The test scene, from the stability case; start_stage for the --from run.
 std::string scene_text(const std::string& start_stage = "") {
   std::string t = slurp(fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "tests" / "stability" / "sigma0_4MPa.toml");
-  t = replace(t, "name = \"stability-sigma0_4MPa\"", "name = \"resume\"\ncheckpoint_interval = 1500");
+  t = replace(t, "name = \"stability-sigma0_4MPa\"", "name = \"resume\"\ncheckpoint_interval = 1500\nvtk_interval = 700");
   t = replace(t, "output_interval = 200", "output_interval = 250");
   t = replace(t, "snapshots = false", "snapshots = true");
   t = replace(t, "consolidate_mu = 0.0", "consolidate_mu = 0.5");
@@ -100,8 +101,11 @@ const Reference& reference() {
     r.files = {"series.csv", "summary.json", "series.columns.json"};
     for (const auto& entry : fs::directory_iterator(r.out)) {
       const std::string n = entry.path().filename().string();
-      if (n.rfind("state_", 0) == 0 || n.rfind("snapshot_", 0) == 0) r.files.push_back(n);
+      if (n.rfind("state_", 0) == 0 || n.rfind("snapshot_", 0) == 0 || n.rfind("vtk_", 0) == 0) r.files.push_back(n);
     }
+    // The VTK time series (every 700 steps): its frames too, byte for byte.
+    for (const auto& entry : fs::directory_iterator(r.out / "vtk")) r.files.push_back("vtk/" + entry.path().filename().string());
+    EXPECT_GT(r.files.size(), 40u) << "the reference run wrote no VTK series";
     return r;
   }();
   return ref;
@@ -116,6 +120,12 @@ void expect_identical(const fs::path& out, const std::string& what) {
     EXPECT_EQ(n.find(".tmp."), std::string::npos) << what << ": temporary file left: " << n;
     EXPECT_NE(n, ".series.csv.partial") << what;
     EXPECT_NE(n, "checkpoint.state") << what;
+  }
+  // No frame the uninterrupted run did not write (a frame of the killed process after the
+  // checkpoint is written again by the resumed one, and the collections list each frame once).
+  for (const auto& entry : fs::directory_iterator(out / "vtk")) {
+    const std::string n = "vtk/" + entry.path().filename().string();
+    EXPECT_NE(std::find(ref.files.begin(), ref.files.end(), n), ref.files.end()) << what << ": extra frame " << n;
   }
 }
 
@@ -239,7 +249,10 @@ TEST(CliResume, FromAStageEndContinuesBitForBit) {
   const auto jb = nlohmann::json::parse(slurp(out / "summary.json"));
   for (const char* k : {"sin_phi_max", "eps_a_at_peak", "phi_residual_deg", "eps_v_final", "steps", "solid_fraction_at_shear_start"})
     EXPECT_EQ(ja[k], jb[k]) << k;
-  EXPECT_EQ(slurp(ref.out / "snapshot_3_shear.vtk"), slurp(out / "snapshot_3_shear.vtk"));
+  for (const char* d : {"elements", "grains", "contacts", "boundary"})
+    EXPECT_EQ(slurp(ref.out / ("snapshot_3_shear_" + std::string(d) + ".vtp")),
+              slurp(out / ("snapshot_3_shear_" + std::string(d) + ".vtp")))
+        << d;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,25 @@ class Engine {
   virtual std::vector<HistorySlot> history_slots() const { return {}; }
   void set_history_offset(std::size_t offset) { history_offset_ = offset; }
   std::size_t history_offset() const { return history_offset_; }
+
+  // A contact law: the tangential force (N/m) at which an element pair (or, `wall`, an
+  // element-wall contact) carrying normal force `normal_force` (N/m) slides this step (friction in
+  // force, cohesion included); NaN for every other engine. Read by outputs (the contact network's
+  // sliding flag), never per step.
+  virtual double slip_limit(const Scene&, double /*normal_force*/, bool /*wall*/) const {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // A protocol: how far its current stage is toward the criterion that ends it, for the progress
+  // display (the ETA of a stage counts from its target, not from the step cap). `fraction` in
+  // [0, 1], NaN when the stage has no measurable target; `measure` says what it reads, e.g.
+  // "eps_a 0.052 of 0.2". `last_end` is the reason the previous stage ended ("" before any).
+  struct StageProgress {
+    double fraction = std::numeric_limits<double>::quiet_NaN();
+    std::string measure;
+    std::string last_end;
+  };
+  virtual StageProgress stage_progress() const { return {}; }
 
   // The contact_dashpot a contact law listed directly before it may fuse into its own pass
   // (plugin/contact_law.hpp); null for every other engine.

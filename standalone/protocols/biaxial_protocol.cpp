@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -12,6 +13,11 @@
 #include "core/state_io.hpp"
 
 namespace clump2d {
+
+namespace {
+// note_progress: the fraction counts from the stage's first reading.
+constexpr double kFirst = std::numeric_limits<double>::quiet_NaN();
+}  // namespace
 
 Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) const {
   if (circular_) return interior_love_stress(scene, specimen_, kinetic_, Mat2{-rate_x_, 0.0, 0.0, -rate_y_});
@@ -269,6 +275,36 @@ void BiaxialProtocol::finish_stage(Scene& scene, double p, double area, const st
   }
 }
 
+void BiaxialProtocol::note_progress(const char* measure, double value, double target, double start, bool log) {
+  if (progress_stage_ != stage_) {
+    progress_stage_ = stage_;
+    progress_first_ = std::isnan(start) ? value : start;
+  }
+  progress_measure_ = measure;
+  progress_value_ = value;
+  progress_target_ = target;
+  progress_log_ = log;
+}
+
+Engine::StageProgress BiaxialProtocol::stage_progress() const {
+  StageProgress p;
+  for (int k = stage_ - 1; k >= 0; --k)
+    if (records_[k].end_step >= 0) {
+      p.last_end = records_[k].end_reason;
+      break;
+    }
+  if (progress_stage_ != stage_ || stage_ < 0) return p;
+  char text[160];
+  std::snprintf(text, sizeof text, "%s %.4g of %.4g", progress_measure_, progress_value_, progress_target_);
+  p.measure = text;
+  const double first = progress_first_, v = progress_value_, t = progress_target_;
+  double f;
+  if (progress_log_) f = v <= t ? 1.0 : (first > t && v > 0.0 ? std::log(first / v) / std::log(first / t) : 0.0);
+  else f = t != first ? (v - first) / (t - first) : 1.0;
+  p.fraction = std::isfinite(f) ? std::clamp(f, 0.0, 1.0) : std::numeric_limits<double>::quiet_NaN();
+  return p;
+}
+
 double BiaxialProtocol::compaction_stress(const Scene& scene, double area) const {
   if (circular_ || periodic_) return controlled_stress(scene, area).mean();
   return love_stress(scene, area, kinetic_).mean();
@@ -300,11 +336,16 @@ void BiaxialProtocol::step(Scene& scene) {
       // The criterion is the mean Love stress of the grains (the help's), in a wall box too: the
       // walls' force per length can reach compact_p from a few grains hitting a wall.
       const double p_love = stage_steps_ > 0 ? compaction_stress(scene, area) : 0.0;
+      // The solid fraction when it is the criterion (read once for the display and the test).
+      const double sf = compact_p_ < 0.0 && compact_sf_ >= 0.0 ? solid_fraction(scene, area) : -1.0;
+      if (compact_p_ >= 0.0) note_progress("mean stress (Pa)", p_love, compact_p_, 0.0);
+      else if (sf >= 0.0) note_progress("solid fraction", sf, compact_sf_, kFirst);
+      else note_progress("step", static_cast<double>(stage_steps_), static_cast<double>(compact_steps_), 0.0);
       if (compact_p_ >= 0.0 && p_love >= compact_p_) {
         std::snprintf(why, sizeof why, "stage compact ended with no grain-grain contact (mean Love stress %.4g Pa from "
                       "wall contacts alone): a degenerate packing", p_love);
         finish_stage(scene, p_love, area, "mean stress reached compact_p", touching() ? "" : why);
-      } else if (compact_sf_ >= 0.0 && solid_fraction(scene, area) >= compact_sf_) {
+      } else if (compact_sf_ >= 0.0 && (sf >= 0.0 ? sf : solid_fraction(scene, area)) >= compact_sf_) {
         finish_stage(scene, p_love, area, "solid fraction reached", "");
       } else if (stage_steps_ >= compact_steps_) {
         // With no stress or density criterion the step count is the criterion (the paper's
@@ -316,6 +357,8 @@ void BiaxialProtocol::step(Scene& scene) {
       break;
     }
     case Equilibrate:
+      if (eq_unbalanced_ > 0.0 && check) note_progress("unbalanced ratio", last_unbalanced_, eq_unbalanced_, kFirst, true);
+      else if (!(eq_unbalanced_ > 0.0)) note_progress("step", static_cast<double>(stage_steps_), static_cast<double>(eq_steps_), 0.0);
       // Without contacts the ratio is 0: the packing came apart at zero strain rate (compaction
       // stopped before it jammed quasi-statically); nothing is left to equilibrate, say so.
       if (check && eq_unbalanced_ > 0.0 && last_unbalanced_ <= eq_unbalanced_) {
@@ -334,6 +377,7 @@ void BiaxialProtocol::step(Scene& scene) {
       }
       break;
     case Consolidate:
+      note_progress("mean stress (Pa)", s.mean(), sigma0_, kFirst);
       if (check) {
         const bool ok = std::fabs(s.xx / sigma0_ - 1.0) <= cons_tol_ && std::fabs(s.yy / sigma0_ - 1.0) <= cons_tol_ &&
                         last_unbalanced_ <= cons_unbalanced_;
@@ -350,6 +394,7 @@ void BiaxialProtocol::step(Scene& scene) {
     case Shear: {
       const Vec2 ref = scene.strain_reference;
       const double eps_a = ref.y > 0.0 ? -std::log(size.y / ref.y) : 0.0;
+      note_progress("eps_a", eps_a, shear_strain_, 0.0);
       if (eps_a >= shear_strain_ && !scene.stop_requested) {
         finish_stage(scene, s.mean(), area, "axial strain reached shear_strain", "");
         scene.stop_requested = true;

@@ -49,6 +49,7 @@ class BiaxialProtocol final : public Engine {
   bool refine_observation(const Scene& scene, Observation& o) const override;
   std::vector<std::string> invalid_reasons() const override;
   std::string stage_end_tag() const override { return stage_end_tag_; }
+  StageProgress stage_progress() const override;
 
   // For tests and the summary.
   int stage() const { return stage_; }
@@ -72,6 +73,11 @@ class BiaxialProtocol final : public Engine {
   // p: the mean stress the stage's criterion read (Pa), recorded as its end stress. A failed stage
   // stops the run.
   void finish_stage(Scene& scene, double p, double area, const std::string& reason, const std::string& failure);
+  // The progress display's reading of this step: `value` of the stage's measure against `target`.
+  // The fraction runs from `start` (a measure that starts at 0: a strain, the compaction stress, a
+  // step count), or from the stage's first reading when `start` is NaN; `log`: on a log scale, for
+  // the unbalanced ratio falling by decades.
+  void note_progress(const char* measure, double value, double target, double start, bool log = false);
   void enter(Scene& scene, int stage, const std::string& reason_of_previous);
   void apply_rates(Scene& scene);
   Stress2 controlled_stress(const Scene& scene, double area) const;
@@ -103,6 +109,11 @@ class BiaxialProtocol final : public Engine {
   int pending_stage_ = -1;        // the stage that starts with the next step (-1: none)
   std::string pending_reason_;    // why the previous one ended
   std::string stage_end_tag_;     // set in the step a stage ended, cleared the next step
+  // The progress display's last reading (not saved: a resumed run reads again from its restart).
+  const char* progress_measure_ = "";
+  double progress_value_ = 0.0, progress_target_ = 0.0, progress_first_ = 0.0;
+  bool progress_log_ = false;
+  int progress_stage_ = -1;
   long long stage_steps_ = 0;
   long long hold_ = 0;
   StressServo servo_x_, servo_y_;

@@ -11,6 +11,7 @@
 #include "core/input_file.hpp"
 #include "core/observables.hpp"
 #include "core/state_io.hpp"
+#include "run/vtk_frames.hpp"
 
 namespace clump2d {
 
@@ -28,7 +29,7 @@ std::string format_series_row(const Scene& s, const Observation& o, double energ
   return buf;
 }
 
-std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows) {
+std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows, const std::string& tail) {
   StateWriter w;
   w.i64(run_start_step);
   w.u64(rows.size());
@@ -39,11 +40,11 @@ std::string encode_run_section(long long run_start_step, const std::vector<Serie
     w.f64(r.sin_phi);
     w.str(r.stage);
   }
-  return w.buffer();
+  return w.buffer() + tail;
 }
 
 void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step,
-                        std::vector<SeriesRow>& rows) {
+                        std::vector<SeriesRow>& rows, std::string& tail) {
   if (data.empty()) throw InputError(origin, "", "checkpoint has no series rows (not written by `clump2d run`)");
   StateReader r(data, origin);
   run_start_step = r.i64();
@@ -60,6 +61,7 @@ void decode_run_section(const std::string& data, const std::string& origin, long
     row.stage = r.str();
     rows.push_back(row);
   }
+  tail = r.rest();
 }
 
 std::string kept_series_text(const std::filesystem::path& partial, const std::vector<SeriesRow>& rows, long long step) {
@@ -150,7 +152,9 @@ bool is_run_output(const std::string& name) {
     const std::size_t n = std::strlen(x);
     return name.size() >= n && name.compare(name.size() - n, n, x) == 0;
   };
-  return (starts("snapshot_") && ends(".vtk")) || (starts("state_") && ends(".state")) || is_temporary(name);
+  // snapshot_*.vtk: the legacy snapshots of runs before the XML ones.
+  return (starts("snapshot_") && (ends(".vtp") || ends(".vtk"))) || (starts("state_") && ends(".state")) ||
+         is_vtk_series_file(name) || is_temporary(name);
 }
 
 }  // namespace
@@ -158,6 +162,7 @@ bool is_run_output(const std::string& name) {
 void clear_run_outputs(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return;
+  clear_vtk_frames(dir);
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     if (entry.is_regular_file(ec) && is_run_output(name)) {

@@ -31,10 +31,11 @@ enum ExitCode : int {
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error);
 
 // The runner's section of a checkpoint: where the run started (its step cap counts from there) and
-// its rows so far.
-std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows);
+// its rows so far, then `tail` (the VTK output's grain displacements; empty in a checkpoint of an
+// earlier version, which decode gives back as an empty tail).
+std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows, const std::string& tail);
 void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step,
-                        std::vector<SeriesRow>& rows);
+                        std::vector<SeriesRow>& rows, std::string& tail);
 
 // The partial series a resumed run continues: its header and exactly the checkpoint's rows (the
 // steps must match one for one; rows after the checkpoint step are dropped). Throws InputError

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -20,10 +21,10 @@
 #include "core/parallel.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
-#include "core/vtk_writer.hpp"
 #include "run/run_guards.hpp"
 #include "run/result_schema.hpp"
 #include "run/run_outputs.hpp"
+#include "run/vtk_frames.hpp"
 #include "shapes/assembly.hpp"
 
 namespace clump2d {
@@ -41,30 +42,79 @@ void biaxial_results(const std::vector<SeriesRow>& rows, nlohmann::ordered_json&
   if (const std::optional<ShearMetrics> m = shear_metrics(rows)) write_shear_metrics(*m, j);
 }
 
+// The progress display: a bar on a terminal, plain lines otherwise (every `interval` steps, or
+// every 10 % of the step cap). With a protocol the figure is the stage's progress toward its
+// target (its criterion: a stress, a strain, an unbalanced ratio) and the ETA is that stage's,
+// extrapolated from its own progress since it began; the step cap is only a cap. Every stage
+// change is printed on a line of its own.
 class Progress {
  public:
-  Progress(long long first, long long total, int mode, long long interval, bool quiet)
-      : first_(first), total_(total), bar_(mode == 1 || (mode < 0 && ::isatty(STDERR_FILENO))), interval_(interval),
-        quiet_(quiet) {
-    start_ = std::chrono::steady_clock::now();
-    if (interval_ <= 0) interval_ = std::max<long long>(1, total / 10);
+  Progress(const Scene& s, long long first, int mode, long long interval, bool quiet)
+      : scene_(s), first_(first), total_(s.max_steps), bar_(mode == 1 || (mode < 0 && ::isatty(STDERR_FILENO))),
+        interval_(interval), quiet_(quiet) {
+    start_ = stage_start_ = last_ = std::chrono::steady_clock::now();
+    explicit_interval_ = interval_ > 0;
+    if (interval_ <= 0) interval_ = std::max<long long>(1, total_ / 10);
+    for (const auto& e : s.engines)
+      if (!e->stage_progress().measure.empty() || std::string(e->type()) == "biaxial_protocol") protocol_ = e.get();
+    stage_ = s.stage;
   }
-  void update(long long step, const std::string& stage) {
+  void update() {
     if (quiet_) return;
+    const Scene& s = scene_;
     const auto now = std::chrono::steady_clock::now();
+    if (s.stage != stage_) stage_changed(now);
+    const long long done = s.step - first_;
+    const bool last = done >= total_ || s.stop_requested;
+    if (bar_ && std::chrono::duration<double>(now - last_).count() < 0.2 && !last) return;
+    Engine::StageProgress p;
+    if (!bar_) {
+      // Plain lines: every `interval` steps when one is set; else at every tenth of the stage's
+      // progress (looked at every 100 steps), or of the step cap without a protocol's measure.
+      if (explicit_interval_ || !protocol_) {
+        if (done % interval_ != 0 && !last) return;
+        if (protocol_) p = protocol_->stage_progress();
+      } else {
+        if (done % 100 != 0 && !last) return;
+        p = protocol_->stage_progress();
+        const bool measured = !std::isnan(p.fraction);
+        if (measured && p.fraction < next_tenth_ && !last) return;
+        if (!measured && done % interval_ != 0 && !last) return;
+        if (measured) next_tenth_ = std::floor(p.fraction * 10.0 + 1e-9) / 10.0 + 0.1;
+      }
+    } else if (protocol_) {
+      p = protocol_->stage_progress();
+    }
+    last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const long long done = step - first_;
-    const double frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
-    const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+    double frac, eta;
+    std::string what;
+    if (!std::isnan(p.fraction) && std::isnan(stage_start_fraction_)) {
+      stage_start_fraction_ = p.fraction;  // the stage's first reading (or this process's, resumed)
+      stage_start_ = now;
+    }
+    if (!std::isnan(p.fraction)) {
+      frac = p.fraction;
+      const double in_stage = std::chrono::duration<double>(now - stage_start_).count();
+      const double gained = frac - stage_start_fraction_;
+      eta = frac >= 1.0 ? 0.0 : gained > 0.0 ? in_stage * (1.0 - frac) / gained : std::numeric_limits<double>::quiet_NaN();
+      what = "stage " + s.stage + ": " + p.measure;
+    } else {
+      frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
+      eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+      what = "stage " + s.stage + ", step cap " + std::to_string(total_);
+    }
+    char eta_text[32];
+    if (std::isnan(eta)) std::snprintf(eta_text, sizeof eta_text, "-");
+    else std::snprintf(eta_text, sizeof eta_text, "%.0f s", eta);
+    const char* eta_of = std::isnan(p.fraction) ? "ETA" : "stage ETA";
     if (bar_) {
-      if (std::chrono::duration<double>(now - last_).count() < 0.2 && done < total_) return;
-      last_ = now;
       const int width = 30, filled = static_cast<int>(frac * width);
-      std::fprintf(stderr, "\r[%s%s] %5.1f%% step %lld/%lld %-12s ETA %6.0fs", std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), 100 * frac, done, total_, stage.c_str(), eta);
-    } else if (done % interval_ == 0 || done == total_) {
-      std::fprintf(stderr, "step %lld/%lld (%.0f%%) stage %s, elapsed %.1f s, ETA %.0f s\n", done, total_, 100 * frac,
-                   stage.c_str(), elapsed, eta);
+      std::fprintf(stderr, "\r[%s%s] %5.1f%% %s | step %lld | %s %s   ", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), 100 * frac, what.c_str(), done, eta_of, eta_text);
+    } else {
+      std::fprintf(stderr, "step %lld, %s (%.0f%%), elapsed %.1f s, %s %s\n", done, what.c_str(), 100 * frac, elapsed,
+                   eta_of, eta_text);
     }
   }
   void finish() {
@@ -72,15 +122,33 @@ class Progress {
   }
 
  private:
+  void stage_changed(std::chrono::steady_clock::time_point now) {
+    std::string why;
+    if (protocol_) why = protocol_->stage_progress().last_end;
+    std::fprintf(stderr, "%sclump2d: stage %s ended%s%s; stage %s begins at step %lld\n", bar_ ? "\n" : "",
+                 stage_.c_str(), why.empty() ? "" : ": ", why.c_str(), scene_.stage.c_str(),
+                 static_cast<long long>(scene_.step));
+    stage_ = scene_.stage;
+    stage_start_ = now;
+    stage_start_fraction_ = std::numeric_limits<double>::quiet_NaN();
+    next_tenth_ = 0.1;
+  }
+
+  const Scene& scene_;
+  const Engine* protocol_ = nullptr;
   long long first_, total_;
   bool bar_;
   long long interval_;
   bool quiet_;
-  std::chrono::steady_clock::time_point start_, last_;
+  std::string stage_;
+  bool explicit_interval_ = false;
+  double next_tenth_ = 0.1;  // plain lines without an interval: the next tenth of the stage to print at
+  double stage_start_fraction_ = std::numeric_limits<double>::quiet_NaN();
+  std::chrono::steady_clock::time_point start_, last_, stage_start_;
 };
 
-void write_snapshot(const Scene& s, const fs::path& dir, const std::string& tag) {
-  write_vtk_snapshot(s, dir / ("snapshot_" + tag + ".vtk"));
+void write_snapshot(const Scene& s, const GrainDisplacement& moved, const fs::path& dir, const std::string& tag) {
+  write_vtk_frame(s, moved.displacements(s), dir / ("snapshot_" + tag));
   save_state_file(s, dir / ("state_" + tag + ".state"));
 }
 
@@ -103,17 +171,21 @@ struct InterruptHook {
   bool at(const char* w, long long s) const { return step == s && what == w; }
 };
 
-// The checkpoint: the full state and the runner's section (where the run started, its rows).
+// The checkpoint: the full state and the runner's section (where the run started, its rows, the
+// grain displacements of the VTK output).
 void write_checkpoint(const Scene& s, const fs::path& path, long long run_start, const std::vector<SeriesRow>& rows,
-                      const InterruptHook& hook) {
+                      const GrainDisplacement& moved, const InterruptHook& hook) {
+  StateWriter tail;
+  moved.save(tail);
+  const std::string section = encode_run_section(run_start, rows, tail.buffer());
   if (hook.at("checkpoint", s.step) || hook.at("rename", s.step)) {
     // Reproduce a kill during the write: a temporary file, half (checkpoint) or whole (rename).
     const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-    save_state_file(s, tmp, encode_run_section(run_start, rows));
+    save_state_file(s, tmp, section);
     if (hook.what == "checkpoint") fs::resize_file(tmp, fs::file_size(tmp) / 2);
     std::raise(SIGKILL);
   }
-  save_state_file(s, path, encode_run_section(run_start, rows));
+  save_state_file(s, path, section);
 }
 
 std::string json_reasons(const std::vector<std::string>& reasons) {
@@ -176,6 +248,7 @@ struct RunState {
   long long run_start = 0;
   std::vector<SeriesRow> rows;
   std::string kept_series;  // resumed: the partial series' rows up to the checkpoint
+  std::string displacement_section;  // resumed: the checkpoint's GrainDisplacement ("" before it had one)
 };
 
 // Loads the checkpoint or the --from state and sets up the engines, then (a fresh run) creates the
@@ -192,7 +265,7 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
   if (opt.resume) {
     if (!fs::exists(run.checkpoint, ec)) throw InputError(run.checkpoint.string(), "", "no checkpoint to resume from");
     report = load_state_file(s, run.checkpoint, StateUse::resume);
-    decode_run_section(report.runner, run.checkpoint.string(), run.run_start, run.rows);
+    decode_run_section(report.runner, run.checkpoint.string(), run.run_start, run.rows, run.displacement_section);
     run.kept_series = kept_series_text(run.partial, run.rows, s.step);
     setup_engines(s, false);
     return report;
@@ -338,7 +411,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
     const long long first_step = s.step;
-    Progress progress(run.run_start, s.max_steps, opt.progress, set.progress_interval, opt.quiet);
+    Progress progress(s, run.run_start, opt.progress, set.progress_interval, opt.quiet);
     std::vector<long long> scratch;
     SeriesFile series;
     series.open(run.partial, std::string(kSeriesColumns) + "\n" + run.kept_series);
@@ -348,6 +421,18 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
       run.rows.push_back({static_cast<long long>(s.step), o.eps_a, o.eps_v, o.sin_phi, s.stage});
     };
     if (!opt.resume) record();
+    // The VTK output's grain displacements (sampled on fixed steps, so a resumed run's match an
+    // uninterrupted run's) and its time series.
+    GrainDisplacement moved;
+    VtkSeries frames(run.dir, set.vtk_interval);
+    if (opt.resume && !run.displacement_section.empty()) {
+      StateReader r(run.displacement_section, run.checkpoint.string());
+      moved.load(r, s);
+    } else {
+      moved.reset(s);
+    }
+    if (opt.resume) frames.resume(s.step);
+    else if (frames.enabled()) frames.write(s, moved.displacements(s));
 
     const StepGuard guard(s);
     std::string blow_up;
@@ -359,23 +444,31 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         record();
         break;
       }
+      if (moved.due(s)) moved.sample(s);
       for (const auto& e : s.engines)
-        if (const std::string tag = e->stage_end_tag(); !tag.empty() && set.snapshots) {
-          write_snapshot(s, run.dir, tag);
+        if (const std::string tag = e->stage_end_tag(); !tag.empty()) {
+          moved.mark(s);  // the next stage's strain reference may be set on this state
+          if (!set.snapshots) continue;
+          moved.sample(s);
+          write_snapshot(s, moved, run.dir, tag);
           snapshotted.push_back(tag);
         }
+      if (frames.due(s.step)) {
+        moved.sample(s);
+        frames.write(s, moved.displacements(s));
+      }
       if (s.step % set.output_interval == 0 || s.stop_requested) record();
       if (set.checkpoint_interval > 0 && s.step % set.checkpoint_interval == 0) {
         series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, hook);
+        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, moved, hook);
       }
-      progress.update(s.step, s.stage);
+      progress.update();
       if (hook.at("kill", s.step)) std::raise(SIGKILL);
       if (hook.at("term", s.step)) std::raise(SIGTERM);
       if (hook.at("int", s.step)) std::raise(SIGINT);
       if (const int sig = g_signal.load(); sig != 0) {
         series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, hook);
+        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, moved, hook);
         progress.finish();
         result.exit_code = sig == SIGTERM ? kExitTerminate : kExitInterrupt;
         result.message = std::string(sig == SIGTERM ? "terminated" : "interrupted") + " at step " + std::to_string(s.step) +
@@ -392,9 +485,12 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
-    if (blow_up.empty() && set.snapshots) {
+    if (blow_up.empty()) {
+      moved.sample(s);
+      if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval
       const std::string tag = std::to_string(s.stage_index) + "_" + s.stage;
-      if (std::find(snapshotted.begin(), snapshotted.end(), tag) == snapshotted.end()) write_snapshot(s, run.dir, tag);
+      if (set.snapshots && std::find(snapshotted.begin(), snapshotted.end(), tag) == snapshotted.end())
+        write_snapshot(s, moved, run.dir, tag);
     }
     nlohmann::ordered_json j;
     write_results(loaded, opt, run, invalid, blow_up, wall, cpu, s.step - first_step, j);

@@ -29,6 +29,9 @@ std::vector<ParamSpec> scene_section_specs() {
       integer("checkpoint_interval", 0, 0, 9.2e18, "steps between checkpoints in the output directory (0 = none)"),
       integer("progress_interval", 0, 0, 9.2e18, "steps between plain progress lines off a terminal (0 = every 10 %)"),
       boolean("snapshots", true, "write VTK + state snapshots at the end of each stage"),
+      integer("vtk_interval", 0, 0, 9.2e18,
+              "steps between VTK XML frames: vtk/<dataset>_<step>.vtp and the time series vtk_<dataset>.pvd for "
+              "ParaView (datasets elements, grains, contacts, boundary; 0 = none)"),
       boolean("allow_initial_overlap", false, "accept grains that overlap at step 0 (else an error)"),
       boolean("allow_unstable_dt", false,
               "accept a timestep above the stability limit (stability tests): a fixed dt at which one contact of the "
@@ -308,6 +311,7 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
   out.settings.checkpoint_interval = sp.integer("checkpoint_interval");
   out.settings.progress_interval = sp.integer("progress_interval");
   out.settings.snapshots = sp.boolean("snapshots");
+  out.settings.vtk_interval = sp.integer("vtk_interval");
   out.settings.spatial_grain_order = sp.string("grain_order") == "spatial";
   s.allow_unstable_dt = sp.boolean("allow_unstable_dt");
 

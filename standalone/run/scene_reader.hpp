@@ -23,6 +23,7 @@ struct SceneSettings {
   long long checkpoint_interval = 0;    // steps between checkpoints (0 = none)
   long long progress_interval = 0;      // steps between plain progress lines (0 = every ~10 %)
   bool snapshots = true;                // VTK + state at the end of each stage
+  long long vtk_interval = 0;           // steps between VTK time-series frames (0 = none)
   bool spatial_grain_order = false;     // [scene] grain_order = "spatial" (also applied to a --from state)
 };
 

@@ -1,0 +1,326 @@
+#include "run/vtk_frames.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/input_error.hpp"
+#include "core/state_io.hpp"
+#include "run/contact_network.hpp"
+
+namespace fs = std::filesystem;
+
+namespace clump2d {
+
+namespace {
+
+const char* const kDatasets[4] = {"elements", "grains", "contacts", "boundary"};
+
+Vec2 reduced(const Scene& s, const Mat2& hinv, std::size_t g) {
+  return s.cell.periodic ? hinv * Vec2{s.grains.x[g], s.grains.y[g]} : Vec2{0.0, 0.0};
+}
+
+Vec2 unwrapped(const Scene& s, std::size_t g, double kx, double ky) {
+  const Mat2& h = s.cell.h;
+  const Vec2 x{s.grains.x[g], s.grains.y[g]};
+  if (!s.cell.periodic) return x;
+  return x + Vec2{h.xx * kx + h.xy * ky, h.yx * kx + h.yy * ky};
+}
+
+}  // namespace
+
+GrainDisplacement::Positions GrainDisplacement::positions(const Scene& s) {
+  Positions p;
+  p.step = s.step;
+  p.x = s.grains.x;
+  p.y = s.grains.y;
+  p.sx.resize(s.grains.size());
+  p.sy.resize(s.grains.size());
+  const Mat2 hinv = s.cell.periodic ? s.cell.h.inverse() : Mat2::identity();
+  for (std::size_t g = 0; g < s.grains.size(); ++g) {
+    const Vec2 r = reduced(s, hinv, g);
+    p.sx[g] = r.x;
+    p.sy[g] = r.y;
+  }
+  return p;
+}
+
+void GrainDisplacement::reset(const Scene& s) {
+  strain_reference_ = s.strain_reference;
+  reference_ = last_ = marked_ = positions(s);
+  wraps_x_.assign(s.grains.size(), 0);
+  wraps_y_.assign(s.grains.size(), 0);
+}
+
+void GrainDisplacement::mark(const Scene& s) { marked_ = positions(s); }
+
+void GrainDisplacement::count_wraps(const Scene& s) {
+  if (!s.cell.periodic) return;
+  const Positions now = positions(s);
+  for (std::size_t g = 0; g < s.grains.size(); ++g) {
+    // A wrap by the collider moves the reduced coordinate by -1 (or +1); the grain's own motion
+    // between samples is a small fraction of the cell.
+    wraps_x_[g] += static_cast<std::int64_t>(std::lround(last_.sx[g] - now.sx[g]));
+    wraps_y_[g] += static_cast<std::int64_t>(std::lround(last_.sy[g] - now.sy[g]));
+  }
+  last_ = now;
+}
+
+void GrainDisplacement::sample(const Scene& s) {
+  if (reference_.x.size() != s.grains.size()) {
+    reset(s);
+    return;
+  }
+  if (reference_changed(s)) {
+    if (marked_.step != s.step - 1 || marked_.x.size() != s.grains.size()) {
+      reset(s);
+      return;
+    }
+    // The reference is the marked state (the step before); the wraps since then count from it.
+    strain_reference_ = s.strain_reference;
+    reference_ = last_ = marked_;
+    wraps_x_.assign(s.grains.size(), 0);
+    wraps_y_.assign(s.grains.size(), 0);
+  }
+  count_wraps(s);
+}
+
+std::vector<Vec2> GrainDisplacement::displacements(const Scene& s) const {
+  std::vector<Vec2> d(s.grains.size());
+  if (reference_.x.size() != d.size()) return d;
+  for (std::size_t g = 0; g < d.size(); ++g)
+    d[g] = unwrapped(s, g, static_cast<double>(wraps_x_[g]), static_cast<double>(wraps_y_[g])) -
+           Vec2{reference_.x[g], reference_.y[g]};
+  return d;
+}
+
+void GrainDisplacement::save(StateWriter& w) const {
+  w.f64(strain_reference_.x);
+  w.f64(strain_reference_.y);
+  for (const Positions* p : {&reference_, &last_, &marked_}) {
+    w.i64(p->step);
+    w.f64s(p->x);
+    w.f64s(p->y);
+    w.f64s(p->sx);
+    w.f64s(p->sy);
+  }
+  w.f64s(std::vector<double>(wraps_x_.begin(), wraps_x_.end()));
+  w.f64s(std::vector<double>(wraps_y_.begin(), wraps_y_.end()));
+}
+
+void GrainDisplacement::load(StateReader& r, const Scene& s) {
+  const std::size_t n = s.grains.size();
+  bool ok = true;
+  strain_reference_.x = r.f64();
+  strain_reference_.y = r.f64();
+  for (Positions* p : {&reference_, &last_, &marked_}) {
+    p->step = r.i64();
+    p->x = r.f64s();
+    p->y = r.f64s();
+    p->sx = r.f64s();
+    p->sy = r.f64s();
+    ok = ok && p->x.size() == n && p->y.size() == n && p->sx.size() == n && p->sy.size() == n;
+  }
+  const std::vector<double> kx = r.f64s(), ky = r.f64s();
+  if (!ok || kx.size() != n || ky.size() != n)
+    throw InputError(r.origin(), "", "checkpoint's grain displacement section does not match the grains");
+  wraps_x_.resize(n);
+  wraps_y_.resize(n);
+  for (std::size_t g = 0; g < n; ++g) {
+    wraps_x_[g] = static_cast<std::int64_t>(kx[g]);
+    wraps_y_[g] = static_cast<std::int64_t>(ky[g]);
+  }
+}
+
+PolyData elements_dataset(const Scene& s) {
+  const auto& el = s.elements;
+  PolyData d(PolyData::Cells::vertices);
+  std::vector<std::int32_t> grain(el.size());
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    d.add_point({el.wx[e], el.wy[e]});
+    grain[e] = el.grain[e];
+  }
+  d.point_scalars("radius", el.radius);
+  d.point_ints("grain", grain);
+  return d;
+}
+
+PolyData grains_dataset(const Scene& s, const std::vector<Vec2>& displacement) {
+  const auto& gr = s.grains;
+  const std::size_t n = gr.size();
+  PolyData d(PolyData::Cells::vertices);
+  std::vector<Vec2> velocity(n), fluctuation(n), force(n), disp(n);
+  std::vector<std::int32_t> id(n), elements(n), type(n), blocked(n);
+  for (std::size_t g = 0; g < n; ++g) {
+    const Vec2 x{gr.x[g], gr.y[g]};
+    d.add_point(x);
+    fluctuation[g] = {gr.vx[g], gr.vy[g]};
+    // In a periodic cell the stored velocity is the fluctuation; the grain moves at L x + v.
+    velocity[g] = s.cell.periodic ? fluctuation[g] + s.cell.velocity_gradient * x : fluctuation[g];
+    force[g] = {gr.fx[g], gr.fy[g]};
+    disp[g] = g < displacement.size() ? displacement[g] : Vec2{};
+    id[g] = static_cast<std::int32_t>(g);
+    elements[g] = gr.element_count[g];
+    type[g] = gr.type[g];
+    blocked[g] = gr.blocked[g];
+  }
+  d.point_ints("grain", id);
+  d.point_scalars("orientation", gr.theta);
+  d.point_vectors("velocity", velocity);
+  d.point_vectors("velocity_fluctuation", fluctuation);
+  d.point_scalars("spin", gr.omega);
+  d.point_vectors("displacement", disp);
+  d.point_vectors("force", force);
+  d.point_scalars("torque", gr.torque);
+  d.point_scalars("mass", gr.mass);
+  d.point_scalars("area", gr.area);
+  d.point_ints("elements", elements);
+  d.point_ints("type", type);
+  d.point_ints("blocked", blocked);
+  return d;
+}
+
+PolyData contacts_dataset(const Scene& s) {
+  const ContactNetwork c = contact_network(s);
+  PolyData d(PolyData::Cells::lines);
+  std::vector<Vec2> fn_vec(c.size()), fs_vec(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    d.add_line({d.add_point(c.from[i]), d.add_point(c.to[i])});
+    const Vec2 n = c.normal[i], t{-n.y, n.x};
+    fn_vec[i] = c.fn[i] * n;
+    fs_vec[i] = c.fs[i] * t;
+  }
+  d.cell_vectors("normal", c.normal);
+  d.cell_vectors("normal_force", fn_vec);
+  d.cell_vectors("shear_force", fs_vec);
+  d.cell_scalars("fn", c.fn);
+  d.cell_scalars("fs", c.fs);
+  d.cell_scalars("overlap", c.overlap);
+  d.cell_scalars("friction_limit", c.friction_limit);
+  d.cell_flags("sliding", c.sliding);
+  d.cell_ints("element_a", c.element_a);
+  d.cell_ints("element_b", c.element_b);
+  d.cell_ints("grain_a", c.grain_a);
+  d.cell_ints("grain_b", c.grain_b);
+  d.cell_ints("wall", c.wall);
+  return d;
+}
+
+PolyData boundary_dataset(const Scene& s) {
+  PolyData d(PolyData::Cells::lines);
+  std::vector<std::int32_t> wall;
+  std::vector<Vec2> force, velocity;
+  // A wall is an infinite line: drawn across the elements' bounding box, enlarged by its half
+  // diagonal so that it reaches past the grains whatever its angle.
+  Vec2 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max()}, hi{-lo.x, -lo.y};
+  const auto& el = s.elements;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    lo = {std::min(lo.x, el.wx[e] - el.radius[e]), std::min(lo.y, el.wy[e] - el.radius[e])};
+    hi = {std::max(hi.x, el.wx[e] + el.radius[e]), std::max(hi.y, el.wy[e] + el.radius[e])};
+  }
+  if (el.size() == 0) lo = hi = Vec2{};
+  const Vec2 centre = 0.5 * (lo + hi);
+  const double half = std::max(norm(hi - lo), 1e-9);
+  for (std::size_t w = 0; w < s.walls.size(); ++w) {
+    const Wall& wl = s.walls[w];
+    const Vec2 t{-wl.normal.y, wl.normal.x};
+    const Vec2 foot = centre - dot(centre - wl.point, wl.normal) * wl.normal;
+    d.add_line({d.add_point(foot - half * t), d.add_point(foot + half * t)});
+    wall.push_back(static_cast<std::int32_t>(w));
+    force.push_back(wl.force);
+    velocity.push_back(wl.velocity);
+  }
+  if (s.cell.periodic) {
+    // The cell's outline: corners 0, h1, h1 + h2, h2 (the collider wraps into reduced [0, 1)^2).
+    const Mat2& h = s.cell.h;
+    const Vec2 e1{h.xx, h.yx}, e2{h.xy, h.yy};
+    const std::int64_t p0 = d.add_point({0.0, 0.0}), p1 = d.add_point(e1), p2 = d.add_point(e1 + e2), p3 = d.add_point(e2);
+    d.add_line({p0, p1, p2, p3, p0});
+    wall.push_back(-1);
+    force.push_back({});
+    velocity.push_back({});
+  }
+  d.cell_ints("wall", wall);
+  d.cell_vectors("force", force);
+  d.cell_vectors("velocity", velocity);
+  return d;
+}
+
+void write_vtk_frame(const Scene& s, const std::vector<Vec2>& displacement, const fs::path& stem) {
+  const std::string base = stem.string();
+  write_vtp(elements_dataset(s), base + "_elements.vtp");
+  write_vtp(grains_dataset(s, displacement), base + "_grains.vtp");
+  write_vtp(contacts_dataset(s), base + "_contacts.vtp");
+  write_vtp(boundary_dataset(s), base + "_boundary.vtp");
+}
+
+namespace {
+
+std::string frame_name(const char* dataset, long long step) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "vtk/%s_%012lld.vtp", dataset, step);
+  return buf;
+}
+
+long long frame_step(const std::string& file) {
+  const std::size_t us = file.rfind('_'), dot = file.rfind(".vtp");
+  if (us == std::string::npos || dot == std::string::npos || dot < us) return -1;
+  return std::atoll(file.substr(us + 1, dot - us - 1).c_str());
+}
+
+}  // namespace
+
+void VtkSeries::resume(long long step) {
+  if (!enabled()) return;
+  for (int k = 0; k < 4; ++k) {
+    std::vector<PvdEntry> kept;
+    for (const PvdEntry& e : read_pvd(dir_ / (std::string("vtk_") + kDatasets[k] + ".pvd")))
+      if (frame_step(e.file) <= step) {
+        kept.push_back(e);
+        last_step_ = std::max(last_step_, frame_step(e.file));
+      }
+    entries_[k] = kept;
+  }
+}
+
+void VtkSeries::write(const Scene& s, const std::vector<Vec2>& displacement) {
+  if (last_step_ == s.step) return;
+  std::error_code ec;
+  fs::create_directories(dir_ / "vtk", ec);
+  if (ec) throw OutputError("cannot create " + (dir_ / "vtk").string() + ": " + ec.message());
+  const PolyData data[4] = {elements_dataset(s), grains_dataset(s, displacement), contacts_dataset(s),
+                            boundary_dataset(s)};
+  for (int k = 0; k < 4; ++k) {
+    const std::string file = frame_name(kDatasets[k], s.step);
+    write_vtp(data[k], dir_ / file);
+    entries_[k].push_back({s.time, file});
+    write_file_atomic(dir_ / (std::string("vtk_") + kDatasets[k] + ".pvd"), pvd_text(entries_[k]));
+  }
+  last_step_ = s.step;
+}
+
+bool is_vtk_series_file(const std::string& name) {
+  for (const char* d : kDatasets)
+    if (name == std::string("vtk_") + d + ".pvd") return true;
+  return false;
+}
+
+void clear_vtk_frames(const fs::path& run_dir) {
+  std::error_code ec;
+  const fs::path vtk = run_dir / "vtk";
+  if (!fs::is_directory(vtk, ec)) return;
+  for (const auto& entry : fs::directory_iterator(vtk, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.size() > 4 && name.compare(name.size() - 4, 4, ".vtp") == 0 &&
+                      std::any_of(std::begin(kDatasets), std::end(kDatasets),
+                                  [&](const char* d) { return name.rfind(std::string(d) + "_", 0) == 0; });
+    if (entry.is_regular_file(ec) && (ours || name.find(".tmp.") != std::string::npos)) {
+      fs::remove(entry.path(), ec);
+      if (ec) throw OutputError("cannot remove the earlier run's " + entry.path().string() + ": " + ec.message());
+    }
+  }
+  fs::remove(vtk, ec);  // only if now empty (a user's own file keeps it)
+}
+
+}  // namespace clump2d

@@ -191,6 +191,30 @@ add_test(NAME accuracy_fidelity_ensemble_smoke
 set_tests_properties(accuracy_fidelity_ensemble_smoke PROPERTIES LABELS cli TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "\\| high \\| 0.05 \\|.*\\| round \\| 0.05 \\|")
 
+# The Python API (issue 18, part 2; docs/python.md): scenes from a path, a TOML string or a dict,
+# step(n) equal to `clump2d run` byte for byte, callbacks, numpy views, forces, InputError's parts
+# (tests/python/test_python_api.py), and the worked example of docs/python.md as it is written.
+if(TARGET clump2d_py)
+  add_test(NAME python_api
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_api.py
+                   $<TARGET_FILE_DIR:clump2d_py> $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/python_api)
+  set_tests_properties(python_api PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}"
+                       PASS_REGULAR_EXPRESSION "python_api: ok")
+  add_test(NAME python_docs_example
+           COMMAND bash -c "cd ${CMAKE_BINARY_DIR} && rm -rf python_example && mkdir python_example && cd python_example && PYTHONPATH=$<TARGET_FILE_DIR:clump2d_py> /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/docs/examples/python_biaxial.py && test -s biaxial_python.png && echo python_docs_example: ok")
+  set_tests_properties(python_docs_example PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}"
+                       PASS_REGULAR_EXPRESSION "python_docs_example: ok")
+endif()
+
+# pip install --no-build-isolation . into a virtual environment, used outside the source tree
+# (tests/check_pip_install.sh).
+if(TARGET clump2d_py)
+  add_test(NAME python_pip_install
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/check_pip_install.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+                   ${CMAKE_BINARY_DIR}/python_pip_install)
+  set_tests_properties(python_pip_install PROPERTIES LABELS install TIMEOUT 600 PASS_REGULAR_EXPRESSION "python_pip_install: ok")
+endif()
+
 # The Python module raises where the CLI exits non-zero (issue 16, part 5): clump2d.run() on a
 # scene that blows up raises clump2d.NumericalError, a bad scene clump2d.InputError.
 if(TARGET clump2d_py)

@@ -13,6 +13,7 @@
 //   static std::vector<HistorySlot> history_slots();
 //   explicit Kernel(const ParamValues&);
 //   double kn() const, ks() const;                stiffness of the servo's estimate and of dt (N/m^2)
+//   void setup(const Scene&);                     optional: what kn() and ks() need of the scene
 //   struct Step;  Step prepare(const Scene&) const;    constants of this step (dt, friction in force)
 //   template <class F> void dispatch(F&& f) const;     calls f(variant) with a tag type of the pass
 //                                                      variant this step (e.g. cohesive or not)
@@ -65,6 +66,8 @@ class ContactLaw final : public Engine {
   }
 
   void setup(Scene& scene) override {
+    // A kernel whose stiffness depends on the scene (a nonlinear law's reference stiffness) reads it here.
+    if constexpr (requires { kernel_.setup(scene); }) kernel_.setup(scene);
     scene.stiffness.kn = std::max(scene.stiffness.kn, kernel_.kn());
     scene.stiffness.ks = std::max(scene.stiffness.ks, kernel_.ks());
     // A contact_dashpot listed directly after the law sees the same grains (no engine in between

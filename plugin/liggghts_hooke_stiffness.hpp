@@ -99,21 +99,27 @@ struct LiggghtsHookeStiffnessKernel {
 
 using LiggghtsHookeStiffness = ContactLaw<LiggghtsHookeStiffnessKernel>;
 
-CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu,
-                                                   double dt, double* h) const {
+namespace detail {
+// One LIGGGHTS contact in its order: the normal model's force Fn = kn overlap - gamma vn (limitForce:
+// never attractive), then the tangential history model (s += vt dt, projected onto the tangent
+// plane; Ft = -kt s, truncated at mu |Fn|). kn, kt: this contact's stiffness (N/m per m), gamma its
+// normal dashpot (N s/m per m), normal_elastic the normal spring's energy (J/m); h: the spring
+// displacement (m), updated in place. Shared by the hooke/stiffness and hertz normal models.
+CLUMP2D_HOT_INLINE ContactForce liggghts_contact(Vec2 n, double overlap, Vec2 v_rel, double kn, double kt, double gamma,
+                                                 bool limit_force, double mu, double dt, double normal_elastic, double* h) {
   ContactForce r;
   const double vn = dot(v_rel, n);
   const Vec2 vt = v_rel - vn * n;
-  const double fn_contact = kn_ * overlap;
-  double fn = fn_contact - gamma_n_ * m_eff * vn;
-  if (limit_force_ && fn < 0.0) fn = 0.0;
+  const double fn_contact = kn * overlap;
+  double fn = fn_contact - gamma * vn;
+  if (limit_force && fn < 0.0) fn = 0.0;
 
   Vec2 shear{h[0], h[1]};
   shear = shear + dt * vt;
   shear = shear - dot(shear, n) * n;
   const double shrmag = norm(shear);
-  Vec2 ft = -kt_ * shear;
-  const double ft_shear = kt_ * shrmag;
+  Vec2 ft = -kt * shear;
+  const double ft_shear = kt * shrmag;
   const double ft_friction = mu * std::fabs(fn);
   if (ft_shear > ft_friction) {
     if (shrmag != 0.0) {
@@ -121,8 +127,8 @@ CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, do
       // Work of the force carried over the slip this step, limit * (|Ft_trial| - limit) / kt (as
       // linear_spring): the trial-spring energy difference would also count the kt (vt dt)^2 / 2
       // that was never work.
-      r.dissipated = ft_friction * (ft_shear - ft_friction) / kt_;
-      shear = (-1.0 / kt_) * ft;
+      r.dissipated = ft_friction * (ft_shear - ft_friction) / kt;
+      shear = (-1.0 / kt) * ft;
     } else {
       ft = {0.0, 0.0};
     }
@@ -133,10 +139,17 @@ CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, do
   r.normal_force = fn;
   r.shear_force = dot(ft, Vec2{-n.y, n.x});
   r.dashpot_fn = fn;
-  r.elastic = 0.5 * kn_ * overlap * overlap + 0.5 * kt_ * dot(shear, shear);
+  r.elastic = normal_elastic + 0.5 * kt * dot(shear, shear);
   // The normal dashpot's work, the limitForce clip included.
   r.damped = -(fn - fn_contact) * vn * dt;
   return r;
+}
+}  // namespace detail
+
+CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu,
+                                                   double dt, double* h) const {
+  return detail::liggghts_contact(n, overlap, v_rel, kn_, kt_, gamma_n_ * m_eff, limit_force_, mu, dt,
+                                  0.5 * kn_ * overlap * overlap, h);
 }
 
 }  // namespace clump2d

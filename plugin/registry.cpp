@@ -7,7 +7,9 @@
 #include "plugin/critical_timestep.hpp"
 #include "plugin/global_damping.hpp"
 #include "plugin/gravity.hpp"
+#include "plugin/hertz_mindlin.hpp"
 #include "plugin/leapfrog.hpp"
+#include "plugin/liggghts_hertz.hpp"
 #include "plugin/liggghts_hooke_stiffness.hpp"
 #include "plugin/linear_spring.hpp"
 #include "plugin/local_damping.hpp"
@@ -30,6 +32,12 @@ const std::vector<EngineInfo>& effect_rows() {
        "LIGGGHTS' hooke/stiffness + tangential history term by term (m_eff dashpot, projected shear displacement)",
        "YADE none; LIGGGHTS pair gran model hooke/stiffness tangential history limitForce on",
        &LiggghtsHookeStiffness::param_specs, &make_engine<LiggghtsHookeStiffness>},
+      {"hertz_mindlin", "law", "Hertz normal force, Mindlin tangential stiffness, Coulomb (elements as spheres in a slab)",
+       "YADE Ip2_FrictMat_FrictMat_MindlinPhys + Law2_ScGeom_MindlinPhys_Mindlin; LIGGGHTS gran model hertz "
+       "(other shear stiffness)", &HertzMindlin::param_specs, &make_engine<HertzMindlin>},
+      {"liggghts_hertz", "law", "LIGGGHTS' hertz + tangential history term by term (restitution dashpot, projected shear)",
+       "YADE none (hertz_mindlin is YADE's); LIGGGHTS pair gran model hertz tangential history limitForce on",
+       &LiggghtsHertz::param_specs, &make_engine<LiggghtsHertz>},
       {"contact_dashpot", "damping", "normal and tangential viscous dashpots, fraction of critical",
        "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs,
        &make_engine<ContactDashpot>},

@@ -17,7 +17,8 @@ set_tests_properties(cli_unknown_engine_fails PROPERTIES LABELS cli WILL_FAIL TR
 # cases, so the tolerance separates the law variants. Needs yade and the Python module.
 find_program(CLUMP2D_YADE_EXECUTABLE yade)
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
-  foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped dimer_global_damping)
+  foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped dimer_global_damping hertz_oblique_disc
+               hertz_dimer_rebound)
     add_test(NAME yade_particle_${case}
              COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_particles.py --tol 1e-4
                      --out ${CMAKE_BINARY_DIR}/yade_particles ${CMAKE_SOURCE_DIR}/validation/yade/cases/${case}.toml)

@@ -1,5 +1,6 @@
 // Particle-level cross-check against LIGGGHTS 3.8 (label liggghts): the same scene, law
-// (liggghts_hooke_stiffness vs pair gran hooke/stiffness tangential history) and dt, run natively in
+// (liggghts_hooke_stiffness vs pair gran hooke/stiffness tangential history; liggghts_hertz vs gran
+// model hertz tangential history) and dt, run natively in
 // process and in LIGGGHTS through validation/liggghts/run_case.py (2-D fix rigid, setup a).
 //
 // What is compared and why it can be compared tightly:
@@ -172,3 +173,8 @@ TEST_F(LiggghtsParticles, ObliqueImpactWithFriction) { expect_agreement(compare_
 TEST_F(LiggghtsParticles, DimerClumpImpact) { expect_agreement(compare_case("dimer_impact")); }
 
 TEST_F(LiggghtsParticles, DiscOnBlockedClump) { expect_agreement(compare_case("disc_on_fixed_clump")); }
+
+// liggghts_hertz against pair gran model hertz tangential history (restitution dashpot).
+TEST_F(LiggghtsParticles, HertzObliqueImpactWithFriction) { expect_agreement(compare_case("hertz_oblique_disc")); }
+
+TEST_F(LiggghtsParticles, HertzDimerClumpImpact) { expect_agreement(compare_case("hertz_dimer_impact")); }

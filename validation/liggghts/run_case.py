@@ -70,6 +70,26 @@ def export_scene(clump2d: str, scene: Path, from_state: str | None, out: Path) -
 # Engine mapping
 # --------------------------------------------------------------------------------------------
 
+def law_lines(law: dict) -> list:
+    """The pair style and its properties: hooke/stiffness (kn, kt, gamman given) or hertz (moduli and
+    restitution given), tangential history, no tangential damping."""
+    if law.get("model") == "hertz":
+        # hard_particles: LIGGGHTS refuses youngsModulus > 1e9 Pa in SI units without it
+        return ["hard_particles yes",
+                "fix ym all property/global youngsModulus peratomtype %.17g" % law["young"],
+                "fix pr all property/global poissonsRatio peratomtype %.17g" % law["poisson"],
+                "fix er all property/global coefficientRestitution peratomtypepair 1 %.17g" % law["restitution"],
+                "fix mu all property/global coefficientFriction peratomtypepair 1 %.17g" % law["mu"],
+                "pair_style gran model hertz tangential history limitForce on tangential_damping off"]
+    return ["fix kn all property/global kn peratomtypepair 1 %.17g" % law["kn"],
+            "fix kt all property/global kt peratomtypepair 1 %.17g" % law["kt"],
+            "fix gn all property/global gamman peratomtypepair 1 %.17g" % law["gamma_n"],
+            "fix gt all property/global gammat peratomtypepair 1 0",
+            "fix mu all property/global coefficientFriction peratomtypepair 1 %.17g" % law["mu"],
+            "pair_style gran model hooke/stiffness tangential history limitForce %s tangential_damping off" %
+            ("on" if law["limit_force"] else "off")]
+
+
 def map_engines(ex: dict, approximate: bool) -> dict:
     """Reads the native engine list into the LIGGGHTS settings; refuses what has no counterpart."""
     m = {"law": None, "skin": None, "protocol": None, "notes": []}
@@ -84,6 +104,13 @@ def map_engines(ex: dict, approximate: bool) -> dict:
                                    "(fix deform remap x leaves the affine field out of contact velocities)")
             m["law"] = {"kn": p["kn"], "kt": p["kt"], "gamma_n": p["gamma_n"], "mu": p["mu"],
                         "wall_mu": p.get("wall_mu", p["mu"]), "limit_force": bool(p["limit_force"])}
+        elif t == "liggghts_hertz":
+            if p.get("affine_velocity", 0) and ex["cell"]["periodic"]:
+                raise MappingError("liggghts_hertz affine_velocity = true has no LIGGGHTS counterpart")
+            # Forces per unit thickness of a slab t: LIGGGHTS' with youngsModulus Y / t (plugin/liggghts_hertz.hpp).
+            m["law"] = {"model": "hertz", "young": p["young"] / ex["thickness"], "poisson": p["poisson"],
+                        "restitution": p["restitution"], "mu": p["mu"], "wall_mu": p.get("wall_mu", p["mu"]),
+                        "limit_force": True}
         elif t == "linear_spring":
             if not approximate:
                 raise MappingError("linear_spring is not hooke/stiffness term by term (scalar shear force carried by "
@@ -105,7 +132,7 @@ def map_engines(ex: dict, approximate: bool) -> dict:
             raise MappingError("engine %s has no LIGGGHTS counterpart in this generator (validation/README.md "
                                "lists the mappings)" % t)
     if m["law"] is None:
-        raise MappingError("the scene lists no contact law LIGGGHTS can run (liggghts_hooke_stiffness)")
+        raise MappingError("the scene lists no contact law LIGGGHTS can run (liggghts_hooke_stiffness, liggghts_hertz)")
     if m["protocol"] is not None and "shear_mu" in m["protocol_given"]:
         # The shear stage's friction (the only stage mapped) is the pair style's coefficientFriction.
         m["notes"].append("biaxial_protocol shear_mu = %g used as coefficientFriction (the law's mu is %g)" % (
@@ -245,13 +272,7 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         "boundary %s" % bnd, "newton off", "communicate single vel yes",
         "read_data data.clumps",
         "neighbor %.17g bin" % m["skin"], "neigh_modify delay 0 exclude molecule all",
-        "fix kn all property/global kn peratomtypepair 1 %.17g" % law["kn"],
-        "fix kt all property/global kt peratomtypepair 1 %.17g" % law["kt"],
-        "fix gn all property/global gamman peratomtypepair 1 %.17g" % law["gamma_n"],
-        "fix gt all property/global gammat peratomtypepair 1 0",
-        "fix mu all property/global coefficientFriction peratomtypepair 1 %.17g" % law["mu"],
-        "pair_style gran model hooke/stiffness tangential history limitForce %s tangential_damping off" %
-        ("on" if law["limit_force"] else "off"),
+    ] + law_lines(law) + [
         "pair_coeff * *",
         "timestep %.17g" % ex["dt"],
         "fix integ all rigid molecule infile rigid.infile force * on on off torque * off off on %s" %
@@ -270,6 +291,9 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
     ]
     proto = m["protocol"]
     layout = {"atom_of_grain": atom_of_grain, "periodic": periodic, "steps": steps, "box": box}
+    if proto is not None and law.get("model") == "hertz":
+        raise MappingError("the biaxial servo mapping sizes its steps on constant kn, kt: liggghts_hertz is mapped "
+                           "for particle-level scenes only")
     if proto is not None:
         if not periodic or proto["boundary"] != "periodic":
             raise MappingError("setup a maps the periodic biaxial protocol; a wall box is setup b")

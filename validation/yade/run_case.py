@@ -20,8 +20,9 @@
 #   clump mass = rho A t, inertia (I, I, I) with I = rho J t (J polar moment of the disc union);
 #   member densities chosen so that YADE's sphere-mass centroid (the clump's reference point) is the
 #   disc-union centroid; Ip2_FrictMat_FrictMat_FrictPhys(kn = kn t, ks = ks t), frictionAngle =
-#   atan(mu); Law2_ScGeom_FrictPhys_CundallStrack; Ig2_Sphere_Sphere_ScGeom with the law's
-#   avoid_granular_ratcheting; NewtonIntegrator(damping = lambda, gravity); the same dt.
+#   atan(mu); Law2_ScGeom_FrictPhys_CundallStrack (hertz_mindlin: FrictMat(young, poisson),
+#   Ip2_FrictMat_FrictMat_MindlinPhys, Law2_ScGeom_MindlinPhys_Mindlin(preventGranularRatcheting));
+#   Ig2_Sphere_Sphere_ScGeom with the law's avoid_granular_ratcheting; NewtonIntegrator(damping = lambda, gravity); the same dt.
 #   Stress: -utils.getStress() (YADE: tension positive), equal to the 2-D stress since forces and
 #   volume both scale with t. Per-unit-thickness outputs (energies) are YADE's values / t.
 import sys
@@ -191,7 +192,7 @@ class YadeCase:
                 self.mapping["omitted"].append(typ)
                 self.mapping["notes"].append("%s left out (--omit): not simulated in YADE" % typ)
                 continue
-            if typ in ("yade_cundall_strack", "linear_spring"):
+            if typ in ("yade_cundall_strack", "linear_spring", "hertz_mindlin"):
                 if self.law is not None:
                     raise SystemExit("run_case.py: only one contact law can be mapped")
                 self.law = (typ, prm)
@@ -232,7 +233,7 @@ class YadeCase:
                     sys.exit(2)
             else:
                 raise SystemExit("run_case.py: engine '%s' has no YADE mapping (mapped: verlet_collider, "
-                                 "yade_cundall_strack, linear_spring, local_damping, global_damping, gravity, leapfrog, "
+                                 "yade_cundall_strack, linear_spring, hertz_mindlin, local_damping, global_damping, gravity, leapfrog, "
                                  "critical_timestep, biaxial_protocol)" % typ)
         if self.law is None:
             raise SystemExit("run_case.py: the scene lists no contact law")
@@ -271,7 +272,10 @@ class YadeCase:
                 rho_i = w[k] * gr["mass"][g] * t / (4.0 / 3.0 * math.pi * r[k] ** 3)
                 key = round(rho_i, 6)
                 if key not in mats:
-                    mats[key] = O.materials.append(FrictMat(density=rho_i, frictionAngle=fric, young=1e9, poisson=0.5))
+                    # young/poisson matter to hertz_mindlin only (FrictPhys takes kn, ks as given)
+                    young, poisson = (float(prm["young"]), float(prm["poisson"])) if typ == "hertz_mindlin" else (1e9, 0.5)
+                    mats[key] = O.materials.append(FrictMat(density=rho_i, frictionAngle=fric, young=young,
+                                                            poisson=poisson))
                 spheres.append(utils.sphere((float(p[k, 0]), float(p[k, 1]), 0.0), float(r[k]), material=mats[key]))
             if ne == 1:
                 bid = O.bodies.append(spheres[0])
@@ -307,12 +311,19 @@ class YadeCase:
         self.mapping["reference_point_offset_max_rel_radius"] = float(np.max(pos_err) / np.min(el["r"]))
         self.mapping["weights_residual_max_m"] = float(np.max(self.offsets))
 
-        kn, ks = float(prm["kn"]) * t, float(prm["ks"]) * t
-        agr = bool(prm.get("avoid_granular_ratcheting", 1.0)) if typ == "yade_cundall_strack" else False
-        self.mapping.update({"kn_yade_N_per_m": kn, "ks_yade_N_per_m": ks, "frictionAngle_rad": fric,
-                             "avoidGranularRatcheting": agr, "damping": self.damping})
-        self.ip2 = Ip2_FrictMat_FrictMat_FrictPhys(kn=kn, ks=ks)
-        self.law2 = Law2_ScGeom_FrictPhys_CundallStrack()
+        agr = bool(prm.get("avoid_granular_ratcheting", 1.0)) if typ != "linear_spring" else False
+        self.mapping.update({"frictionAngle_rad": fric, "avoidGranularRatcheting": agr, "damping": self.damping})
+        if typ == "hertz_mindlin":
+            # Spheres of the elements' radii in the slab of thickness t: YADE's forces are t times the
+            # native per-unit-thickness ones, on t times the masses (plugin/hertz_mindlin.hpp).
+            self.mapping.update({"young_Pa": float(prm["young"]), "poisson": float(prm["poisson"])})
+            self.ip2 = Ip2_FrictMat_FrictMat_MindlinPhys()
+            self.law2 = Law2_ScGeom_MindlinPhys_Mindlin(preventGranularRatcheting=agr)
+        else:
+            kn, ks = float(prm["kn"]) * t, float(prm["ks"]) * t
+            self.mapping.update({"kn_yade_N_per_m": kn, "ks_yade_N_per_m": ks})
+            self.ip2 = Ip2_FrictMat_FrictMat_FrictPhys(kn=kn, ks=ks)
+            self.law2 = Law2_ScGeom_FrictPhys_CundallStrack()
         engines = [
             ForceResetter(),
             InsertionSortCollider([Bo1_Sphere_Aabb()]),

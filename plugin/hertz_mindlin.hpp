@@ -1,0 +1,172 @@
+// hertz_mindlin: Hertz normal force and Mindlin's (no-slip) tangential stiffness between the
+// elements taken as spheres, term by term YADE's Ip2_FrictMat_FrictMat_MindlinPhys +
+// Law2_ScGeom_MindlinPhys_Mindlin (YADE 2023.02a, pkg/dem/HertzMindlin.cpp; no damping, no
+// adhesion, no moments), so that validation/yade cross-checks it. LIGGGHTS: gran model hertz
+// tangential history differs in its shear stiffness (8 G* sqrt(R* delta)) and its shear history
+// (a displacement, projected, not rotated).
+//
+// The 2-D slab: each element is a sphere of its radius in a slab of thickness t ([scene]
+// thickness), one per element, and the force per unit thickness is the sphere contact's force
+// divided by t (N/m). YADE's slab of the same t gives t times these forces on t times these masses:
+// the same motion.
+//
+// Per element pair (a < b; YADE's body 1 = a; the one material of the law):
+//   moduli      E* = E / (2 (1 - nu^2)) (YADE: Ea Eb / ((1 - Va^2) Eb + (1 - Vb^2) Ea)),
+//               G = E / (2 (1 + nu)), R = r_a r_b / (r_a + r_b)
+//   normal      Fn = kno delta^(3/2) / t, kno = 4/3 E* sqrt(R)  (never attractive)
+//   shear       ks = kso sqrt(delta) / t, kso = 2 sqrt(4 R) G / (2 - nu); the shear-force vector S
+//               (history: shear_x, shear_y, the force on b, and the last normal) turned with the
+//               normal as ScGeom::rotate, then S -= ks dt v_t with YADE's incident velocity
+//               (preventGranularRatcheting: as yade_cundall_strack's avoid_granular_ratcheting)
+//   Coulomb     |S| <= mu Fn by rescaling the vector
+//   force       Fn n + S on b at the contact point (r - delta/2 from each centre), the opposite on a
+// Walls: the same law with a fixed normal and R = r / 2 (YADE takes both radii from the sphere
+// when the other body has none: refR1 <= 0); not cross-checked against YADE.
+// Energy: elastic 2/5 kno delta^(5/2) / t + |S|^2 / (2 ks). The shear part is exact for a
+// constant overlap only (ks changes with delta, as in YADE's incremental shear); the slip work is
+// YADE's (force carried x slip).
+// Timestep and servo: the stiffness they read (kn(), ks()) is the tangent one, 3/2 kno sqrt(delta)
+// / t and ks, of the largest elements at delta = reference_overlap x their radius.
+#pragma once
+
+#include <cmath>
+#include <type_traits>
+#include <vector>
+
+#include "core/params.hpp"
+#include "plugin/contact_law.hpp"
+#include "plugin/yade_cundall_strack.hpp"
+
+namespace clump2d {
+
+struct HertzMindlinKernel {
+  static constexpr const char* kType = "hertz_mindlin";
+  static constexpr bool kTouchAtContact = true;  // YADE: d^2 <= (r_a + r_b)^2
+  static constexpr bool kFusesDashpot = false;
+  static std::vector<ParamSpec> param_specs();
+  // The shear-force vector on b (N/m) and the normal of the last evaluation, as yade_cundall_strack.
+  static std::vector<HistorySlot> history_slots() { return YadeCundallStrackKernel::history_slots(); }
+  explicit HertzMindlinKernel(const ParamValues& p);
+  // The reference stiffness for the timestep and the servo needs the largest element (setup).
+  void setup(const Scene& scene);
+  double kn() const { return kn_ref_; }
+  double ks() const { return ks_ref_; }
+
+  struct Step {
+    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
+    double inv_thickness;    // 1/m: sphere forces (N) to forces per unit thickness (N/m)
+  };
+  Step prepare(const Scene& scene) const;
+  double slip_limit(const Step& step, double fn, bool wall) const {
+    return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
+  }
+  template <class F>
+  void dispatch(F&& f) const {
+    f(std::false_type{});
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
+    return !(d2 > reach2);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
+    return !(distance > radius);
+  }
+  // A contact that ends loses its history (YADE erases the interaction); at delta = 0 no energy.
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    h[0] = h[1] = 0.0;
+    return 0.0;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;
+  template <class V>
+  CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair& p, double* h) const;
+
+ private:
+  // Normal force and shear stiffness of one contact of equivalent radius R at overlap delta, per
+  // unit thickness, and the elastic energy of its normal spring.
+  struct Hertz {
+    double fn, ks, normal_energy;
+  };
+  CLUMP2D_HOT_INLINE Hertz hertz(double R, double delta, double inv_t) const {
+    const double sqrt_r = std::sqrt(R), sqrt_d = std::sqrt(delta);
+    const double kno = (4.0 / 3.0) * e_star_ * sqrt_r;
+    const double kso = 2.0 * (2.0 * sqrt_r) * g_ / (2.0 - nu_);  // YADE: 2 sqrt(4 R) G / (2 - V)
+    const double fn = kno * delta * sqrt_d;                      // kno delta^1.5
+    return {fn * inv_t, kso * sqrt_d * inv_t, 0.4 * fn * delta * inv_t};
+  }
+  CLUMP2D_HOT_INLINE ContactForce finish(const Hertz& hz, Vec2 shear, double mu, Vec2 n, Vec2 t, double* h) const;
+
+  double e_star_, g_, nu_, mu_, wall_mu_, reference_overlap_;
+  bool avoid_ratcheting_;
+  double kn_ref_ = 0.0, ks_ref_ = 0.0;
+};
+
+using HertzMindlin = ContactLaw<HertzMindlinKernel>;
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::pair(V, const Step& step, const Scene& scene, const PairFrame& f,
+                                                         const PairKey& key, double* h) const {
+  const auto& el = scene.elements;
+  const auto& gr = scene.grains;
+  const auto& radius = el.radius;
+  Vec2 shear{h[0], h[1]};
+  if (!key.touching) {
+    shear = {0.0, 0.0};
+  } else {
+    // ScGeom::rotate, as yade_cundall_strack.
+    const double s = h[2] * f.n.y - h[3] * f.n.x;
+    shear = {shear.x - s * shear.y, shear.y + s * shear.x};
+  }
+  Vec2 v_rel;
+  if (avoid_ratcheting_) {
+    // ScGeom::getIncidentVel with preventGranularRatcheting: element-centre velocities scaled
+    // by (r_a + r_b) / d, minus the spins' contribution at the radii.
+    const int ga = f.grain_a, gb = f.grain_b;
+    const Vec2 oa{el.wx[key.a] - gr.x[ga], el.wy[key.a] - gr.y[ga]};
+    const Vec2 ob{el.wx[key.b] - gr.x[gb], el.wy[key.b] - gr.y[gb]};
+    const Vec2 va = Vec2{gr.vx[ga], gr.vy[ga]} + spin_cross(gr.omega[ga], oa);
+    const Vec2 vb = Vec2{gr.vx[gb], gr.vy[gb]} + spin_cross(gr.omega[gb], ob);
+    Vec2 dv = vb - va;
+    if (scene.cell.periodic) dv = dv + scene.cell.velocity_gradient * f.branch;
+    const double alpha = (radius[key.a] + radius[key.b]) / f.distance;
+    v_rel = alpha * dv - (gr.omega[gb] * radius[key.b] + gr.omega[ga] * radius[key.a]) * f.t;
+  } else {
+    v_rel = f.v_rel;
+  }
+  const double ra = radius[key.a], rb = radius[key.b];
+  const Hertz hz = hertz(ra * rb / (ra + rb), std::max(f.overlap, 0.0), step.inv_thickness);
+  const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
+  shear = shear - (hz.ks * step.dt) * vt;
+  h[2] = f.n.x;
+  h[3] = f.n.y;
+  return finish(hz, shear, step.mu, f.n, f.t, h);
+}
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::wall(V, const Step& step, const Scene& scene, const WallFrame& f,
+                                                         const WallPair& p, double* h) const {
+  Vec2 shear = p.touching ? Vec2{h[0], h[1]} : Vec2{0.0, 0.0};
+  const Hertz hz = hertz(0.5 * scene.elements.radius[p.element], std::max(f.overlap, 0.0), step.inv_thickness);
+  const Vec2 vt = f.v_rel - dot(f.v_rel, f.n) * f.n;
+  shear = shear - (hz.ks * step.dt) * vt;
+  return finish(hz, shear, step.wall_mu, f.n, f.t, h);
+}
+
+CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::finish(const Hertz& hz, Vec2 shear, double mu, Vec2 n, Vec2 t,
+                                                           double* h) const {
+  ContactForce r;
+  // At delta = 0 the shear stiffness is 0: no slip work can be booked as force x slip / ks.
+  r.dissipated = hz.ks > 0.0 ? detail::coulomb_rescale(shear, mu * hz.fn, hz.ks) : 0.0;
+  if (!(hz.ks > 0.0)) shear = {0.0, 0.0};
+  h[0] = shear.x;
+  h[1] = shear.y;
+  r.normal_force = hz.fn;
+  r.shear_force = dot(shear, t);
+  r.elastic = hz.normal_energy + (hz.ks > 0.0 ? 0.5 * dot(shear, shear) / hz.ks : 0.0);
+  r.force = hz.fn * n + shear;
+  return r;
+}
+
+}  // namespace clump2d

@@ -13,6 +13,7 @@
 #include "plugin/liggghts_hooke_stiffness.hpp"
 #include "plugin/linear_spring.hpp"
 #include "plugin/local_damping.hpp"
+#include "plugin/rolling_resistance.hpp"
 #include "plugin/verlet_collider.hpp"
 #include "plugin/yade_cundall_strack.hpp"
 
@@ -38,6 +39,9 @@ const std::vector<EngineInfo>& effect_rows() {
       {"liggghts_hertz", "law", "LIGGGHTS' hertz + tangential history term by term (restitution dashpot, projected shear)",
        "YADE none (hertz_mindlin is YADE's); LIGGGHTS pair gran model hertz tangential history limitForce on",
        &LiggghtsHertz::param_specs, &make_engine<LiggghtsHertz>},
+      {"rolling_resistance", "moment", "rolling moment at every contact, spring and cap mu_r R |Fn|; composes with any law",
+       "YADE none (Mindlin's includeMoment differs); LIGGGHTS rolling_friction epsd2", &RollingResistance::param_specs,
+       &make_engine<RollingResistance>},
       {"contact_dashpot", "damping", "normal and tangential viscous dashpots, fraction of critical",
        "YADE ViscElPhys cn/cs; LIGGGHTS hooke damping term", &ContactDashpot::param_specs,
        &make_engine<ContactDashpot>},

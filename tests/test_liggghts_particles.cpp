@@ -178,3 +178,8 @@ TEST_F(LiggghtsParticles, DiscOnBlockedClump) { expect_agreement(compare_case("d
 TEST_F(LiggghtsParticles, HertzObliqueImpactWithFriction) { expect_agreement(compare_case("hertz_oblique_disc")); }
 
 TEST_F(LiggghtsParticles, HertzDimerClumpImpact) { expect_agreement(compare_case("hertz_dimer_impact")); }
+
+// rolling_resistance against rolling_friction epsd2 (with hooke/stiffness).
+TEST_F(LiggghtsParticles, RollingResistanceObliqueImpact) { expect_agreement(compare_case("rolling_oblique_disc")); }
+
+TEST_F(LiggghtsParticles, RollingResistanceDimerClumpImpact) { expect_agreement(compare_case("rolling_dimer_impact")); }

@@ -245,13 +245,15 @@ void check_engine_list(const Scene& s, const std::string& file, bool dt_given) {
     }
     if (e.type == "contact_dashpot" && !law)
       throw InputError(file, key(e), "contact_dashpot damps the contacts of a law listed before it; none is");
+    if (e.category == "moment" && !law)
+      throw InputError(file, key(e), at(e) + " adds moments at the contacts of a law listed before it; none is");
     if (e.category == "collider") collider = &e;
     if (e.category == "timestep") timestepper = &e;
     if (e.category == "integrator") {
       ++integrators;
       integrator = &e;
     }
-    if ((e.category == "law" || e.category == "damping" || e.category == "field") && integrator)
+    if ((e.category == "law" || e.category == "moment" || e.category == "damping" || e.category == "field") && integrator)
       throw InputError(file, key(e), at(e) + " is listed after the integrator " + at(*integrator) +
                                          ": forces are reset at the start of every step, so forces added after the "
                                          "integration never act; list it before the integrator");

@@ -72,7 +72,16 @@ def export_scene(clump2d: str, scene: Path, from_state: str | None, out: Path) -
 
 def law_lines(law: dict) -> list:
     """The pair style and its properties: hooke/stiffness (kn, kt, gamman given) or hertz (moduli and
-    restitution given), tangential history, no tangential damping."""
+    restitution given), tangential history, no tangential damping; rolling_friction epsd2 with
+    rolling_resistance."""
+    lines = law_model_lines(law)
+    if law.get("mu_r") is not None:
+        lines.insert(-1, "fix rf all property/global coefficientRollingFriction peratomtypepair 1 %.17g" % law["mu_r"])
+        lines[-1] = lines[-1].replace(" tangential history ", " tangential history rolling_friction epsd2 ")
+    return lines
+
+
+def law_model_lines(law: dict) -> list:
     if law.get("model") == "hertz":
         # hard_particles: LIGGGHTS refuses youngsModulus > 1e9 Pa in SI units without it
         return ["hard_particles yes",
@@ -119,6 +128,11 @@ def map_engines(ex: dict, approximate: bool) -> dict:
             m["law"] = {"kn": p["kn"], "kt": p["ks"], "gamma_n": 0.0, "mu": p["mu"],
                         "wall_mu": p.get("wall_mu", p["mu"]), "limit_force": True}
             m["notes"].append("linear_spring mapped approximately onto hooke/stiffness tangential history")
+        elif t == "rolling_resistance":
+            if p["kr_factor"] != 1.0:
+                raise MappingError("rolling_resistance kr_factor = %g: LIGGGHTS' epsd2 has kr = kt R^2 (kr_factor = 1)"
+                                   % p["kr_factor"])
+            m["mu_r"] = p["mu_r"]
         elif t == "leapfrog":
             pass  # fix rigid: velocity Verlet, the same positions as leapfrog (see README)
         elif t == "critical_timestep":
@@ -131,6 +145,8 @@ def map_engines(ex: dict, approximate: bool) -> dict:
         else:
             raise MappingError("engine %s has no LIGGGHTS counterpart in this generator (validation/README.md "
                                "lists the mappings)" % t)
+    if m["law"] is not None and "mu_r" in m:
+        m["law"]["mu_r"] = m["mu_r"]
     if m["law"] is None:
         raise MappingError("the scene lists no contact law LIGGGHTS can run (liggghts_hooke_stiffness, liggghts_hertz)")
     if m["protocol"] is not None and "shear_mu" in m["protocol_given"]:

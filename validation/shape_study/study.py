@@ -50,6 +50,7 @@ BASE = {
     "mu": 0.5,
     "shear_rate": 0.5,
     "strain": 0.20,
+    "rolling": 0.0,              # rolling_resistance mu_r (0: none); the discs' stand-in for shape
 }
 
 POINTS = {
@@ -70,6 +71,13 @@ POINTS = {
     "corners_densest": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.0)},
     "corners_literal": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (None, None, None)},
     "corners_n1000": {"decomposition": "corners", "min_radius": 0.015, "grains": 1000},
+    # Rolling resistance (rolling_resistance, LIGGGHTS epsd2: kr = ks R^2): can discs stand in for
+    # the clumps' shape? Run on the disc series.
+    "rolling_0": {"rolling": 0.0},      # the discs' zero point, run with the same template and binary
+    "rolling_0.05": {"rolling": 0.05},
+    "rolling_0.1": {"rolling": 0.1},
+    "rolling_0.2": {"rolling": 0.2},
+    "rolling_0.4": {"rolling": 0.4},
     # Outline angularity (the sharper library; corners decomposition keeps it).
     "sharp": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.01},
     "sharp_densest": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.01,
@@ -109,7 +117,7 @@ mu = {mu}
 type = "contact_dashpot"
 zeta_n = {zeta}
 zeta_t = {zeta}
-[[engine]]
+{rolling}[[engine]]
 type = "biaxial_protocol"
 boundary = "{boundary}"
 compact_rate = {compact_rate}
@@ -189,6 +197,7 @@ def scene_text(work, point, c, series, seed, clump2d):
     return RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, assembly="\n".join(lines), cell=cell,
                       mu=c["mu"], zeta=zeta, alpha=alpha, boundary=c["boundary"], compact_rate=c["compact_rate"],
                       sigma3=c["sigma3"], shear_rate=c["shear_rate"], strain=c["strain"], stage_mu="\n".join(mus),
+                      rolling=(f'[[engine]]\ntype = "rolling_resistance"\nmu_r = {c["rolling"]}\n' if c["rolling"] > 0 else ""),
                       # The fast compaction may unjam at zero strain rate; stage 3 closes the packing.
                       unjammed="allow_unjammed_equilibrium = true" if knows_unjammed(clump2d) else "")
 

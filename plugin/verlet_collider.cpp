@@ -144,21 +144,31 @@ void VerletCollider::wrap_grains(Scene& scene) {
   }
 }
 
+// A rebuild: wrap the grains into the cell, bin the elements into a cell list, list the candidate
+// pairs, carry the persisting pairs' records and histories over, list the element-wall
+// candidates, and keep the reference state of the Verlet test.
 void VerletCollider::rebuild(Scene& scene) {
   ++rebuilds_;
   wrap_grains(scene);
-  const auto& el = scene.elements;
-  const int n = static_cast<int>(el.size());
-  const double range = 2.0 * max_radius_ + skin_;  // largest centre distance that can make a pair
+  const CellGrid grid = plan_grid(scene);
+  bin_elements(scene, grid);
+  find_pairs(scene, grid);
+  carry_pair_history(scene);
+  find_wall_pairs(scene);
+  take_reference(scene);
+  scene.pairs_valid = true;
+}
 
+VerletCollider::CellGrid VerletCollider::plan_grid(const Scene& scene) const {
   // Cell list. Periodic: cells tile the unit square of reduced coordinates, with at least 3 per
   // direction so each neighbour cell is visited once and each pair has a unique image. Open
   // domain: cells tile the bounding box of the elements.
-  int nx = 1, ny = 1;
-  Mat2 to_reduced = Mat2::identity();
-  Vec2 origin{0.0, 0.0};
-  const bool periodic = scene.cell.periodic;
-  if (periodic) {
+  CellGrid g;
+  g.periodic = scene.cell.periodic;
+  const auto& el = scene.elements;
+  const int n = static_cast<int>(el.size());
+  const double range = 2.0 * max_radius_ + skin_;  // largest centre distance that can make a pair
+  if (g.periodic) {
     const Mat2& h = scene.cell.h;
     const double area = std::fabs(h.det());
     const double width_x = area / std::hypot(h.xy, h.yy);  // distance between the edges along column 1
@@ -175,12 +185,12 @@ void VerletCollider::rebuild(Scene& scene) {
       fx = std::min(fx, max_cells / 3.0);
       fy = std::min(fy, max_cells / 3.0);
     }
-    nx = fx >= 3.0 ? static_cast<int>(fx) : 0;
-    ny = fy >= 3.0 ? static_cast<int>(fy) : 0;
-    if (nx < 3 || ny < 3)
+    g.nx = fx >= 3.0 ? static_cast<int>(fx) : 0;
+    g.ny = fy >= 3.0 ? static_cast<int>(fy) : 0;
+    if (g.nx < 3 || g.ny < 3)
       throw std::runtime_error("periodic cell too small for the largest element: each cell width must exceed 3 x (2 r_max + skin) = " +
                                std::to_string(3 * range) + " m");
-    to_reduced = h.inverse();
+    g.to_reduced = h.inverse();
   } else if (n > 0) {
     double x0 = el.wx[0], x1 = x0, y0 = el.wy[0], y1 = y0;
     for (int e = 0; e < n; ++e) {
@@ -189,16 +199,26 @@ void VerletCollider::rebuild(Scene& scene) {
       y0 = std::min(y0, el.wy[e]);
       y1 = std::max(y1, el.wy[e]);
     }
-    origin = {x0, y0};
+    g.origin = {x0, y0};
     // Cap the grid at ~4 cells per element so a few far-flung elements cannot blow up memory.
     const double cap = std::sqrt(4.0 * n + 16.0);
     // floor(span / range) cells, not one more: a cell must be at least `range` wide, else the 3x3
     // neighbourhood misses pairs two cells apart that are still within range.
-    nx = static_cast<int>(std::clamp((x1 - x0) / range, 1.0, std::floor(cap)));
-    ny = static_cast<int>(std::clamp((y1 - y0) / range, 1.0, std::floor(cap)));
-    const double sx = (x1 - x0) / nx + 1e-300, sy = (y1 - y0) / ny + 1e-300;
-    to_reduced = {1.0 / (sx * nx) * (x1 > x0 ? 1.0 : 0.0), 0.0, 0.0, 1.0 / (sy * ny) * (y1 > y0 ? 1.0 : 0.0)};
+    g.nx = static_cast<int>(std::clamp((x1 - x0) / range, 1.0, std::floor(cap)));
+    g.ny = static_cast<int>(std::clamp((y1 - y0) / range, 1.0, std::floor(cap)));
+    const double sx = (x1 - x0) / g.nx + 1e-300, sy = (y1 - y0) / g.ny + 1e-300;
+    g.to_reduced = {1.0 / (sx * g.nx) * (x1 > x0 ? 1.0 : 0.0), 0.0, 0.0, 1.0 / (sy * g.ny) * (y1 > y0 ? 1.0 : 0.0)};
   }
+  return g;
+}
+
+void VerletCollider::bin_elements(const Scene& scene, const CellGrid& grid) {
+  const auto& el = scene.elements;
+  const int n = static_cast<int>(el.size());
+  const int nx = grid.nx, ny = grid.ny;
+  const bool periodic = grid.periodic;
+  const Mat2& to_reduced = grid.to_reduced;
+  const Vec2 origin = grid.origin;
   const int ncells = nx * ny;
   // Bin the elements: cell of the wrapped position (periodic: reduced coordinates s, wrapped by
   // floor(s) cell vectors; open: clamped into the grid), then a counting sort by cell.
@@ -245,6 +265,11 @@ void VerletCollider::rebuild(Scene& scene) {
     }
   }
 
+}
+
+void VerletCollider::find_pairs(const Scene& scene, const CellGrid& grid) {
+  const int nx = grid.nx, ny = grid.ny;
+  const bool periodic = grid.periodic;
   // Candidate pairs: each cell against itself and four of its neighbours ((1,0), (-1,1), (0,1),
   // (1,1)), so every unordered pair of neighbouring cells is visited once; with at least 3 cells
   // a direction (periodic) the neighbours of a cell are distinct cells and the image of each pair
@@ -304,6 +329,9 @@ void VerletCollider::rebuild(Scene& scene) {
                                [](const ElementPair& l, const ElementPair& r) { return l.a == r.a && l.b == r.b; }),
                    new_pairs_.end());
 
+}
+
+void VerletCollider::carry_pair_history(Scene& scene) {
   // Carry the history of persisting pairs (the record's touching flag and forces, and the laws'
   // history row). The old list is in the collider's order (touching pairs first, then the others,
   // each part by (a, b)) or, after a state load or a renumbering, in (a, b) order alone: one merge
@@ -352,6 +380,12 @@ void VerletCollider::rebuild(Scene& scene) {
   }
   scene.sync_pair_keys();
 
+}
+
+void VerletCollider::find_wall_pairs(Scene& scene) {
+  const auto& el = scene.elements;
+  const int n = static_cast<int>(el.size());
+  const std::size_t stride = scene.history_layout.stride();
   // Element-wall candidates.
   new_wall_pairs_.clear();
   for (int w = 0; w < static_cast<int>(scene.walls.size()); ++w) {
@@ -384,6 +418,9 @@ void VerletCollider::rebuild(Scene& scene) {
   scene.wall_pair_history.swap(new_wall_history_);
   scene.wall_pairs.swap(new_wall_pairs_);
 
+}
+
+void VerletCollider::take_reference(const Scene& scene) {
   // Reference state for the next Verlet test (after the wrap: the grains' current positions).
   // Recomputed at each rebuild (O(elements), as the reference copy): a test or a restart may have
   // changed the grains since setup.
@@ -394,8 +431,7 @@ void VerletCollider::rebuild(Scene& scene) {
   ref_theta_.assign(gr.theta.begin(), gr.theta.end());
   ref_wall_points_.clear();
   for (const Wall& w : scene.walls) ref_wall_points_.push_back(w.point);
-  ref_h_inverse_ = periodic ? scene.cell.h.inverse() : Mat2::identity();
-  scene.pairs_valid = true;
+  ref_h_inverse_ = scene.cell.periodic ? scene.cell.h.inverse() : Mat2::identity();
 }
 
 }  // namespace clump2d

@@ -33,6 +33,21 @@ class VerletCollider final : public Engine {
   bool needs_rebuild(const Scene& scene) const;
   void compute_grain_reach(const Scene& scene);
   void wrap_grains(Scene& scene);
+  // The steps of rebuild(), in order. The cell list: nx x ny cells tiling the unit square of
+  // reduced coordinates (periodic) or the elements' bounding box (open), positions to reduced
+  // coordinates by to_reduced (x - origin).
+  struct CellGrid {
+    int nx = 1, ny = 1;
+    Mat2 to_reduced = Mat2::identity();
+    Vec2 origin{0.0, 0.0};
+    bool periodic = false;
+  };
+  CellGrid plan_grid(const Scene& scene) const;
+  void bin_elements(const Scene& scene, const CellGrid& grid);  // counting sort by cell (sorted_*)
+  void find_pairs(const Scene& scene, const CellGrid& grid);    // new_pairs_, in (a, b) order
+  void carry_pair_history(Scene& scene);                        // new_pairs_ -> scene.pairs, histories kept
+  void find_wall_pairs(Scene& scene);
+  void take_reference(const Scene& scene);                      // the Verlet test's reference state
 
   double skin_ = 0.0;      // m
   double skin_factor_ = 0.0;

@@ -10,7 +10,7 @@
 // floating-point operations in the same order, hence the same bits for 1, 2 or N threads.
 //
 // Cost: the serial half is ~10 additions per touching pair, against ~60-100 flops, a square root
-// and a division in the kernel, so two threads still gain ~1.6x on the pass (issue 8's figures).
+// and a division in the kernel, so a second thread still gains on the pass (docs/speed.md).
 #pragma once
 
 #include <algorithm>
@@ -238,7 +238,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   // Selects the part's next block that has an active pair (or to its end) and prefetches the
   // records of its active pairs. The second part's select so runs ahead through its inactive
   // candidates as one stream; selecting the two parts in step through the pair order instead was
-  // slower at 64k grains (law pass 16.4-17.3 against 15.0-15.2 ns per element, docs/speed.md).
+  // slower at 64k grains (docs/speed.md).
   const auto refill = [&](PairPartCursor& c) CLUMP2D_PAIR_KERNEL {
     c.count = c.taken = 0;
     while (c.count == 0 && c.next < c.end) {

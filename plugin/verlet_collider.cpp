@@ -16,10 +16,9 @@ std::vector<ParamSpec> VerletCollider::param_specs() {
   return {
       number("skin", "m", 0.0, 0.0, 1e9,
              "Verlet distance added to the contact range; 0 = skin_factor times the largest element radius"),
-      // 0.05: on 1000 dense high-angular clumps (9563 elements) the candidate list holds 7.7 pairs
-      // per element at 0.3, 2.8 at 0.1, 1.5 at 0.05, 0.7 at 0.02 (0.16 touch); the quasi-static
-      // shear step cost 49 / 23 / 17 / 13 ns per element-step, a fast compaction 7.7 / 3.8 / 3.2 /
-      // 3.6 s per 30k steps (rebuilds every few steps at 0.02). The list is exact at any skin.
+      // 0.05: a shorter list per step against more frequent rebuilds; on the dense clump
+      // assemblies the quasi-static shear is fastest near it and a fast compaction still rebuilds
+      // rarely (docs/speed.md has the ladder). The list is exact at any skin.
       number("skin_factor", "-", 0.05, 0.0, 10.0,
              "skin as a fraction of the largest element radius when skin = 0", true),
   };

@@ -4,8 +4,8 @@
 #pragma once
 
 // For the small functions of the pair passes' kernels (contact frame, dashpot, contribution): GCC
-// inlines them by its own measure, and a kernel grown by a few lines put four of them out of
-// line, a call per contact each (the 1000-grain law pass 87 -> 146 us).
+// inlines them by its own measure, and a kernel grown by a few lines put them out of line, a call
+// per contact each (docs/speed.md has the cost).
 #if defined(__GNUC__)
 #define CLUMP2D_HOT_INLINE inline __attribute__((always_inline))
 #else

@@ -22,12 +22,11 @@ bool openmp_available();
 // Loops over fewer items than this (elements for the per-grain and per-element loops, candidate
 // pairs for the pair passes) run on one thread whatever step_threads() says. The threshold changes
 // nothing in the results (every threaded loop gives the bits of the serial one), only the time.
-// Default 65536, measured (docs/speed.md, 2 threads on the 2-core VM, paper pipeline, high series):
-// two threads lose at 1000 grains (9.6k elements, 14.5k pairs: 32 vs 16 ns per element-step, wall;
-// the other core must fetch every grain and element line the first one wrote), break even at 4000
-// (38k elements, 58k pairs: 17.3 vs 17.2) and win from 16000 (153k, 233k: 16.9 vs 21.9; 64k grains
-// 36 vs 49). `CLUMP2D_MIN_PARALLEL_ITEMS` or set_min_parallel_items() change it: the determinism
-// tests lower it so that their 400-grain scenes run the threaded paths.
+// Default 65536: below it a second thread loses, because the other core must fetch every grain and
+// element line the first one wrote in the step before (measured break-even near 4000 grains:
+// docs/speed.md, "Measured with spatial grain order and the thread threshold").
+// `CLUMP2D_MIN_PARALLEL_ITEMS` or set_min_parallel_items() change it: the determinism tests lower
+// it so that their 400-grain scenes run the threaded paths.
 std::size_t min_parallel_items();
 void set_min_parallel_items(std::size_t n);
 

@@ -5,7 +5,7 @@
 // positions of element b and of both grains. With grains numbered as generated (random order) or as
 // tiled (copy by copy), b and the grains of a pair lie anywhere in the arrays: at 64k grains these
 // are 20 MB of element and 7 MB of grain data, every gather a cache miss, and the cost per
-// element-step tripled from 1k to 64k grains (docs/speed.md). In spatial order the neighbours of a
+// element-step grows with the grain count (docs/speed.md). In spatial order the neighbours of a
 // grain are mostly a few hundred entries away, so the gathers hit lines the pass just used, and on
 // several threads each thread's pairs mostly touch the grains it integrated itself.
 //
@@ -13,11 +13,9 @@
 // horizontal bands about one grain spacing high, the bands are taken bottom to top and the grains
 // of a band by x. A grain's neighbours then lie in its band or the two next to it, at most ~2
 // bands of grains away in index (at 64k grains: ~500 grains, ~5k elements, ~200 kB of the
-// arrays the passes gather: an L2-sized window), except across the periodic seam. A Morton
-// (Z-order) curve was tried first: its neighbours are near on average but heavy-tailed (across the
-// top-level quadrant boundary they are N/2 apart), and on a 400-grain tiled state the mean index
-// distance of touching grains only halved (50 -> 26); at 64k the step went from 50 to 44 ns per
-// element-step, against 35 with bands (docs/speed.md).
+// arrays the passes gather: an L2-sized window), except across the periodic seam. Not a Morton
+// (Z-order) curve: its neighbours are near on average but heavy-tailed (across the top-level
+// quadrant boundary they are N/2 apart); docs/speed.md has the comparison.
 //
 // Grain ids change: every output written after the renumbering (state files, VTK, per-grain data)
 // uses the new ids, consistently. Hence it is an explicit choice (`[scene] grain_order = "spatial"`,

@@ -108,37 +108,11 @@ using HertzMindlin = ContactLaw<HertzMindlinKernel>;
 template <class V>
 CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::pair(V, const Step& step, const Scene& scene, const PairFrame& f,
                                                          const PairKey& key, double* h) const {
-  const auto& el = scene.elements;
-  const auto& gr = scene.grains;
-  const auto& radius = el.radius;
-  Vec2 shear{h[0], h[1]};
-  if (!key.touching) {
-    shear = {0.0, 0.0};
-  } else {
-    // ScGeom::rotate, as yade_cundall_strack.
-    const double s = h[2] * f.n.y - h[3] * f.n.x;
-    shear = {shear.x - s * shear.y, shear.y + s * shear.x};
-  }
-  Vec2 v_rel;
-  if (avoid_ratcheting_) {
-    // ScGeom::getIncidentVel with preventGranularRatcheting: element-centre velocities scaled
-    // by (r_a + r_b) / d, minus the spins' contribution at the radii.
-    const int ga = f.grain_a, gb = f.grain_b;
-    const Vec2 oa{el.wx[key.a] - gr.x[ga], el.wy[key.a] - gr.y[ga]};
-    const Vec2 ob{el.wx[key.b] - gr.x[gb], el.wy[key.b] - gr.y[gb]};
-    const Vec2 va = Vec2{gr.vx[ga], gr.vy[ga]} + spin_cross(gr.omega[ga], oa);
-    const Vec2 vb = Vec2{gr.vx[gb], gr.vy[gb]} + spin_cross(gr.omega[gb], ob);
-    Vec2 dv = vb - va;
-    if (scene.cell.periodic) dv = dv + scene.cell.velocity_gradient * f.branch;
-    const double alpha = (radius[key.a] + radius[key.b]) / f.distance;
-    v_rel = alpha * dv - (gr.omega[gb] * radius[key.b] + gr.omega[ga] * radius[key.a]) * f.t;
-  } else {
-    v_rel = f.v_rel;
-  }
-  const double ra = radius[key.a], rb = radius[key.b];
+  // ScGeom's rotation and incident velocity (preventGranularRatcheting), as yade_cundall_strack.
+  const detail::ScGeomShear g = detail::scgeom_shear(scene, f, key, h, avoid_ratcheting_);
+  const double ra = scene.elements.radius[key.a], rb = scene.elements.radius[key.b];
   const Hertz hz = hertz(ra * rb / (ra + rb), std::max(f.overlap, 0.0), step.inv_thickness);
-  const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
-  shear = shear - (hz.ks * step.dt) * vt;
+  const Vec2 shear = g.shear - (hz.ks * step.dt) * g.vt;
   h[2] = f.n.x;
   h[3] = f.n.y;
   return finish(hz, shear, step.mu, f.n, f.t, h);

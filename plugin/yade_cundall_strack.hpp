@@ -104,23 +104,29 @@ inline double coulomb_rescale(Vec2& shear, double max_fs, double ks) {
 }
 }  // namespace detail
 
-template <class V>
-CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::pair(V, const Step& step, const Scene& scene, const PairFrame& f,
-                                           const PairKey& key, double* h) const {
+namespace detail {
+// ScGeom's part of a YADE law on an element pair (h: the law's shear_x, shear_y, normal_x,
+// normal_y): the shear-force vector of the last step turned with the normal (ScGeom::rotate:
+// S -= S x (n_old x n)), zero for a new contact, and the tangential relative velocity
+// (ScGeom::getIncidentVel; avoid_ratcheting: YADE's avoidGranularRatcheting form). Shared by the
+// YADE twins.
+struct ScGeomShear {
+  Vec2 shear, vt;
+};
+CLUMP2D_HOT_INLINE ScGeomShear scgeom_shear(const Scene& scene, const PairFrame& f, const PairKey& key, const double* h,
+                                            bool avoid_ratcheting) {
   const auto& el = scene.elements;
   const auto& gr = scene.grains;
   const auto& radius = el.radius;
-  // h: shear_x, shear_y (N/m), normal_x, normal_y.
   Vec2 shear{h[0], h[1]};
   if (!key.touching) {
     shear = {0.0, 0.0};
   } else {
-    // ScGeom::rotate: S -= S x orthonormal_axis, orthonormal_axis = n_old x n (along z).
     const double s = h[2] * f.n.y - h[3] * f.n.x;
     shear = {shear.x - s * shear.y, shear.y + s * shear.x};
   }
   Vec2 v_rel;
-  if (avoid_ratcheting_) {
+  if (avoid_ratcheting) {
     const int ga = f.grain_a, gb = f.grain_b;
     const Vec2 oa{el.wx[key.a] - gr.x[ga], el.wy[key.a] - gr.y[ga]};
     const Vec2 ob{el.wx[key.b] - gr.x[gb], el.wy[key.b] - gr.y[gb]};
@@ -133,8 +139,16 @@ CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::pair(V, const Step& ste
   } else {
     v_rel = f.v_rel;
   }
-  const Vec2 vt = v_rel - dot(v_rel, f.n) * f.n;
-  shear = shear - (ks_ * step.dt) * vt;
+  return {shear, v_rel - dot(v_rel, f.n) * f.n};
+}
+}  // namespace detail
+
+template <class V>
+CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::pair(V, const Step& step, const Scene& scene, const PairFrame& f,
+                                           const PairKey& key, double* h) const {
+  // h: shear_x, shear_y (N/m), normal_x, normal_y.
+  const detail::ScGeomShear g = detail::scgeom_shear(scene, f, key, h, avoid_ratcheting_);
+  Vec2 shear = g.shear - (ks_ * step.dt) * g.vt;
   const double fn = kn_ * std::max(f.overlap, 0.0);
   ContactForce r;
   r.dissipated = detail::coulomb_rescale(shear, step.mu * fn, ks_);

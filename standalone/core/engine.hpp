@@ -85,6 +85,7 @@ class Engine {
   // [0, 1], NaN when the stage has no measurable target; `measure` says what it reads, e.g.
   // "eps_a 0.052 of 0.2". `last_end` is the reason the previous stage ended ("" before any).
   struct StageProgress {
+    bool staged = false;  // this engine runs stages (a protocol), whether or not it has a reading yet
     double fraction = std::numeric_limits<double>::quiet_NaN();
     std::string measure;
     std::string last_end;

@@ -288,6 +288,7 @@ void BiaxialProtocol::note_progress(const char* measure, double value, double ta
 
 Engine::StageProgress BiaxialProtocol::stage_progress() const {
   StageProgress p;
+  p.staged = true;
   for (int k = stage_ - 1; k >= 0; --k)
     if (records_[k].end_step >= 0) {
       p.last_end = records_[k].end_reason;

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 
@@ -214,3 +215,38 @@ TEST(BiaxialValidity, CompareRefusesAndPlotMarksAnInvalidRun) {
 }
 
 }  // namespace
+
+// end_stage: a preparation run stops when its last stage ends on its criterion, valid, with that
+// stage's snapshot as its result and no shear results; an end before the start is refused.
+TEST(BiaxialValidity, EndStageStopsAValidPreparationAfterItsStage) {
+  std::string t = slurp(kSource / "cases" / "tests" / "stability" / "sigma0_4MPa.toml");
+  t = edit(t, "snapshots = false", "snapshots = true");
+  t = edit(t, "boundary = \"periodic\"", "boundary = \"periodic\"\nend_stage = \"equilibrate\"");
+  const Outcome o = run_text("end_stage_equilibrate", t);
+  EXPECT_EQ(o.exit_code, 0) << o.message;
+  ASSERT_TRUE(o.summary.is_object()) << o.message;
+  EXPECT_TRUE(o.summary["valid"].get<bool>()) << o.summary["invalid_reasons"].dump();
+  EXPECT_EQ(o.summary["final_stage"], "equilibrate");
+  EXPECT_EQ(o.summary["stop_reason"], "biaxial_protocol: end_stage equilibrate reached");
+  ASSERT_EQ(o.summary["stages"].size(), 2u);
+  EXPECT_TRUE(o.summary["stages"][1]["criterion_met"].get<bool>());
+  EXPECT_FALSE(o.summary.contains("phi_max_deg")) << "no shear, no shear results";
+  EXPECT_TRUE(fs::exists(kRoot / "end_stage_equilibrate" / "state_1_equilibrate.state"));
+  EXPECT_FALSE(fs::exists(kRoot / "end_stage_equilibrate" / "state_2_consolidate.state"));
+
+  const std::string back = edit(edit(t, "end_stage = \"equilibrate\"", "end_stage = \"compact\""), "boundary = \"periodic\"",
+                                "boundary = \"periodic\"\nstart_stage = \"consolidate\"");
+  const fs::path scene = kRoot / "end_before_start.toml";
+  std::ofstream(scene) << back;
+  LoadedScene ls = read_scene_file(scene);
+  RunOptions opt;
+  opt.out_dir = kRoot / "end_before_start";
+  opt.quiet = true;
+  try {
+    const RunResult r = run_scene(ls, opt);
+    EXPECT_EQ(r.exit_code, 2) << r.message;
+    EXPECT_NE(r.message.find("end_stage"), std::string::npos) << r.message;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("comes before start_stage"), std::string::npos) << e.what();
+  }
+}

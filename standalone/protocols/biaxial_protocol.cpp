@@ -57,6 +57,10 @@ bool BiaxialProtocol::refine_observation(const Scene& scene, Observation& o) con
 }
 
 void BiaxialProtocol::setup(Scene& scene) {
+  if (end_stage_ < start_stage_)
+    throw InputError(scene.scene_file, "biaxial_protocol.end_stage",
+                     std::string("end_stage = \"") + kStageNames[end_stage_] + "\" comes before start_stage = \"" +
+                         kStageNames[start_stage_] + "\": no stage would run");
   // The servo's stiffness estimate in a periodic cell reads the laws' axis sums (servo_stiffness).
   scene.axis_sums_requested = true;
   if (circular_) {
@@ -267,6 +271,12 @@ void BiaxialProtocol::finish_stage(Scene& scene, double p, double area, const st
     // output written and the run marked invalid (invalid_reasons), instead of shearing for hours.
     scene.stop_requested = true;
     scene.stop_reason = std::string("biaxial_protocol: stage ") + kStageNames[stage_] + " failed";
+    return;
+  }
+  if (stage_ == end_stage_ && stage_ < Shear) {
+    // The last stage asked for: the state after this step is the run's result (its snapshot).
+    scene.stop_requested = true;
+    scene.stop_reason = std::string("biaxial_protocol: end_stage ") + kStageNames[stage_] + " reached";
     return;
   }
   if (stage_ < Shear) {

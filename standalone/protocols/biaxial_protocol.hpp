@@ -90,6 +90,7 @@ class BiaxialProtocol final : public Engine {
   bool circular_;
   double circ_layer_, circ_margin_, circ_servo_time_;
   int start_stage_;
+  int end_stage_;  // the last stage: the run stops when it ends on its criterion
   long long check_interval_, stiffness_interval_;
   double compact_rate_, compact_p_, compact_sf_;
   long long compact_steps_;

@@ -26,6 +26,7 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
       circ_margin_(params_.number("circular_margin")),
       circ_servo_time_(params_.number("circular_servo_time")),
       start_stage_(stage_of(params_.string("start_stage"))),
+      end_stage_(stage_of(params_.string("end_stage"))),
       check_interval_(params_.integer("check_interval")),
       stiffness_interval_(params_.integer("stiffness_interval")),
       compact_rate_(params_.number("compact_rate")),
@@ -67,6 +68,9 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
              "v = L (x - c), the stress being the Love average over an interior measurement circle"),
       choice("start_stage", "compact", {"compact", "equilibrate", "consolidate", "shear"},
              "first stage to run (e.g. consolidate or shear when starting --from a saved state)"),
+      choice("end_stage", "shear", {"compact", "equilibrate", "consolidate", "shear"},
+             "last stage to run: the run stops when it ends on its criterion (e.g. equilibrate for a preparation run, "
+             "whose state a shear run starts --from)"),
       integer("check_interval", 100, 1, 1e12, "steps between checks of the unbalanced-force criteria (O(N) each)"),
       integer("stiffness_interval", 1, 1, 1e12, "steps between updates of the servo's stiffness estimate (O(contacts))"),
       positive("compact_rate", "1/s", 2.0, "stage 1: isotropic compression strain rate of both axes"),

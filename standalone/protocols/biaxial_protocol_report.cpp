@@ -66,7 +66,7 @@ std::vector<std::string> BiaxialProtocol::invalid_reasons() const {
   std::vector<std::string> out;
   for (const StageRecord& r : records_)
     if (!r.failure.empty()) out.push_back(r.failure);
-  if (stage_ >= 0 && records_[stage_].failure.empty() && records_[Shear].end_step < 0)
+  if (stage_ >= 0 && records_[stage_].failure.empty() && records_[end_stage_].end_step < 0)
     out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage_] + " (from step " +
                   std::to_string(records_[stage_].start_step) + ") was still running when the run ended");
   return out;

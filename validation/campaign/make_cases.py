@@ -192,9 +192,11 @@ def build(out: Path, results: str, tiny: bool, count: int = 0, strain: float = 0
                                  scene_table(name, 1, 100) + assembly_table(s, assembly_csv, tiny, gen, count, cfg) + "\n" +
                                  engines(MU, DAMPING["chosen"], ["sigma0 = 1e6"]))
         manifest["assemblies"][s] = {"scene": name + ".toml", "csv": assembly_csv[s], "generated": gen}
-        # Stages 1-2 (and a token stage 3 at the compaction stress: the protocol has no end_stage
-        # key yet, so the prep consolidates to 50 kPa and shears 1e-6; the tests start from its
-        # state at the end of stage 2, state_1_equilibrate.state).
+        # Stages 1-2 (and a token stage 3 at the compaction stress: the prep consolidates to 50 kPa
+        # and shears 1e-6; the tests start from its state at the end of stage 2,
+        # state_1_equilibrate.state). biaxial_protocol's end_stage = "equilibrate" now says this
+        # directly; the campaign keeps the scenes it ran with (a new text is a new case hash, and the
+        # workflow would run every preparation and test again).
         prep = f"{s}_prep"
         files[prep + ".toml"] = (header(f"Stages 1-2 (compact, equilibrate) of the {s}-angular series", tiny, note) +
                                  scene_table(prep, 5000000, 1000) +

@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>

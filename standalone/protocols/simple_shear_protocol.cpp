@@ -1,0 +1,141 @@
+#include "protocols/simple_shear_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/input_error.hpp"
+#include "core/scene.hpp"
+#include "core/state_io.hpp"
+#include "protocols/biaxial_measure.hpp"
+
+namespace clump2d {
+
+SimpleShearProtocol::SimpleShearProtocol(ParamValues p)
+    : Engine(std::move(p)),
+      sigma_n_(params_.number("sigma_n")),
+      gamma_dot_(params_.number("shear_rate")),
+      gamma_end_(params_.number("shear_strain")),
+      record_interval_(params_.integer("record_interval")),
+      flip_(params_.boolean("flip")) {
+  ServoSettings s;
+  s.max_rate = params_.number("servo_max_rate");
+  servo_ = StressServo(s);
+}
+
+std::vector<ParamSpec> SimpleShearProtocol::param_specs() {
+  return {
+      positive("sigma_n", "Pa", std::nullopt, "normal stress sigma_yy held by the servo (compression positive)"),
+      positive("shear_rate", "1/s", std::nullopt, "shear strain rate gamma_dot = dv_x/dy of the cell"),
+      positive("shear_strain", "-", std::nullopt, "shear strain gamma at which the run stops (any size: the cell flips)"),
+      positive("servo_max_rate", "1/s", 1.0, "largest normal strain rate the servo may impose"),
+      integer("record_interval", 1000, 1, 1e12, "steps between rows of the protocol's own curve (summary.json)"),
+      boolean("flip", true, "replace h2 by h2 - h1 when the cell leans by more than half its width (long strains)"),
+  };
+}
+
+void SimpleShearProtocol::setup(Scene& scene) {
+  if (!scene.cell.periodic)
+    throw InputError(scene.scene_file, "simple_shear_protocol", "simple shear skews a periodic cell: the scene needs [cell]");
+  if (!scene.walls.empty())
+    throw InputError(scene.scene_file, "simple_shear_protocol", "simple shear drives the periodic cell: the scene must have no [[wall]]");
+  scene.axis_sums_requested = true;  // the servo's stiffness estimate (servo_stiffness)
+  if (area_0_ <= 0.0) area_0_ = std::fabs(scene.cell.h.det());
+  // Not "shear": the runner's biaxial metrics (phi from eps_a, dilation at 18 %) read the rows of a
+  // stage of that name, and mean nothing here.
+  scene.stage = "simple_shear";
+}
+
+bool SimpleShearProtocol::flip_cell(Scene& scene) {
+  Mat2& h = scene.cell.h;
+  bool flipped = false;
+  while (flip_ && std::fabs(h.xy) > 0.5 * std::fabs(h.xx)) {
+    const double k = h.xy > 0.0 ? 1.0 : -1.0;  // h2 -= k h1 (h1 = (h.xx, h.yx))
+    h.xy -= k * h.xx;
+    h.yy -= k * h.yx;
+    flipped = true;
+  }
+  if (flipped) {
+    ++flips_;
+    scene.pairs_valid = false;  // the images of every pair change: the collider lists them again
+  }
+  return flipped;
+}
+
+void SimpleShearProtocol::step(Scene& scene) {
+  const double area = std::fabs(scene.cell.h.det());
+  const Stress2 s = love_stress(scene, area, true);
+  last_sigma_yy_ = s.yy;
+  // Compression positive: the Love sigma_xy of a cell sheared at gamma_dot > 0 is negative; the
+  // mobilised ratio is -sigma_xy / sigma_yy.
+  last_ratio_ = s.yy != 0.0 ? -s.xy / s.yy : 0.0;
+  if (steps_ % record_interval_ == 0) {
+    curve_gamma_.push_back(gamma_);
+    curve_ratio_.push_back(last_ratio_);
+    curve_eps_v_.push_back((area - area_0_) / area_0_);
+  }
+  if (gamma_ >= gamma_end_ && !scene.stop_requested) {
+    scene.stop_requested = true;
+    scene.stop_reason = "simple_shear_protocol: gamma reached shear_strain";
+  }
+  const Vec2 k = servo_stiffness(scene, WallBox{}, true);
+  const double rate_n = scene.stop_requested ? 0.0 : servo_.rate(sigma_n_, s.yy, k.y, scene.dt);
+  const double gd = scene.stop_requested ? 0.0 : gamma_dot_;
+  // The integrator moves the grains and the cell with this L in this step (x_dot = L x + v).
+  scene.cell.velocity_gradient = {0.0, gd, 0.0, -rate_n};
+  gamma_ += gd * scene.dt;
+  ++steps_;
+  // After this step's forces (on the old images), before the integrator: it moves the cell with
+  // the equivalent basis, and the next step's collider lists the pairs on it.
+  flip_cell(scene);
+}
+
+void SimpleShearProtocol::save_state(StateWriter& w) const {
+  w.f64(gamma_);
+  w.f64(area_0_);
+  w.i64(flips_);
+  w.i64(steps_);
+  servo_.save(w);
+  w.f64s(curve_gamma_);
+  w.f64s(curve_ratio_);
+  w.f64s(curve_eps_v_);
+}
+
+void SimpleShearProtocol::load_state(StateReader& r) {
+  gamma_ = r.f64();
+  area_0_ = r.f64();
+  flips_ = static_cast<int>(r.i64());
+  steps_ = r.i64();
+  servo_.load(r);
+  curve_gamma_ = r.f64s();
+  curve_ratio_ = r.f64s();
+  curve_eps_v_ = r.f64s();
+}
+
+std::vector<std::string> SimpleShearProtocol::invalid_reasons() const {
+  if (gamma_ >= gamma_end_) return {};
+  return {"simple_shear_protocol: the run ended at gamma = " + std::to_string(gamma_) + " before shear_strain = " +
+          std::to_string(gamma_end_)};
+}
+
+std::string SimpleShearProtocol::summary_json() const {
+  nlohmann::ordered_json j, c;
+  c["sigma_n_Pa"] = sigma_n_;
+  c["shear_rate_per_s"] = gamma_dot_;
+  c["gamma_final"] = gamma_;
+  c["flips"] = flips_;
+  const auto peak = std::max_element(curve_ratio_.begin(), curve_ratio_.end());
+  if (peak != curve_ratio_.end()) {
+    c["tau_over_sigma_n_peak"] = *peak;
+    c["gamma_at_peak"] = curve_gamma_[static_cast<std::size_t>(peak - curve_ratio_.begin())];
+    c["eps_v_final"] = curve_eps_v_.back();
+  }
+  c["sigma_yy_final_Pa"] = last_sigma_yy_;
+  c["gamma"] = curve_gamma_;
+  c["tau_over_sigma_n"] = curve_ratio_;
+  c["eps_v"] = curve_eps_v_;
+  j["simple_shear"] = c;
+  return j.dump();
+}
+
+}  // namespace clump2d

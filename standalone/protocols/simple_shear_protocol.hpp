@@ -1,0 +1,56 @@
+// simple_shear_protocol: a periodic cell sheared by skewing, at constant normal stress. The cell's
+// velocity gradient is
+//   L = [[0, gamma_dot], [0, -rate_n]]     (v_x = gamma_dot y: the top image row moves along +x)
+// with rate_n (1/s, compression positive) from a stress servo that holds the Love stress sigma_yy
+// at sigma_n (the biaxial servo, stress_servo.hpp, on the affine stiffness of the y axis). The shear
+// strain gamma = sum gamma_dot dt. Long strains need the cell flip: when the second edge vector
+// h2 leans by more than half the first (h2_x > h1_x / 2) it is replaced by h2 - h1, the same
+// lattice of images with a less skewed cell (Lees-Edwards' equivalent basis), and the collider
+// rebuilds its list on it; nothing physical changes.
+// Its own outputs: every `record_interval` steps a row of gamma, tau/sigma_n = -sigma_xy / sigma_yy
+// (the mobilised stress ratio; compression positive, so positive for gamma_dot > 0) and eps_v = (A - A_0)/A_0 (dilation
+// positive) is kept, and summary.json gets them as "simple_shear": {gamma, tau_over_sigma_n,
+// eps_v} arrays, with the peak and the final values and the number of flips. The run stops at
+// gamma = shear_strain. YADE: PeriTriaxController has no shear; Peri3dController(goal on xy);
+// LIGGGHTS: fix deform xy erate with remap v, and its box flip.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/engine.hpp"
+#include "protocols/stress_servo.hpp"
+
+namespace clump2d {
+
+class SimpleShearProtocol final : public Engine {
+ public:
+  explicit SimpleShearProtocol(ParamValues p);
+  static std::vector<ParamSpec> param_specs();
+  const char* type() const override { return "simple_shear_protocol"; }
+  void setup(Scene& scene) override;
+  void step(Scene& scene) override;
+  void save_state(StateWriter& w) const override;
+  void load_state(StateReader& r) override;
+  std::string summary_json() const override;
+  std::vector<std::string> invalid_reasons() const override;
+
+  double gamma() const { return gamma_; }
+  int flips() const { return flips_; }
+
+ private:
+  // Replaces h2 by h2 - h1 while h2 leans by more than half of h1 (either way); true if it did.
+  bool flip_cell(Scene& scene);
+
+  double sigma_n_, gamma_dot_, gamma_end_;
+  long long record_interval_;
+  bool flip_;
+  StressServo servo_;
+  double gamma_ = 0.0, area_0_ = 0.0;
+  int flips_ = 0;
+  long long steps_ = 0;
+  double last_ratio_ = 0.0, last_sigma_yy_ = 0.0;
+  std::vector<double> curve_gamma_, curve_ratio_, curve_eps_v_;
+};
+
+}  // namespace clump2d

@@ -91,6 +91,10 @@ class Engine {
     std::string last_end;
   };
   virtual StageProgress stage_progress() const { return {}; }
+  // A protocol whose test is the biaxial one: the runner then computes the shear results of the
+  // result schema (run/result_schema.hpp: peak, dilation at 18 %, residual, from the rows of its
+  // stage "shear") into summary.json. No other engine asks for them.
+  virtual bool has_shear_results() const { return false; }
 
   // The contact_dashpot a contact law listed directly before it may fuse into its own pass
   // (plugin/contact_law.hpp); null for every other engine.

@@ -50,6 +50,7 @@ class BiaxialProtocol final : public Engine {
   std::vector<std::string> invalid_reasons() const override;
   std::string stage_end_tag() const override { return stage_end_tag_; }
   StageProgress stage_progress() const override;
+  bool has_shear_results() const override { return true; }
 
   // For tests and the summary.
   int stage() const { return stage_; }

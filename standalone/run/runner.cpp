@@ -230,8 +230,10 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
                  {"viscous_dissipation", e.viscous_dissipation},
                  {"local_damping_dissipation", e.local_damping_dissipation},
                  {"dashpot_dissipation", e.dashpot_dissipation}};
-  // A run that failed numerically reports what happened, never a result.
-  if (!failed) biaxial_results(run.rows, j);
+  // A run that failed numerically reports what happened, never a result; the shear results are a
+  // biaxial test's, computed when its protocol asks for them.
+  const bool shear_results = std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); });
+  if (!failed && shear_results) biaxial_results(run.rows, j);
   for (const auto& eng : s.engines) {
     const std::string extra = eng->summary_json();
     if (extra.empty()) continue;

@@ -21,6 +21,8 @@
 //   template <class V> static bool wall_in_contact(V, double distance, double radius, bool touching);
 //   double slip_limit(const Step&, double fn, bool wall) const;  |Fs| at which a pair (a wall contact)
 //                                                      with normal force fn slides
+//   (a reference engine's twins inherit the contact rules they share: YadeContactRules,
+//   LiggghtsContactRules: kTouchAtContact, dispatch, in_contact, wall_in_contact, end)
 //   template <class V> double end(V, double* h) const;          a contact ends: zero its history,
 //                                                               return the energy it releases (J/m)
 //   template <class V> ContactForce pair(V, const Step&, const Scene&, const PairFrame&, const PairKey&,

@@ -39,9 +39,8 @@
 
 namespace clump2d {
 
-struct HertzMindlinKernel {
+struct HertzMindlinKernel : YadeContactRules {
   static constexpr const char* kType = "hertz_mindlin";
-  static constexpr bool kTouchAtContact = true;  // YADE: d^2 <= (r_a + r_b)^2
   static constexpr bool kFusesDashpot = false;
   static std::vector<ParamSpec> param_specs();
   // The shear-force vector on b (N/m) and the normal of the last evaluation, as yade_cundall_strack.
@@ -59,24 +58,6 @@ struct HertzMindlinKernel {
   Step prepare(const Scene& scene) const;
   double slip_limit(const Step& step, double fn, bool wall) const {
     return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
-  }
-  template <class F>
-  void dispatch(F&& f) const {
-    f(std::false_type{});
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
-    return !(d2 > reach2);
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
-    return !(distance > radius);
-  }
-  // A contact that ends loses its history (YADE erases the interaction); at delta = 0 no energy.
-  template <class V>
-  CLUMP2D_HOT_INLINE double end(V, double* h) const {
-    h[0] = h[1] = 0.0;
-    return 0.0;
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;

@@ -34,9 +34,8 @@
 
 namespace clump2d {
 
-struct LiggghtsHertzKernel {
+struct LiggghtsHertzKernel : LiggghtsContactRules {
   static constexpr const char* kType = "liggghts_hertz";
-  static constexpr bool kTouchAtContact = false;  // pair_gran_base: rsq < radsum^2
   static constexpr bool kFusesDashpot = false;    // its damping is its own normal term
   static std::vector<ParamSpec> param_specs();
   static std::vector<HistorySlot> history_slots() { return LiggghtsHookeStiffnessKernel::history_slots(); }
@@ -52,23 +51,6 @@ struct LiggghtsHertzKernel {
   };
   Step prepare(const Scene& scene) const;
   double slip_limit(const Step& step, double fn, bool wall) const { return (wall ? step.wall_mu : step.mu) * std::fabs(fn); }
-  template <class F>
-  void dispatch(F&& f) const {
-    f(std::false_type{});
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
-    return d2 < reach2;
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
-    return distance < radius;
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE double end(V, double* h) const {
-    h[0] = h[1] = 0.0;
-    return 0.0;
-  }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const {
     Vec2 v_rel = f.v_rel;

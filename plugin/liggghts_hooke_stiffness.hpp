@@ -34,9 +34,33 @@
 
 namespace clump2d {
 
-struct LiggghtsHookeStiffnessKernel {
-  static constexpr const char* kType = "liggghts_hooke_stiffness";
+// What LIGGGHTS' granular pair styles share, whatever their normal model: a contact while rsq <
+// radsum^2 (pair_gran_base), and surfacesClose zeroes the history as soon as the elements separate,
+// its spring energy not booked (the twins book what LIGGGHTS would: nothing); one pass variant.
+// The LIGGGHTS twins (liggghts_hooke_stiffness, liggghts_hertz) take them.
+struct LiggghtsContactRules {
   static constexpr bool kTouchAtContact = false;  // pair_gran_base: rsq < radsum^2
+  template <class F>
+  void dispatch(F&& f) const {
+    f(std::false_type{});
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
+    return d2 < reach2;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
+    return distance < radius;
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    h[0] = h[1] = 0.0;
+    return 0.0;
+  }
+};
+
+struct LiggghtsHookeStiffnessKernel : LiggghtsContactRules {
+  static constexpr const char* kType = "liggghts_hooke_stiffness";
   static constexpr bool kFusesDashpot = false;    // its damping is its own normal term (gamma_n)
   static std::vector<ParamSpec> param_specs();
   // The tangential spring displacement (m), a vector: it flips with a pair.
@@ -56,25 +80,6 @@ struct LiggghtsHookeStiffnessKernel {
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {
     return (wall ? step.wall_mu : step.mu) * std::fabs(fn);
-  }
-  template <class F>
-  void dispatch(F&& f) const {
-    f(std::false_type{});
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
-    return d2 < reach2;  // else surfacesClose zeroes the history
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
-    return distance < radius;
-  }
-  // LIGGGHTS drops the history of a pair that separates; its spring energy is not booked (the
-  // twin books what LIGGGHTS would: nothing).
-  template <class V>
-  CLUMP2D_HOT_INLINE double end(V, double* h) const {
-    h[0] = h[1] = 0.0;
-    return 0.0;
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey&, double* h) const {

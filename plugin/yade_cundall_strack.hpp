@@ -35,9 +35,32 @@
 
 namespace clump2d {
 
-struct YadeCundallStrackKernel {
+// What YADE's laws share, whatever their force model: the contact exists from (r_a + r_b)^2 - d^2
+// >= 0 (Ig2_Sphere_Sphere_ScGeom) and is erased, its history lost with no energy booked, when
+// delta < 0; one pass variant. The YADE twins (yade_cundall_strack, hertz_mindlin) take them.
+struct YadeContactRules {
+  static constexpr bool kTouchAtContact = true;  // YADE: d^2 <= (r_a + r_b)^2
+  template <class F>
+  void dispatch(F&& f) const {
+    f(std::false_type{});
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
+    return !(d2 > reach2);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
+    return !(distance > radius);
+  }
+  template <class V>
+  CLUMP2D_HOT_INLINE double end(V, double* h) const {
+    h[0] = h[1] = 0.0;
+    return 0.0;
+  }
+};
+
+struct YadeCundallStrackKernel : YadeContactRules {
   static constexpr const char* kType = "yade_cundall_strack";
-  static constexpr bool kTouchAtContact = true;   // YADE: d^2 <= (r_a + r_b)^2
   static constexpr bool kFusesDashpot = false;    // a separate pass, as YADE's own order
   static std::vector<ParamSpec> param_specs();
   // The shear-force vector on b (N/m) and the normal of the last evaluation: both flip with a pair.
@@ -57,25 +80,6 @@ struct YadeCundallStrackKernel {
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {
     return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
-  }
-  template <class F>
-  void dispatch(F&& f) const {
-    f(std::false_type{});
-  }
-  // YADE creates the contact when (r_a + r_b)^2 - d^2 >= 0 and erases it when delta < 0.
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool in_contact(V, double d2, double reach2, bool) {
-    return !(d2 > reach2);
-  }
-  template <class V>
-  CLUMP2D_HOT_INLINE static bool wall_in_contact(V, double distance, double radius, bool) {
-    return !(distance > radius);
-  }
-  // A contact that ends loses its history (YADE erases the interaction): no energy booked.
-  template <class V>
-  CLUMP2D_HOT_INLINE double end(V, double* h) const {
-    h[0] = h[1] = 0.0;
-    return 0.0;
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;

@@ -57,14 +57,21 @@ void GrainDisplacement::mark(const Scene& s) { marked_ = positions(s); }
 
 void GrainDisplacement::count_wraps(const Scene& s) {
   if (!s.cell.periodic) return;
-  const Positions now = positions(s);
+  // In place (every 100 steps: no allocation); last_ keeps the positions of the sample too, as
+  // the checkpoint saves them.
+  const Mat2 hinv = s.cell.h.inverse();
   for (std::size_t g = 0; g < s.grains.size(); ++g) {
+    const Vec2 r = reduced(s, hinv, g);
     // A wrap by the collider moves the reduced coordinate by -1 (or +1); the grain's own motion
     // between samples is a small fraction of the cell.
-    wraps_x_[g] += static_cast<std::int64_t>(std::lround(last_.sx[g] - now.sx[g]));
-    wraps_y_[g] += static_cast<std::int64_t>(std::lround(last_.sy[g] - now.sy[g]));
+    wraps_x_[g] += static_cast<std::int64_t>(std::lround(last_.sx[g] - r.x));
+    wraps_y_[g] += static_cast<std::int64_t>(std::lround(last_.sy[g] - r.y));
+    last_.sx[g] = r.x;
+    last_.sy[g] = r.y;
   }
-  last_ = now;
+  last_.step = s.step;
+  std::copy(s.grains.x.begin(), s.grains.x.end(), last_.x.begin());
+  std::copy(s.grains.y.begin(), s.grains.y.end(), last_.y.begin());
 }
 
 void GrainDisplacement::sample(const Scene& s) {

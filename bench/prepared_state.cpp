@@ -117,18 +117,18 @@ std::filesystem::path prepared_state(const BenchCase& c, const std::filesystem::
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<long long> scratch;
   long long next_log = 0;
-  while (s.stage_index < 3 && !s.stop_requested && s.step < 20000000) {
+  while (current_stage(s).index < 3 && !s.stop_requested && s.step < 20000000) {
     advance(s, 500);
     if (s.step >= next_log) {
       const Observation ob = observe(s, scratch);
       char buf[256];
       std::snprintf(buf, sizeof buf, "bench:   step %lld  stage %s  p %.4g Pa  solid fraction %.4f  unbalanced %.3g",
-                    static_cast<long long>(s.step), s.stage.c_str(), ob.p, ob.solid_fraction, ob.unbalanced);
+                    static_cast<long long>(s.step), std::string(current_stage(s).name).c_str(), ob.p, ob.solid_fraction, ob.unbalanced);
       log(buf);
       next_log = s.step + 20000;
     }
   }
-  if (s.stage_index < 3) throw std::runtime_error("bench: preparation of " + c.key() + " did not reach the shear stage");
+  if (current_stage(s).index < 3) throw std::runtime_error("bench: preparation of " + c.key() + " did not reach the shear stage");
   save_state_file(s, state);
   const Observation ob = observe(s, scratch);
   nlohmann::ordered_json j;
@@ -219,7 +219,7 @@ void tile_periodic(Scene& s, int n) {
   sort_pairs(s);
   s.cell.h = {s.cell.h.xx * n, s.cell.h.xy * n, s.cell.h.yx * n, s.cell.h.yy * n};
   s.cell.h_initial = s.cell.h;
-  s.strain_reference = {};
+  s.initial_domain = {};
   s.pairs_valid = false;
   s.update_all_element_positions();
 }

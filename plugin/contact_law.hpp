@@ -14,7 +14,9 @@
 //   explicit Kernel(const ParamValues&);
 //   double kn() const, ks() const;                stiffness of the servo's estimate and of dt (N/m^2)
 //   void setup(const Scene&);                     optional: what kn() and ks() need of the scene
-//   struct Step;  Step prepare(const Scene&) const;    constants of this step (dt, friction in force)
+//   struct Step;  Step prepare(const Scene&, double friction_override) const;
+//                                                 constants of this step (dt, friction in force:
+//                                                 friction_override >= 0 replaces the kernel's mu)
 //   template <class F> void dispatch(F&& f) const;     calls f(variant) with a tag type of the pass
 //                                                      variant this step (e.g. cohesive or not)
 //   template <class V> static bool in_contact(V, double d2, double reach2, bool touching);
@@ -33,11 +35,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/contact_kinematics.hpp"
 #include "core/engine.hpp"
+#include "core/input_error.hpp"
 #include "core/scene.hpp"
+#include "core/state_io.hpp"
 #include "plugin/contact_dashpot.hpp"
 #include "plugin/pair_loop.hpp"
 
@@ -64,7 +69,20 @@ class ContactLaw final : public Engine {
   std::vector<HistorySlot> history_slots() const override { return Kernel::history_slots(); }
   const Kernel& kernel() const { return kernel_; }
   double slip_limit(const Scene& scene, double normal_force, bool wall) const override {
-    return kernel_.slip_limit(kernel_.prepare(scene), normal_force, wall);
+    return kernel_.slip_limit(kernel_.prepare(scene, friction_override_), normal_force, wall);
+  }
+
+  bool override_friction(double mu) override {
+    friction_override_ = mu;
+    return true;
+  }
+  // The friction in force survives a checkpoint with the law, whatever order the engines' setup and
+  // load come in (the protocol that set it sets it again at its setup, to the same value).
+  void save_state(StateWriter& w) const override { w.f64(friction_override_); }
+  void load_state(StateReader& r) override {
+    const double mu = r.f64();
+    if (!std::isfinite(mu)) throw InputError(r.origin(), "", std::string(Kernel::kType) + ": friction override is not finite");
+    friction_override_ = mu;
   }
 
   void setup(Scene& scene) override {
@@ -102,7 +120,7 @@ class ContactLaw final : public Engine {
   template <bool Damped, bool AxisSums, class V>
   void run(Scene& scene, V variant) {
     const auto& radius = scene.elements.radius;
-    const typename Kernel::Step step = kernel_.prepare(scene);
+    const typename Kernel::Step step = kernel_.prepare(scene, friction_override_);
     // A copy on the stack: the kernel's constants stay in registers across the pass (through
     // `this` the compiler must reload them after every store to a pair record, which may alias).
     const Kernel k = kernel_;
@@ -201,6 +219,9 @@ class ContactLaw final : public Engine {
   }
 
   Kernel kernel_;
+  // Coulomb coefficient a protocol stage sets in place of the kernel's own (override_friction);
+  // -1 = the kernel's mu.
+  double friction_override_ = -1.0;
   // The contact_dashpot listed directly after this law, whose element-pair dashpots this law's
   // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
   ContactDashpot* fused_ = nullptr;

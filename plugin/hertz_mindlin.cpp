@@ -39,10 +39,10 @@ void HertzMindlinKernel::setup(const Scene& scene) {
   ks_ref_ = hz.ks;
 }
 
-HertzMindlinKernel::Step HertzMindlinKernel::prepare(const Scene& scene) const {
+HertzMindlinKernel::Step HertzMindlinKernel::prepare(const Scene& scene, double friction_override) const {
   // A protocol stage may override friction (e.g. a frictionless compaction), as for the other laws.
-  const bool over = scene.friction_override >= 0.0;
-  return {scene.dt, over ? scene.friction_override : mu_, over ? scene.friction_override : wall_mu_,
+  const bool over = friction_override >= 0.0;
+  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_,
           1.0 / scene.thickness};
 }
 

@@ -55,7 +55,7 @@ struct HertzMindlinKernel : YadeContactRules {
     double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
     double inv_thickness;    // 1/m: sphere forces (N) to forces per unit thickness (N/m)
   };
-  Step prepare(const Scene& scene) const;
+  Step prepare(const Scene& scene, double friction_override) const;
   double slip_limit(const Step& step, double fn, bool wall) const {
     return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
   }

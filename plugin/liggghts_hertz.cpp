@@ -40,9 +40,9 @@ void LiggghtsHertzKernel::setup(const Scene& scene) {
   kt_ref_ = 8.0 * g_star_ / scene.thickness * sqrtval;
 }
 
-LiggghtsHertzKernel::Step LiggghtsHertzKernel::prepare(const Scene& scene) const {
-  const bool over = scene.friction_override >= 0.0;
-  return {scene.dt, over ? scene.friction_override : mu_, over ? scene.friction_override : wall_mu_,
+LiggghtsHertzKernel::Step LiggghtsHertzKernel::prepare(const Scene& scene, double friction_override) const {
+  const bool over = friction_override >= 0.0;
+  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_,
           scene.cell.periodic && !affine_velocity_, y_star_ / scene.thickness, g_star_ / scene.thickness};
 }
 

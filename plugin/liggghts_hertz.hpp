@@ -49,7 +49,7 @@ struct LiggghtsHertzKernel : LiggghtsContactRules {
     bool remove_affine;
     double y_star, g_star;  // Pa / m: the moduli per unit thickness (Y* / t, G* / t)
   };
-  Step prepare(const Scene& scene) const;
+  Step prepare(const Scene& scene, double friction_override) const;
   double slip_limit(const Step& step, double fn, bool wall) const { return (wall ? step.wall_mu : step.mu) * std::fabs(fn); }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const {

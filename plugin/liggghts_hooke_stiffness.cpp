@@ -31,9 +31,9 @@ std::vector<ParamSpec> LiggghtsHookeStiffnessKernel::param_specs() {
   };
 }
 
-LiggghtsHookeStiffnessKernel::Step LiggghtsHookeStiffnessKernel::prepare(const Scene& scene) const {
-  const bool over = scene.friction_override >= 0.0;
-  return {scene.dt, over ? scene.friction_override : mu_, over ? scene.friction_override : wall_mu_,
+LiggghtsHookeStiffnessKernel::Step LiggghtsHookeStiffnessKernel::prepare(const Scene& scene, double friction_override) const {
+  const bool over = friction_override >= 0.0;
+  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_,
           scene.cell.periodic && !affine_velocity_};
 }
 

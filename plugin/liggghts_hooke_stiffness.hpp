@@ -75,7 +75,7 @@ struct LiggghtsHookeStiffnessKernel : LiggghtsContactRules {
     double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
     bool remove_affine;      // periodic cell, affine_velocity = false: LIGGGHTS' remap x velocities
   };
-  Step prepare(const Scene& scene) const;
+  Step prepare(const Scene& scene, double friction_override) const;
   // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {

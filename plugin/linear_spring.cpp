@@ -23,10 +23,10 @@ std::vector<ParamSpec> LinearSpringKernel::param_specs() {
   };
 }
 
-LinearSpringKernel::Step LinearSpringKernel::prepare(const Scene& scene) const {
+LinearSpringKernel::Step LinearSpringKernel::prepare(const Scene& scene, double friction_override) const {
   // A protocol stage may override the element friction (e.g. a frictionless compaction); the
   // walls keep wall_mu.
-  return {scene.dt, scene.friction_override >= 0.0 ? scene.friction_override : mu_};
+  return {scene.dt, friction_override >= 0.0 ? friction_override : mu_};
 }
 
 }  // namespace clump2d

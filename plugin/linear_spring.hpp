@@ -44,7 +44,7 @@ struct LinearSpringKernel {
   struct Step {
     double dt, mu;  // s; the friction in force this step (a protocol stage may override it)
   };
-  Step prepare(const Scene& scene) const;
+  Step prepare(const Scene& scene, double friction_override) const;
   // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {

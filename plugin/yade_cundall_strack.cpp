@@ -23,10 +23,10 @@ std::vector<ParamSpec> YadeCundallStrackKernel::param_specs() {
   };
 }
 
-YadeCundallStrackKernel::Step YadeCundallStrackKernel::prepare(const Scene& scene) const {
+YadeCundallStrackKernel::Step YadeCundallStrackKernel::prepare(const Scene& scene, double friction_override) const {
   // A protocol stage may override friction (e.g. low-friction compaction), as for linear_spring.
-  const bool over = scene.friction_override >= 0.0;
-  return {scene.dt, over ? scene.friction_override : mu_, over ? scene.friction_override : wall_mu_};
+  const bool over = friction_override >= 0.0;
+  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_};
 }
 
 }  // namespace clump2d

@@ -41,7 +41,7 @@ py::dict scene_dict(const LoadedScene& ls) {
   out["step"] = s.step;
   out["steps"] = s.max_steps;
   out["output_interval"] = ls.settings.output_interval;
-  out["stage"] = s.stage;
+  out["stage"] = std::string(current_stage(s).name);
 
   const auto& el = s.elements;
   py::dict e;

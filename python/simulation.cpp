@@ -126,7 +126,7 @@ py::dict Simulation::run(long long steps, long long interval, bool trajectory) {
   std::vector<std::vector<double>> tx, ty, tth, tvx, tvy, tom;
   auto record = [&]() {
     add_row(col, s, clump2d::observe(s, scratch_));
-    stage.push_back(s.stage);
+    stage.emplace_back(current_stage(s).name);
     if (trajectory) {
       tx.push_back(s.grains.x);
       ty.push_back(s.grains.y);
@@ -241,7 +241,7 @@ py::dict Simulation::observe() {
   add_row(col, s, clump2d::observe(s, scratch_));
   py::dict d;
   for (const auto& [k, v] : col) d[py::str(k)] = v.front();
-  d["stage"] = s.stage;
+  d["stage"] = std::string(current_stage(s).name);
   return d;
 }
 
@@ -255,7 +255,7 @@ py::dict Simulation::summary() const {
   d["dt_s"] = s.dt;
   d["grains"] = s.grains.size();
   d["elements"] = s.elements.size();
-  d["stage"] = s.stage;
+  d["stage"] = std::string(current_stage(s).name);
   d["stopped"] = s.stop_requested;
   d["stop_reason"] = s.stop_reason;
   py::list invalid;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/engine.hpp"
 #include "run/scene_reader.hpp"
 
 namespace clump2d::py_module {
@@ -49,7 +50,7 @@ class Simulation {
   double time() const { return loaded_.scene.time; }
   bool stopped() const { return loaded_.scene.stop_requested; }
   const std::string& stop_reason() const { return loaded_.scene.stop_reason; }
-  const std::string& stage() const { return loaded_.scene.stage; }
+  std::string stage() const { return std::string(current_stage(loaded_.scene).name); }
   double dt() const { return loaded_.scene.dt; }
 
  private:

@@ -76,7 +76,7 @@ inline void momenta(const Scene& s, double& px, double& py, double& lz, double& 
 
 // FNV-1a over the bytes of the mechanical state (positions, angles, velocities, spins).
 inline std::uint64_t state_hash(const Scene& s) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;
   auto mix = [&](const std::vector<double>& v) {
     const unsigned char* p = reinterpret_cast<const unsigned char*>(v.data());
     for (std::size_t i = 0; i < v.size() * sizeof(double); ++i) {

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
@@ -54,7 +55,7 @@ TEST(BiaxialAffine, CompactionMovesCellAndGrainsExactly) {
   for (std::size_t g = 0; g < s.grains.size(); ++g) s0.push_back(hinv0 * Vec2{s.grains.x[g], s.grains.y[g]});
   const long long n = 3000;
   advance(s, n);
-  EXPECT_EQ(s.stage, "compact");
+  EXPECT_EQ(current_stage(s).name, "compact");
   const double f = std::pow(1.0 - r * s.dt, static_cast<double>(n));
   EXPECT_NEAR(s.cell.h.xx, f * h0.xx, 1e-12 * h0.xx);
   EXPECT_NEAR(s.cell.h.yy, f * h0.yy, 1e-12 * h0.yy);
@@ -143,9 +144,10 @@ TEST(BiaxialAffine, WallBoxShrinksAtTheImposedRate) {
   EXPECT_EQ(s.grains.x[0], 0.2);
 }
 
-// Per-stage friction: <stage>_mu is handed to the laws through Scene::friction_override while that
-// stage runs, and -1 (the law's own mu) in a stage that gives none. Stage boundaries here: compact
-// ends after compact_steps = 5; equilibrate, with no contacts at all, ends at its first check.
+// Per-stage friction: <stage>_mu is handed to the laws through Engine::override_friction while that
+// stage runs, and the law's own mu (0.5 here) in a stage that gives none; read back as the law's
+// slip limit for a unit normal force. Stage boundaries here: compact ends after compact_steps = 5;
+// equilibrate, with no contacts at all, ends at its first check.
 TEST(BiaxialAffine, FrictionPerStage) {
   LoadedScene ls = read_scene_text(
       scene_text("[cell]\nperiodic = true\nsize = [1.0, 0.8]\n",
@@ -155,15 +157,18 @@ TEST(BiaxialAffine, FrictionPerStage) {
       "<friction>", ".");
   Scene& s = ls.scene;
   setup_engines(s);
+  const Engine& law = *s.engines[1];
+  ASSERT_STREQ(law.type(), "linear_spring");
+  auto mu = [&]() { return law.slip_limit(s, 1.0, false); };
   advance(s, 3);
-  EXPECT_EQ(s.stage, "compact");
-  EXPECT_EQ(s.friction_override, 0.0);
+  EXPECT_EQ(current_stage(s).name, "compact");
+  EXPECT_EQ(mu(), 0.0);
   advance(s, 7);
-  EXPECT_EQ(s.stage, "equilibrate");
-  EXPECT_EQ(s.friction_override, 0.25);
+  EXPECT_EQ(current_stage(s).name, "equilibrate");
+  EXPECT_EQ(mu(), 0.25);
   EXPECT_EQ(s.cell.velocity_gradient.xx, 0.0);  // zero strain rate
   advance(s, 30);
-  EXPECT_EQ(s.stage, "consolidate");
-  EXPECT_EQ(s.stage_index, 2);
-  EXPECT_EQ(s.friction_override, -1.0);
+  EXPECT_EQ(current_stage(s).name, "consolidate");
+  EXPECT_EQ(current_stage(s).index, 2);
+  EXPECT_EQ(mu(), 0.5);
 }

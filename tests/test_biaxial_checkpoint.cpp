@@ -20,8 +20,8 @@ TEST(BiaxialCheckpoint, ResumeMidConsolidationIsExact) {
   LoadedScene a = read_scene_file(file);
   setup_engines(a.scene);
   // Into consolidation (compaction ends near step 25 000, equilibration ~5 000 steps later).
-  while (a.scene.stage_index < BiaxialProtocol::Consolidate && a.scene.step < 100000) advance(a.scene, 100);
-  ASSERT_EQ(a.scene.stage, "consolidate");
+  while (current_stage(a.scene).index < BiaxialProtocol::Consolidate && a.scene.step < 100000) advance(a.scene, 100);
+  ASSERT_EQ(current_stage(a.scene).name, "consolidate");
   advance(a.scene, 2000);
   const fs::path state = fs::path(CLUMP2D_BINARY_DIR) / "test_biaxial_checkpoint.state";
   save_state_file(a.scene, state);
@@ -30,7 +30,7 @@ TEST(BiaxialCheckpoint, ResumeMidConsolidationIsExact) {
   setup_engines(b.scene);
   load_state_file(b.scene, state, true);
   b.scene.pairs_valid = true;  // as run_scene does on --resume: keep the saved contact list
-  EXPECT_EQ(b.scene.stage, "consolidate");
+  EXPECT_EQ(current_stage(b.scene).name, "consolidate");
 
   advance(a.scene, 3000);
   advance(b.scene, 3000);
@@ -43,6 +43,69 @@ TEST(BiaxialCheckpoint, ResumeMidConsolidationIsExact) {
     ASSERT_EQ(a.scene.grains.x[g], b.scene.grains.x[g]) << g;
     ASSERT_EQ(a.scene.grains.vy[g], b.scene.grains.vy[g]) << g;
   }
-  EXPECT_EQ(a.scene.stage, b.scene.stage);
+  EXPECT_EQ(current_stage(a.scene).name, current_stage(b.scene).name);
+  fs::remove(state);
+}
+
+namespace {
+
+const BiaxialProtocol& protocol_of(const Scene& s) {
+  for (const auto& e : s.engines)
+    if (const auto* p = dynamic_cast<const BiaxialProtocol*>(e.get())) return *p;
+  throw std::runtime_error("no biaxial_protocol");
+}
+
+void expect_same_motion(const Scene& a, const Scene& b) {
+  ASSERT_EQ(a.step, b.step);
+  EXPECT_EQ(a.cell.h.xx, b.cell.h.xx);
+  EXPECT_EQ(a.cell.h.yy, b.cell.h.yy);
+  for (std::size_t g = 0; g < a.grains.size(); ++g) {
+    ASSERT_EQ(a.grains.x[g], b.grains.x[g]) << g;
+    ASSERT_EQ(a.grains.omega[g], b.grains.omega[g]) << g;
+  }
+}
+
+}  // namespace
+
+// A checkpoint written at the step a stage ends: the next step belongs to the next stage and runs
+// at its friction (here compaction at mu = 0, equilibration at the law's 0.5: a stage change with
+// the contacts of a compacted packing). The resumed run must use it from its first step, whether the engines are set up
+// after the load (the runner's order) or before it (the friction is the law's saved state).
+TEST(BiaxialCheckpoint, ResumeAtTheStepAStageEndsKeepsTheNextStagesFriction) {
+  const fs::path file = fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "biaxial" / "small_mu05.toml";
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string scene = text.str();
+  const std::string line = "equilibrate_mu = 0.0";
+  const std::size_t at = scene.find(line);
+  ASSERT_NE(at, std::string::npos);
+  scene.erase(at, scene.find('\n', at) - at);  // equilibrate with the law's mu = 0.5
+
+  LoadedScene a = read_scene_text(scene, "<stage-change>", file.parent_path());
+  setup_engines(a.scene);
+  while (protocol_of(a.scene).stage_end_tag() != "0_compact" && a.scene.step < 200000) advance(a.scene, 1);
+  ASSERT_EQ(protocol_of(a.scene).stage_end_tag(), "0_compact");
+  ASSERT_EQ(a.scene.engines[1]->slip_limit(a.scene, 1.0, false), 0.5) << "the next step's friction";
+  const fs::path state = fs::path(CLUMP2D_BINARY_DIR) / "test_biaxial_checkpoint_stage_end.state";
+  save_state_file(a.scene, state);
+
+  LoadedScene b = read_scene_text(scene, "<stage-change>", file.parent_path());  // the runner's order
+  load_state_file(b.scene, state, StateUse::resume);
+  setup_engines(b.scene, false);
+  LoadedScene c = read_scene_text(scene, "<stage-change>", file.parent_path());  // set up, then loaded
+  setup_engines(c.scene);
+  load_state_file(c.scene, state, StateUse::resume);
+  for (Scene* s : {&b.scene, &c.scene}) {
+    s->pairs_valid = true;
+    EXPECT_EQ(s->engines[1]->slip_limit(*s, 1.0, false), 0.5);
+  }
+
+  advance(a.scene, 2000);
+  advance(b.scene, 2000);
+  advance(c.scene, 2000);
+  expect_same_motion(a.scene, b.scene);
+  expect_same_motion(a.scene, c.scene);
+  EXPECT_EQ(current_stage(b.scene).name, "equilibrate");
   fs::remove(state);
 }

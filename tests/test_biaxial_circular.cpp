@@ -243,7 +243,7 @@ const RunRecord& record() {
         r.layer_max_dev = std::max(r.layer_max_dev, dev / sp.radius);
       }
     }
-    if (s.stage_index == BiaxialProtocol::Shear) {
+    if (current_stage(s).index == BiaxialProtocol::Shear) {
       const Observation o = observe(s, scratch);
       const double err = std::fabs(o.sxx / 1e6 - 1.0);
       sum_err += err;

@@ -57,16 +57,16 @@ TEST(BiaxialServo, PeriodicConsolidationAndShearHoldSigma0) {
   double worst = 0.0;
   long long shear_steps = 0;
   while (!s.stop_requested && s.step < s.max_steps) {
-    const int before = s.stage_index;
+    const int before = current_stage(s).index;
     advance(s, 1);
-    if (before == BiaxialProtocol::Consolidate && s.stage_index == BiaxialProtocol::Shear) {
+    if (before == BiaxialProtocol::Consolidate && current_stage(s).index == BiaxialProtocol::Shear) {
       // The step that ended consolidation: its forces are still in the scene.
       const Observation o = observe(s, scratch);
       EXPECT_NEAR(o.sxx / kSigma0, 1.0, 0.01);
       EXPECT_NEAR(o.syy / kSigma0, 1.0, 0.01);
       EXPECT_LT(o.unbalanced, 0.02);
       consolidated = true;
-    } else if (s.stage_index == BiaxialProtocol::Shear) {
+    } else if (current_stage(s).index == BiaxialProtocol::Shear) {
       const Observation o = observe(s, scratch);
       worst = std::max(worst, std::fabs(o.sxx / kSigma0 - 1.0));
       ++shear_steps;
@@ -95,13 +95,13 @@ TEST(BiaxialServo, WallBoxConsolidatesOnWallStress) {
   double worst = 0.0, sum = 0.0;
   long long n = 0;
   while (!s.stop_requested && s.step < s.max_steps) {
-    const int before = s.stage_index;
+    const int before = current_stage(s).index;
     advance(s, 1);
     const Observation o = observe(s, scratch);
     // Both lateral walls: (left + right) / 2 per unit height, as the servo reads it.
     const double sxx_wall = 0.5 * (-dot(s.walls[0].force, s.walls[0].normal) - dot(s.walls[1].force, s.walls[1].normal)) / o.height;
     const double syy_wall = 0.5 * (-dot(s.walls[2].force, s.walls[2].normal) - dot(s.walls[3].force, s.walls[3].normal)) / o.width;
-    if (before == BiaxialProtocol::Consolidate && s.stage_index == BiaxialProtocol::Shear) {
+    if (before == BiaxialProtocol::Consolidate && current_stage(s).index == BiaxialProtocol::Shear) {
       EXPECT_NEAR(sxx_wall / kSigma0, 1.0, 0.01);
       EXPECT_NEAR(syy_wall / kSigma0, 1.0, 0.01);
       // The Love stress of the box (wall contacts included) agrees with the wall stress to the
@@ -109,7 +109,7 @@ TEST(BiaxialServo, WallBoxConsolidatesOnWallStress) {
       EXPECT_NEAR(o.sxx / kSigma0, 1.0, 0.1);
       EXPECT_NEAR(o.syy / kSigma0, 1.0, 0.1);
       consolidated = true;
-    } else if (s.stage_index == BiaxialProtocol::Shear) {
+    } else if (current_stage(s).index == BiaxialProtocol::Shear) {
       const double e = std::fabs(sxx_wall / kSigma0 - 1.0);
       worst = std::max(worst, e);
       sum += e;
@@ -146,7 +146,7 @@ TEST(BiaxialServo, DashpotsAtSmallTimestepDoNotDriveTheServoUnstable) {
   long long shear_steps = 0;
   while (!s.stop_requested && s.step < s.max_steps) {
     advance(s, 1);
-    if (s.stage_index != BiaxialProtocol::Shear) continue;
+    if (current_stage(s).index != BiaxialProtocol::Shear) continue;
     const Observation o = observe(s, scratch);
     if (++shear_steps <= 200) continue;  // the first steps of the stage set the rate
     worst = std::max(worst, std::fabs(o.sxx / kSigma0 - 1.0));

@@ -30,7 +30,7 @@ const std::string kScene =
     "[[engine]]\ntype = \"leapfrog\"\n";
 
 std::uint64_t fnv1a(const std::string& d, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(d[i]);
     h *= 1099511628211ull;
@@ -63,8 +63,7 @@ std::map<std::string, std::size_t> layout(const std::string& d) {
   p += 8;
   mark("dt");
   p += 8;
-  p += u64();                // stage
-  p += 8 + 8 + 16 + 7 * 8;  // stage index, friction override, strain reference, ledger
+  p += 16 + 7 * 8;          // initial domain, ledger
   p += 8 + 8 + 8 + 3 * 32;  // elastic, centred kinetic, periodic flag, three matrices
   for (const char* name : {"grains.x", "grains.y", "grains.theta", "grains.vx", "grains.vy", "grains.omega", "grains.mass",
                            "grains.inertia", "grains.inv_mass", "grains.inv_inertia", "grains.area"}) {
@@ -246,6 +245,18 @@ TEST_F(CliHostileState, BrokenOrMisplacedStates) {
          return d / "s.state";
        },
        "checksum mismatch"},
+      {"state_version_5", "a version-5 header and its checksum (another FNV start value): refused by version",
+       [&](const fs::path& d) {
+         std::string s = good;
+         const std::uint64_t v = 5;
+         std::memcpy(s.data() + 8, &v, 8);
+         std::uint64_t h = 1469598103934665603ull;  // version 5's start value
+         for (std::size_t i = 0; i + 8 < s.size(); ++i) h = (h ^ static_cast<unsigned char>(s[i])) * 1099511628211ull;
+         std::memcpy(s.data() + s.size() - 8, &h, 8);
+         write_file(d / "s.state", s);
+         return d / "s.state";
+       },
+       "format version 5, this clump2d reads version 6 only"},
       {"state_truncated", "the first half of a state",
        [&](const fs::path& d) {
          write_file(d / "s.state", good.substr(0, good.size() / 2));

@@ -149,7 +149,12 @@ void interrupt_and_resume(const std::string& name, const std::vector<std::string
   const Exit done = run(ref.scene, out, {"--resume"});
   ASSERT_EQ(done.code, 0) << name << ": " << slurp(out.string() + ".stderr");
   expect_identical(out, name);
-  EXPECT_NE(slurp(out / "timing.json").find("\"resumed\": true"), std::string::npos);
+  // The cost is the whole run's: every process up to the checkpoint the next one continued.
+  const auto timing = nlohmann::json::parse(slurp(out / "timing.json"));
+  EXPECT_TRUE(timing["resumed"].get<bool>()) << name;
+  EXPECT_EQ(timing["processes"].get<long long>(), static_cast<long long>(moments.size()) + 1) << name;
+  EXPECT_GT(timing["cpu_time_s"].get<double>(), timing["cpu_time_s_this_process"].get<double>()) << name;
+  EXPECT_GT(timing["wall_time_s"].get<double>(), timing["wall_time_s_this_process"].get<double>()) << name;
 }
 
 std::string at(const char* what, long long step) { return std::string(what) + "@" + std::to_string(step); }

@@ -191,10 +191,10 @@ Measured run_scene_of(const std::string& name, LoadedScene l) {
   const auto t0 = std::chrono::steady_clock::now();
   while (m.finite && !s.stop_requested && s.step < s.max_steps) {
     for (int i = 0; i < block && !s.stop_requested; ++i) {
-      const int before = s.stage_index;
+      const int before = current_stage(s).index;
       advance(s, 1);
       m.max_overlap_ratio = std::max(m.max_overlap_ratio, s.max_overlap_ratio);
-      if (before == BiaxialProtocol::Consolidate && s.stage_index == BiaxialProtocol::Shear) {
+      if (before == BiaxialProtocol::Consolidate && current_stage(s).index == BiaxialProtocol::Shear) {
         // The protocol switched on this step's forces: the stress it judged.
         const Observation o = observe(s, scratch);
         m.cons_sxx = o.sxx;
@@ -209,7 +209,7 @@ Measured run_scene_of(const std::string& name, LoadedScene l) {
       const double ov = s.elements.radius[p.a] + s.elements.radius[p.b] - norm(sep);
       if (ov > m.max_overlap) {
         m.max_overlap = ov;
-        m.overlap_stage = s.stage_index;
+        m.overlap_stage = current_stage(s).index;
       }
     }
     {
@@ -217,7 +217,7 @@ Measured run_scene_of(const std::string& name, LoadedScene l) {
       double s1, s3;
       principal(o.sxx, o.syy, o.sxy, s1, s3);
       m.s1_max = std::max(m.s1_max, s1);
-      if (s.stage_index == BiaxialProtocol::Shear) {
+      if (current_stage(s).index == BiaxialProtocol::Shear) {
         m.peak_sin_phi = std::max(m.peak_sin_phi, o.sin_phi);
         const double e = std::fabs(o.sxx / m.sigma0 - 1.0);
         if (o.eps_a >= 0.01) shear_err.push_back(e);

@@ -59,7 +59,8 @@ nlohmann::ordered_json scene_json(const LoadedScene& loaded) {
                {"velocity_gradient",
                 {{s.cell.velocity_gradient.xx, s.cell.velocity_gradient.xy},
                  {s.cell.velocity_gradient.yx, s.cell.velocity_gradient.yy}}}};
-  j["strain_reference"] = {s.strain_reference.x, s.strain_reference.y};
+  const Vec2 reference = strain_reference(s);
+  j["strain_reference"] = {reference.x, reference.y};
   nlohmann::ordered_json walls = nlohmann::ordered_json::array();
   for (const Wall& w : s.walls)
     walls.push_back({{"name", w.name},

@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/params.hpp"
@@ -96,6 +97,24 @@ class Engine {
   // stage "shear") into summary.json. No other engine asks for them.
   virtual bool has_shear_results() const { return false; }
 
+  // A protocol that runs in stages: the current one (name and index from 0), for the series'
+  // stage column, the stage-end snapshot tags and the progress display. current_stage(scene)
+  // answers {"run", 0} when no engine does.
+  struct Stage {
+    std::string_view name;
+    int index = 0;
+  };
+  virtual bool current_stage(Stage&) const { return false; }
+  // A protocol that sets where the strain columns count from (the biaxial test: the domain at the
+  // start of shear; a circular specimen: the driven ellipse at setup): that domain's width and
+  // height, m. strain_reference(scene) falls back on Scene::initial_domain.
+  virtual bool strain_reference(Vec2& /*size*/) const { return false; }
+  // A contact law: use Coulomb coefficient `mu` for element pairs and element-wall contacts from
+  // the next pass on, in place of its own mu and wall_mu (a protocol stage that compacts with low
+  // friction sets it each step); mu < 0 gives the law its own coefficients back. Returns whether
+  // this engine has a friction to override.
+  virtual bool override_friction(double /*mu*/) { return false; }
+
   // The contact_dashpot a contact law listed directly before it may fuse into its own pass
   // (plugin/contact_law.hpp); null for every other engine.
   virtual ContactDashpot* as_fusable_dashpot() { return nullptr; }
@@ -106,5 +125,13 @@ class Engine {
   ParamValues params_;
   std::size_t history_offset_ = 0;
 };
+
+// The stage of the first engine that runs stages, else {"run", 0}.
+Engine::Stage current_stage(const Scene&);
+// Where the strain columns count from (m): the first engine's strain_reference, else the domain at
+// the start of the run (Scene::initial_domain; zero when the scene has no domain).
+Vec2 strain_reference(const Scene&);
+// Sets (mu >= 0) or lifts (mu < 0) every listed contact law's friction override.
+void override_friction(Scene&, double mu);
 
 }  // namespace clump2d

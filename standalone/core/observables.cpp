@@ -66,7 +66,7 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
       has_domain = o.width > 0.0 && o.height > 0.0;
       break;
     }
-  const Vec2 ref = s.strain_reference;
+  const Vec2 ref = strain_reference(s);
   if (has_domain && ref.x > 0 && ref.y > 0) {
     o.eps_xx = -std::log(o.width / ref.x);
     o.eps_yy = -std::log(o.height / ref.y);

@@ -23,12 +23,11 @@ namespace clump2d {
 
 class Engine;
 
-// GrainArrays::blocked bit 3: the grain belongs to a kinematically driven boundary layer (the
-// circular specimen's outer ring). Contacts between two such grains are not simulated: both move
-// as prescribed whatever force they feel, so their mutual springs only store the prescribed
-// strain (at the sides of a ring under axial compression the hoop overlap grows as eps * d,
-// ~4 mm at 20 % on 20 mm grains: more than the smaller radius) and do nothing to the specimen.
-constexpr std::uint8_t kBoundaryLayer = 8;
+// GrainArrays::blocked bit 3: the collider makes no element pairs between two grains that both
+// carry it (LIGGGHTS' neigh_modify exclude group G G); each still touches every other grain. A
+// protocol that prescribes the motion of a group of grains sets it on them (circular_specimen.cpp:
+// the driven outer ring, whose mutual springs would only store the prescribed strain).
+constexpr std::uint8_t kNoMutualContacts = 8;
 
 // Per-grain state (a grain is one rigid clump of circular elements; index = grain id).
 struct GrainArrays {
@@ -43,7 +42,7 @@ struct GrainArrays {
   std::vector<double> inv_mass;       // 1/(kg/m); 0 where translation is blocked
   std::vector<double> inv_inertia;    // 1/(kg m); 0 where rotation is blocked
   std::vector<double> area;           // m^2, exact area of the disc union (cold: solid fraction)
-  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation, bit 3: kBoundaryLayer
+  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation, bit 3: kNoMutualContacts
   std::vector<int> first_element;     // elements of grain g are [first_element[g], first_element[g]+element_count[g])
   std::vector<int> element_count;
   std::vector<int> type;              // index into Scene::grain_type_names, -1 for a grain given element by element
@@ -297,23 +296,17 @@ struct Scene {
   // half-step velocities is off by O(omega dt) relative while contacts are loaded.
   double kinetic_centred = 0.0;
 
-  // Reference for the strain columns: domain size (m) at the start of the run, reset by a protocol
-  // at the start of shearing so that eps_a and eps_v count from there.
-  Vec2 strain_reference{0.0, 0.0};
+  // The domain's width and height (m) at the start of this run (set by the runner, like
+  // Cell::h_initial): where the strain columns count from unless a protocol moves that origin
+  // (Engine::strain_reference; strain_reference(scene) in engine.hpp).
+  Vec2 initial_domain{0.0, 0.0};
 
-  // Stage bookkeeping for multi-stage protocols (biaxial test).
-  std::string stage = "run";
-  int stage_index = 0;
   bool stop_requested = false;
   std::string stop_reason;
   double max_overlap_ratio = 0.0;  // largest overlap / smaller radius seen this step (set by laws)
   // Bound on the largest element displacement of the last step (m, set by the integrator; NaN if a
   // velocity went non-finite): the runner's tunnelling guard compares it with the smallest radius.
   double max_step_displacement = 0.0;
-  // Inter-element friction coefficient that replaces every law's own mu while >= 0 (a protocol
-  // stage that compacts with low friction sets it each step; -1 = the laws use their mu).
-  double friction_override = -1.0;
-
   // Grain type names (shape + fidelity) for the provenance of generated assemblies.
   std::vector<std::string> grain_type_names;
 

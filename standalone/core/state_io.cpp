@@ -20,15 +20,15 @@ namespace {
 constexpr char kMagic[8] = {'C', 'L', 'U', 'M', 'P', '2', 'D', 'S'};
 // 4: engine sections carry their parameters; the collider's and the timestep's state; elastic
 // energy and centred kinetic energy; the runner's section. 5: pairs field by field, the laws'
-// contact history by name (PairHistoryLayout). Older files are refused: their pairs are raw 64-byte
-// records whose history layout this build no longer has.
-constexpr std::uint64_t kVersion = 5;
+// contact history by name (PairHistoryLayout). 6: the header keeps mechanics only (the initial
+// domain; a protocol's stage, friction override and strain reference are in its own section), and
+// the checksum is FNV-1a with its published offset basis (5 had one digit short). Older files are
+// refused, by their version before their checksum so that the message says why.
+constexpr std::uint64_t kVersion = 6;
 
-// FNV-1a style 64-bit checksum. The offset basis is one digit short of the published
-// 14695981039346656037 (a slip when it was written); it stays, because every saved state's checksum
-// uses it (a stock FNV-1a library will not reproduce these checksums: docs/output-format.md).
+// FNV-1a, 64 bit.
 std::uint64_t fnv1a(const char* p, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = 14695981039346656037ull;
   for (std::size_t i = 0; i < n; ++i) {
     h ^= static_cast<unsigned char>(p[i]);
     h *= 1099511628211ull;
@@ -266,11 +266,8 @@ void save_state_file(const Scene& s, const std::filesystem::path& path, const st
   w.f64(s.time);
   w.i64(s.step);
   w.f64(s.dt);
-  w.str(s.stage);
-  w.i64(s.stage_index);
-  w.f64(s.friction_override);
-  w.f64(s.strain_reference.x);
-  w.f64(s.strain_reference.y);
+  w.f64(s.initial_domain.x);
+  w.f64(s.initial_domain.y);
   const EnergyLedger& e = s.energy;
   for (double v : {e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation,
                    e.local_damping_dissipation, e.dashpot_dissipation, e.initial})
@@ -320,6 +317,11 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   std::string data = read_input_file(path, "state file", kMaxStateBytes);
   if (data.size() < sizeof kMagic + 16 || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     throw InputError(origin, "", "not a clump2d state file");
+  StateLoadReport report;
+  std::memcpy(&report.version, data.data() + sizeof kMagic, 8);
+  if (report.version != kVersion)
+    throw InputError(origin, "", "state file format version " + std::to_string(report.version) + ", this clump2d reads version " +
+                                     std::to_string(kVersion) + " only (re-run the run that wrote it with this build)");
   std::uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
   if (fnv1a(data.data(), data.size() - 8) != stored) throw InputError(origin, "", "state file checksum mismatch (truncated or corrupt)");
@@ -327,11 +329,7 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   StateReader r(std::move(data), origin);
   char magic[8];
   r.bytes(magic, 8);
-  StateLoadReport report;
-  report.version = r.u64();
-  if (report.version != kVersion)
-    throw InputError(origin, "", "state file format version " + std::to_string(report.version) + ", this clump2d reads version " +
-                                     std::to_string(kVersion) + " only (re-run the run that wrote it with this build)");
+  r.u64();  // the version, checked above
   const std::string hash = r.str();
   if (use == StateUse::resume && hash != s.scene_hash)
     throw InputError(origin, "", "checkpoint was written by a different scene file (hash mismatch); use --from to start a new scene from a state");
@@ -339,12 +337,9 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   const double time = r.f64();
   const std::int64_t step = r.i64();
   const double dt = r.f64();
-  std::string stage = r.str();
-  const std::int64_t stage_index = r.i64();
-  const double friction_override = r.f64();
-  Vec2 ref;
-  ref.x = r.f64();
-  ref.y = r.f64();
+  Vec2 initial_domain;
+  initial_domain.x = r.f64();
+  initial_domain.y = r.f64();
   EnergyLedger e;
   e.boundary_work = r.f64();
   e.gravity_work = r.f64();
@@ -358,9 +353,10 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   check.finite(time, "time");
   if (step < 0) check.fail("step is negative");
   if (!(dt >= 0.0) || !std::isfinite(dt)) check.fail("dt is negative or not finite");
-  for (double v : {ref.x, ref.y, e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation,
-                   e.local_damping_dissipation, e.dashpot_dissipation, e.initial, elastic, kinetic_centred, friction_override})
-    check.finite(v, "energy/strain reference");
+  for (double v : {initial_domain.x, initial_domain.y, e.boundary_work, e.gravity_work, e.friction_dissipation,
+                   e.viscous_dissipation, e.local_damping_dissipation, e.dashpot_dissipation, e.initial, elastic,
+                   kinetic_centred})
+    check.finite(v, "energy/initial domain");
   Cell cell;
   cell.periodic = r.u64() != 0;
   cell.h = read_mat(r);
@@ -431,17 +427,14 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   if (use == StateUse::mechanics) {
     // A new scene starts its clock, strains and energy ledger from the loaded configuration.
     s.cell.h_initial = s.cell.h;
-    s.strain_reference = {};
+    s.initial_domain = {};
     return report;
   }
   s.time = time;
   s.step = step;
   if (use == StateUse::resume) {
     s.dt = dt;
-    s.stage = stage;
-    s.stage_index = static_cast<int>(stage_index);
-    s.friction_override = friction_override;
-    s.strain_reference = ref;
+    s.initial_domain = initial_domain;
     s.energy = e;
     s.elastic_energy = elastic;
     s.kinetic_centred = kinetic_centred;
@@ -456,7 +449,7 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   // continue_run: the configuration and its clock; strains and the ledger start again here
   // (elastic energy stored in the loaded contacts counts as initial).
   s.cell.h_initial = s.cell.h;
-  s.strain_reference = {};
+  s.initial_domain = {};
   s.elastic_energy = elastic;
   for (std::size_t i = 0; i < s.engines.size(); ++i) {
     Engine& eng = *s.engines[i];

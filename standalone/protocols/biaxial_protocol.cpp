@@ -83,8 +83,7 @@ void BiaxialProtocol::setup(Scene& scene) {
       init_specimen(scene, specimen_);
       // Starting after compaction (e.g. --from a prep state): the layer exists from the start.
       if (start_stage_ != Compact) select_layer(scene, specimen_, false);
-      const Vec2 size = domain(scene);
-      scene.strain_reference = size;
+      strain_reference_ = domain(scene);
       std::fprintf(stderr, "biaxial_protocol: circular specimen R = %.4g m, d_max = %.4g m, centre (%.4g, %.4g) m%s\n",
                    specimen_.radius, specimen_.d_max, specimen_.centre.x, specimen_.centre.y,
                    start_stage_ != Compact ? "" : " (outer layer selected when compaction ends)");
@@ -164,8 +163,21 @@ void BiaxialProtocol::setup(Scene& scene) {
                  inertial_number_);
 
   if (stage_ < 0) enter(scene, start_stage_, "");
-  // In force from the first step: the laws run before this engine sets it again.
-  scene.friction_override = mu_[stage_];
+  // In force from the first step (or the first step after a resume): the laws run before this
+  // engine sets it again.
+  clump2d::override_friction(scene, mu_[pending_stage_ >= 0 ? pending_stage_ : stage_]);
+}
+
+bool BiaxialProtocol::current_stage(Engine::Stage& out) const {
+  if (stage_ < 0) return false;
+  out = {kStageNames[stage_], stage_};
+  return true;
+}
+
+bool BiaxialProtocol::strain_reference(Vec2& size) const {
+  if (!(strain_reference_.x > 0.0)) return false;
+  size = strain_reference_;
+  return true;
 }
 
 void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_of_previous) {
@@ -178,8 +190,6 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   stage_steps_ = 0;
   hold_ = 0;
   records_[stage].start_step = scene.step;
-  scene.stage = kStageNames[stage];
-  scene.stage_index = stage;
   if (circular_ && stage > Compact && !specimen_.selected) {
     const int n = select_layer(scene, specimen_, true);
     std::fprintf(stderr, "biaxial_protocol: circular: %d of %zu grains in the driven layer (R = %.4g m, d_max = %.4g m), "
@@ -195,7 +205,7 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
   if (stage == Shear) {
     // Strains of the test count from here: eps_a and eps_v in series.csv and the summary.
     const Vec2 size = domain(scene);
-    scene.strain_reference = size;
+    strain_reference_ = size;
     shear_start_solid_fraction_ = solid_fraction(scene, size.x * size.y);
     servo_y_.reset();
     servo_x_.set_max_rate(shear_max_rate_);
@@ -403,7 +413,7 @@ void BiaxialProtocol::step(Scene& scene) {
       }
       break;
     case Shear: {
-      const Vec2 ref = scene.strain_reference;
+      const Vec2 ref = strain_reference_;
       const double eps_a = ref.y > 0.0 ? -std::log(size.y / ref.y) : 0.0;
       note_progress("eps_a", eps_a, shear_strain_, 0.0);
       if (eps_a >= shear_strain_ && !scene.stop_requested) {
@@ -425,7 +435,7 @@ void BiaxialProtocol::step(Scene& scene) {
   }
   // The laws of the next step run before this engine: they use the friction of the stage that
   // step belongs to.
-  scene.friction_override = mu_[pending_stage_ >= 0 ? pending_stage_ : stage_];
+  clump2d::override_friction(scene, mu_[pending_stage_ >= 0 ? pending_stage_ : stage_]);
 
   // Strain rates of this step for this stage (its last step if it ended).
   if (stage_ >= Consolidate && (stage_steps_ % stiffness_interval_ == 0 || !(stiffness_.x > 0.0))) {

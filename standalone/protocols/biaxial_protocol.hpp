@@ -17,7 +17,7 @@
 // driven affinely from the loose state jams against itself (neighbours of the random packing
 // overlap without end), so compaction uses a frictionless circle shrinking with the field instead
 // (a velocity constraint on the grains that reach it), and the dense outer layer is driven after. Friction may differ per stage (<stage>_mu overrides every
-// law's mu through Scene::friction_override). List it after the contact law and before damping
+// law's mu through Engine::override_friction). List it after the contact law and before damping
 // and the integrator: it reads this step's contact forces and sets the motion of this step.
 // YADE: PeriTriaxController / TriaxialStressController + a Python stage script;
 // LIGGGHTS: fix deform (periodic) or fix wall/gran servo + run stages in the input script.
@@ -51,6 +51,8 @@ class BiaxialProtocol final : public Engine {
   std::string stage_end_tag() const override { return stage_end_tag_; }
   StageProgress stage_progress() const override;
   bool has_shear_results() const override { return true; }
+  bool current_stage(Engine::Stage& out) const override;
+  bool strain_reference(Vec2& size) const override;
 
   // For tests and the summary.
   int stage() const { return stage_; }
@@ -109,6 +111,9 @@ class BiaxialProtocol final : public Engine {
   // State (checkpointed).
   int stage_ = -1;
   int pending_stage_ = -1;        // the stage that starts with the next step (-1: none)
+  // Where the strain columns count from (m): the domain at the start of shear (or the circular
+  // specimen's at setup); zero until then (the runner's initial_domain applies).
+  Vec2 strain_reference_{0.0, 0.0};
   std::string pending_reason_;    // why the previous one ended
   std::string stage_end_tag_;     // set in the step a stage ended, cleared the next step
   // The progress display's last reading (not saved: a resumed run reads again from its restart).

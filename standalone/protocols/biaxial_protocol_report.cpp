@@ -14,6 +14,8 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
   w.i64(stage_);
   w.i64(pending_stage_);
   w.str(pending_reason_);
+  w.f64(strain_reference_.x);
+  w.f64(strain_reference_.y);
   w.i64(stage_steps_);
   w.i64(hold_);
   servo_x_.save(w);
@@ -38,6 +40,8 @@ void BiaxialProtocol::load_state(StateReader& r) {
   stage_ = static_cast<int>(r.i64());
   pending_stage_ = static_cast<int>(r.i64());
   pending_reason_ = r.str();
+  strain_reference_.x = r.f64();
+  strain_reference_.y = r.f64();
   stage_steps_ = r.i64();
   hold_ = r.i64();
   servo_x_.load(r);

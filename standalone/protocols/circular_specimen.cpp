@@ -72,14 +72,17 @@ int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
       // (kinetic energy counts free DOFs only): the boundary takes it away.
       if (!(s.grains.blocked[g] & 3))
         grabbed_kinetic += 0.5 * s.grains.mass[g] * (s.grains.vx[g] * s.grains.vx[g] + s.grains.vy[g] * s.grains.vy[g]);
-      s.grains.blocked[g] |= 3 | kBoundaryLayer;
+      s.grains.blocked[g] |= 3 | kNoMutualContacts;
       ++n;
     } else {
-      s.grains.blocked[g] &= static_cast<std::uint8_t>(~(3u | kBoundaryLayer));
+      s.grains.blocked[g] &= static_cast<std::uint8_t>(~(3u | kNoMutualContacts));
     }
   }
-  // Contacts inside the layer leave the simulation (scene.hpp, kBoundaryLayer): the collider drops
-  // them at its next rebuild, forced here. Their springs' energy (linear springs, the scene's kn,
+  // Contacts inside the layer leave the simulation (scene.hpp, kNoMutualContacts): both grains move
+  // as prescribed whatever force they feel, so their mutual springs would only store the prescribed
+  // strain (at the sides of a ring under axial compression the hoop overlap grows as eps * d, ~4 mm
+  // at 20 % on 20 mm grains: more than the smaller radius) and do nothing to the specimen. The
+  // collider drops them at its next rebuild, forced here. Their springs' energy (linear springs, the scene's kn,
   // ks) leaves with them, through the boundary: booked as negative boundary work, as the grabbed
   // grains' kinetic energy, so that the ledger still closes (160-grain test specimen: 0.45 and
   // 7.8 J/m against 1280 J/m of boundary work; without the kinetic part the ledger was 1.2 % off).
@@ -88,7 +91,7 @@ int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
   for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (!p.touching) return;
     const int ga = s.elements.grain[p.a], gc = s.elements.grain[p.b];
-    if (!(gb[ga] & gb[gc] & kBoundaryLayer)) return;
+    if (!(gb[ga] & gb[gc] & kNoMutualContacts)) return;
     if (s.stiffness.kn > 0.0) released += 0.5 * p.normal_force * p.normal_force / s.stiffness.kn;
     if (s.stiffness.ks > 0.0) released += 0.5 * p.shear_force * p.shear_force / s.stiffness.ks;
   });

@@ -51,7 +51,7 @@ struct CircularSpecimen {
     return M_PI * r * r * since_selection().det();
   }
   bool in_measurement(const Scene& s, std::size_t g) const { return norm(reference(s, g)) < measure_radius(); }
-  bool in_layer(const Scene& s, std::size_t g) const { return (s.grains.blocked[g] & kBoundaryLayer) != 0; }
+  bool in_layer(const Scene& s, std::size_t g) const { return (s.grains.blocked[g] & kNoMutualContacts) != 0; }
 
   void save(StateWriter& w) const;
   void load(StateReader& r);
@@ -64,7 +64,7 @@ double outer_radius(const Scene& s, Vec2 centre);
 void init_specimen(const Scene& s, CircularSpecimen& sp);
 
 // Selects the outer layer in the current configuration (radius := outer radius now, sel := F):
-// blocks x and y of the layer grains and marks them kBoundaryLayer (no contacts among them from the
+// blocks x and y of the layer grains and marks them kNoMutualContacts (no contacts among them from the
 // next collider rebuild, which it forces), frees x and y of every other grain; rotation is left
 // free for all (see protocols/biaxial_protocol.cpp). Returns the number of layer grains.
 // book_energy: mid-run, the energy that leaves with the layer (its grains' kinetic energy, its inner

@@ -41,9 +41,12 @@ void SimpleShearProtocol::setup(Scene& scene) {
     throw InputError(scene.scene_file, "simple_shear_protocol", "simple shear drives the periodic cell: the scene must have no [[wall]]");
   scene.axis_sums_requested = true;  // the servo's stiffness estimate (servo_stiffness)
   if (area_0_ <= 0.0) area_0_ = std::fabs(scene.cell.h.det());
-  // Not "shear": the runner's biaxial metrics (phi from eps_a, dilation at 18 %) read the rows of a
-  // stage of that name, and mean nothing here.
-  scene.stage = "simple_shear";
+}
+
+bool SimpleShearProtocol::current_stage(Stage& out) const {
+  // One stage, named for what it does (the biaxial test's stage "shear" is another test).
+  out = {"simple_shear", 0};
+  return true;
 }
 
 bool SimpleShearProtocol::flip_cell(Scene& scene) {

@@ -34,6 +34,7 @@ class SimpleShearProtocol final : public Engine {
   void load_state(StateReader& r) override;
   std::string summary_json() const override;
   std::vector<std::string> invalid_reasons() const override;
+  bool current_stage(Stage& out) const override;
 
   double gamma() const { return gamma_; }
   int flips() const { return flips_; }

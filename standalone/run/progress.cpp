@@ -17,14 +17,14 @@ Progress::Progress(const Scene& s, long long first, int mode, long long interval
   if (interval_ <= 0) interval_ = std::max<long long>(1, total_ / 10);
   for (const auto& e : s.engines)
     if (e->stage_progress().staged) protocol_ = e.get();
-  stage_ = s.stage;
+  stage_ = current_stage(s).name;
 }
 
 void Progress::update() {
   if (quiet_) return;
   const Scene& s = scene_;
   const auto now = std::chrono::steady_clock::now();
-  if (s.stage != stage_) stage_changed(now);
+  if (current_stage(s).name != stage_) stage_changed(now);
   const long long done = s.step - first_;
   const bool last = done >= total_ || s.stop_requested;
   if (bar_ && std::chrono::duration<double>(now - last_).count() < 0.2 && !last) return;
@@ -59,11 +59,11 @@ void Progress::update() {
     const double in_stage = std::chrono::duration<double>(now - stage_start_).count();
     const double gained = frac - stage_start_fraction_;
     eta = frac >= 1.0 ? 0.0 : gained > 0.0 ? in_stage * (1.0 - frac) / gained : std::numeric_limits<double>::quiet_NaN();
-    what = "stage " + s.stage + ": " + p.measure;
+    what = "stage " + stage_ + ": " + p.measure;
   } else {
     frac = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
     eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
-    what = "stage " + s.stage + ", step cap " + std::to_string(total_);
+    what = "stage " + stage_ + ", step cap " + std::to_string(total_);
   }
   char eta_text[32];
   if (std::isnan(eta)) std::snprintf(eta_text, sizeof eta_text, "-");
@@ -86,10 +86,10 @@ void Progress::finish() {
 void Progress::stage_changed(std::chrono::steady_clock::time_point now) {
   std::string why;
   if (protocol_) why = protocol_->stage_progress().last_end;
+  const std::string next(current_stage(scene_).name);
   std::fprintf(stderr, "%sclump2d: stage %s ended%s%s; stage %s begins at step %lld\n", bar_ ? "\n" : "",
-               stage_.c_str(), why.empty() ? "" : ": ", why.c_str(), scene_.stage.c_str(),
-               static_cast<long long>(scene_.step));
-  stage_ = scene_.stage;
+               stage_.c_str(), why.empty() ? "" : ": ", why.c_str(), next.c_str(), static_cast<long long>(scene_.step));
+  stage_ = next;
   stage_start_ = now;
   stage_start_fraction_ = std::numeric_limits<double>::quiet_NaN();
   next_tenth_ = 0.1;

@@ -1,12 +1,14 @@
 #include "run/run_outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
 
 #include "core/csv.hpp"
+#include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
 #include "core/observables.hpp"
@@ -18,10 +20,11 @@ namespace clump2d {
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error) {
   char buf[1024];
   const EnergyLedger& e = s.energy;
+  const std::string stage(current_stage(s).name);
   std::snprintf(buf, sizeof buf,
                 "%lld,%.10g,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.10g,%.8g,"
                 "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.6g\n",
-                static_cast<long long>(s.step), s.time, s.stage.c_str(), o.eps_xx, o.eps_yy, o.eps_a, o.eps_v, o.sxx,
+                static_cast<long long>(s.step), s.time, stage.c_str(), o.eps_xx, o.eps_yy, o.eps_a, o.eps_v, o.sxx,
                 o.syy, o.sxy, o.p, o.q, o.sin_phi, o.sxx_wall, o.syy_wall, o.coordination, o.unbalanced, o.kinetic,
                 o.solid_fraction, s.elastic_energy, e.boundary_work, e.gravity_work, e.friction_dissipation,
                 e.viscous_dissipation, e.local_damping_dissipation, e.dashpot_dissipation, energy_error, s.dt,
@@ -29,9 +32,13 @@ std::string format_series_row(const Scene& s, const Observation& o, double energ
   return buf;
 }
 
-std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows, const std::string& tail) {
+std::string encode_run_section(long long run_start_step, const RunCost& spent, const std::vector<SeriesRow>& rows,
+                               const std::string& tail) {
   StateWriter w;
   w.i64(run_start_step);
+  w.f64(spent.cpu_s);
+  w.f64(spent.wall_s);
+  w.i64(spent.processes);
   w.u64(rows.size());
   for (const SeriesRow& r : rows) {
     w.i64(r.step);
@@ -43,11 +50,17 @@ std::string encode_run_section(long long run_start_step, const std::vector<Serie
   return w.buffer() + tail;
 }
 
-void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step,
+void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step, RunCost& spent,
                         std::vector<SeriesRow>& rows, std::string& tail) {
   if (data.empty()) throw InputError(origin, "", "checkpoint has no series rows (not written by `clump2d run`)");
   StateReader r(data, origin);
   run_start_step = r.i64();
+  spent.cpu_s = r.f64();
+  spent.wall_s = r.f64();
+  spent.processes = r.i64();
+  if (!(spent.cpu_s >= 0.0) || !(spent.wall_s >= 0.0) || !std::isfinite(spent.cpu_s) || !std::isfinite(spent.wall_s) ||
+      spent.processes < 0)
+    throw InputError(origin, "", "checkpoint's run cost is negative or not finite");
   const std::uint64_t n = r.u64();
   if (n > data.size()) throw InputError(origin, "", "checkpoint's series section is corrupt");
   rows.clear();

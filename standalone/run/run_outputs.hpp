@@ -30,11 +30,19 @@ enum ExitCode : int {
 
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error);
 
-// The runner's section of a checkpoint: where the run started (its step cap counts from there) and
-// its rows so far, then `tail` (the VTK output's grain displacements; empty in a checkpoint of an
-// earlier version, which decode gives back as an empty tail).
-std::string encode_run_section(long long run_start_step, const std::vector<SeriesRow>& rows, const std::string& tail);
-void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step,
+// What the processes of a run spent up to its last checkpoint (a resumed run adds its own, so
+// timing.json gives the whole run's cost): CPU s of all threads, wall s, processes.
+struct RunCost {
+  double cpu_s = 0.0;
+  double wall_s = 0.0;
+  long long processes = 0;
+};
+
+// The runner's section of a checkpoint: where the run started (its step cap counts from there),
+// the cost so far, its rows so far, then `tail` (the VTK output's grain displacements).
+std::string encode_run_section(long long run_start_step, const RunCost& spent, const std::vector<SeriesRow>& rows,
+                               const std::string& tail);
+void decode_run_section(const std::string& data, const std::string& origin, long long& run_start_step, RunCost& spent,
                         std::vector<SeriesRow>& rows, std::string& tail);
 
 // The partial series a resumed run continues: its header and exactly the checkpoint's rows (the

@@ -68,11 +68,11 @@ struct InterruptHook {
 
 // The checkpoint: the full state and the runner's section (where the run started, its rows, the
 // grain displacements of the VTK output).
-void write_checkpoint(const Scene& s, const fs::path& path, long long run_start, const std::vector<SeriesRow>& rows,
-                      const GrainDisplacement& moved, const InterruptHook& hook) {
+void write_checkpoint(const Scene& s, const fs::path& path, long long run_start, const RunCost& spent,
+                      const std::vector<SeriesRow>& rows, const GrainDisplacement& moved, const InterruptHook& hook) {
   StateWriter tail;
   moved.save(tail);
-  const std::string section = encode_run_section(run_start, rows, tail.buffer());
+  const std::string section = encode_run_section(run_start, spent, rows, tail.buffer());
   if (hook.at("checkpoint", s.step) || hook.at("rename", s.step)) {
     // Reproduce a kill during the write: a temporary file, half (checkpoint) or whole (rename).
     const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
@@ -111,7 +111,7 @@ void setup_engines(Scene& scene, bool start_ledger) {
     throw InputError(scene.scene_file, "scene.dt", "timestep is not positive after setup (give dt or list critical_timestep)");
   if (start_ledger) scene.energy.initial = scene.kinetic_energy() + scene.elastic_energy;
   double w, h;
-  if (scene.strain_reference.x <= 0.0 && domain_size(scene, w, h)) scene.strain_reference = {w, h};
+  if (scene.initial_domain.x <= 0.0 && domain_size(scene, w, h)) scene.initial_domain = {w, h};
 }
 
 void step_once(Scene& scene) {
@@ -144,6 +144,7 @@ struct RunState {
   std::vector<SeriesRow> rows;
   std::string kept_series;  // resumed: the partial series' rows up to the checkpoint
   std::string displacement_section;  // resumed: the checkpoint's GrainDisplacement ("" before it had one)
+  RunCost earlier;  // resumed: what the earlier processes spent up to the checkpoint
 };
 
 // Loads the checkpoint or the --from state and sets up the engines, then (a fresh run) creates the
@@ -160,7 +161,8 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
   if (opt.resume) {
     if (!fs::exists(run.checkpoint, ec)) throw InputError(run.checkpoint.string(), "", "no checkpoint to resume from");
     report = load_state_file(s, run.checkpoint, StateUse::resume);
-    decode_run_section(report.runner, run.checkpoint.string(), run.run_start, run.rows, run.displacement_section);
+    decode_run_section(report.runner, run.checkpoint.string(), run.run_start, run.earlier, run.rows,
+                       run.displacement_section);
     run.kept_series = kept_series_text(run.partial, run.rows, s.step);
     setup_engines(s, false);
     return report;
@@ -251,14 +253,19 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
       f["exit_code"] = 3;
       f["reason"] = blow_up;
       f["steps"] = s.step;
-      f["stage"] = s.stage;
+      f["stage"] = current_stage(s).name;
       f["series"] = series.filename().string();
       write_file_atomic(run.dir / "failure.json", f.dump(2) + "\n");
     } else {
       write_file_atomic(run.dir / "series.columns.json", kSeriesUnits);
       nlohmann::ordered_json t;
-      t["wall_time_s"] = wall;  // this process only: a resumed run counts from its restart
-      t["cpu_time_s"] = cpu;    // all threads of this process
+      // The whole run: a resumed run adds what its earlier processes spent up to the checkpoint it
+      // continues (the steps an interrupted process made after its last checkpoint are not counted).
+      t["wall_time_s"] = run.earlier.wall_s + wall;
+      t["cpu_time_s"] = run.earlier.cpu_s + cpu;  // all threads
+      t["processes"] = run.earlier.processes + 1;
+      t["wall_time_s_this_process"] = wall;
+      t["cpu_time_s_this_process"] = cpu;
       t["threads"] = step_threads();
       t["resumed"] = opt.resume;
       t["steps_this_process"] = stepped;
@@ -307,6 +314,14 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     const InterruptHook hook;
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
+    // The run's cost so far, this process included (for the checkpoint and timing.json).
+    auto spent = [&]() {
+      RunCost c = run.earlier;
+      c.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+      c.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      c.processes += 1;
+      return c;
+    };
     const long long first_step = s.step;
     Progress progress(s, run.run_start, opt.progress, set.progress_interval, opt.quiet);
     std::vector<long long> scratch;
@@ -315,7 +330,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     auto record = [&]() {
       const Observation o = observe(s, scratch);
       series.write(format_series_row(s, o, energy_error(s, o.kinetic)));
-      run.rows.push_back({static_cast<long long>(s.step), o.eps_a, o.eps_v, o.sin_phi, s.stage});
+      run.rows.push_back({static_cast<long long>(s.step), o.eps_a, o.eps_v, o.sin_phi, std::string(current_stage(s).name)});
     };
     if (!opt.resume) record();
     // The VTK output's grain displacements (sampled on fixed steps, so a resumed run's match an
@@ -357,7 +372,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
       if (s.step % set.output_interval == 0 || s.stop_requested) record();
       if (set.checkpoint_interval > 0 && s.step % set.checkpoint_interval == 0) {
         series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, moved, hook);
+        write_checkpoint(s, run.checkpoint, run.run_start, spent(), run.rows, moved, hook);
       }
       progress.update();
       if (hook.at("kill", s.step)) std::raise(SIGKILL);
@@ -365,7 +380,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
       if (hook.at("int", s.step)) std::raise(SIGINT);
       if (const int sig = g_signal.load(); sig != 0) {
         series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, run.rows, moved, hook);
+        write_checkpoint(s, run.checkpoint, run.run_start, spent(), run.rows, moved, hook);
         progress.finish();
         result.exit_code = sig == SIGTERM ? kExitTerminate : kExitInterrupt;
         result.message = std::string(sig == SIGTERM ? "terminated" : "interrupted") + " at step " + std::to_string(s.step) +
@@ -385,7 +400,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (blow_up.empty()) {
       moved.sample(s);
       if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval
-      const std::string tag = std::to_string(s.stage_index) + "_" + s.stage;
+      const Engine::Stage stage = current_stage(s);
+      const std::string tag = std::to_string(stage.index) + "_" + std::string(stage.name);
       if (set.snapshots && std::find(snapshotted.begin(), snapshotted.end(), tag) == snapshotted.end())
         write_snapshot(s, moved, run.dir, tag);
     }

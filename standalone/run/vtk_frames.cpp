@@ -47,7 +47,7 @@ GrainDisplacement::Positions GrainDisplacement::positions(const Scene& s) {
 }
 
 void GrainDisplacement::reset(const Scene& s) {
-  strain_reference_ = s.strain_reference;
+  strain_reference_ = strain_reference(s);
   reference_ = last_ = marked_ = positions(s);
   wraps_x_.assign(s.grains.size(), 0);
   wraps_y_.assign(s.grains.size(), 0);
@@ -85,7 +85,7 @@ void GrainDisplacement::sample(const Scene& s) {
       return;
     }
     // The reference is the marked state (the step before); the wraps since then count from it.
-    strain_reference_ = s.strain_reference;
+    strain_reference_ = strain_reference(s);
     reference_ = last_ = marked_;
     wraps_x_.assign(s.grains.size(), 0);
     wraps_y_.assign(s.grains.size(), 0);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/engine.hpp"
 #include "core/scene.hpp"
 #include "core/vtp_file.hpp"
 
@@ -55,7 +56,8 @@ class GrainDisplacement {
   static Positions positions(const Scene& s);
   void count_wraps(const Scene& s);
   bool reference_changed(const Scene& s) const {
-    return s.strain_reference.x != strain_reference_.x || s.strain_reference.y != strain_reference_.y;
+    const Vec2 now = strain_reference(s);
+    return now.x != strain_reference_.x || now.y != strain_reference_.y;
   }
   Vec2 strain_reference_{};
   Positions reference_, last_, marked_;        // last_: the reduced coordinates of the last sample

@@ -371,7 +371,9 @@ def main(argv):
     spend = results_table.cost(res, a.results)
     blocks.append(("p", f"Cost: {spend['total_cpu_s'] / 3600:.2f} CPU-hours for the whole campaign (the runs "
                    f"{sum(spend['cases'].values()) / 3600:.2f} h, the three preps "
-                   f"{sum(spend['preps'].values()) / 60:.1f} min); per case in the table above."))
+                   f"{sum(spend['preps'].values()) / 60:.1f} min); per case in the table above." +
+                   (f" Not counted, so the total is a lower bound: {', '.join(spend['unknown'])} (resumed by a build "
+                    "whose timing.json held the last process only; their CPU is left empty)." if spend["unknown"] else "")))
 
     blocks.append(("h2", "Trend checks (paper section 6)"))
     checks = trend_checks(res)

@@ -65,8 +65,7 @@ def rows(res, results: Path, tables) -> list[dict]:
         s, p, m = c["series"], f"{c['sigma3_MPa']:g}", f"{c['mu']:g}"
         ref_phi, ref_dil = paper_values(series_names.index(s), p, m, t2, t3, t4, t5)
         summ = res.summary.get(c["name"])
-        timing = results / "runs" / c["name"] / "timing.json"
-        cpu = json.loads(timing.read_text()).get("cpu_time_s") if timing.exists() and summ else None
+        cpu = run_cpu(results / "runs" / c["name"] / "timing.json") if summ else None
         dil = summ.get("dilation_at_18") if summ else None
         out.append({
             "series": s, "sigma3_mpa": p, "mu": m,
@@ -95,11 +94,16 @@ def write_csv(table: list[dict], path: Path) -> None:
 
 
 def previous(path: Path) -> dict:
-    """{(series, sigma3, mu): (phi_max, dilation)} of an earlier campaign's CSV (comment lines #)."""
+    """{(series, sigma3, mu): (phi_max, dilation)} of an earlier campaign's CSV (comment lines #); None
+    where that campaign has no result (an empty cell: the case failed, was invalid or missing)."""
     if not path.exists():
         return {}
+
+    def value(text):
+        return float(text) if text.strip() else None
+
     with path.open() as f:
-        return {(r["series"], r["sigma3_mpa"], r["mu"]): (float(r["phi_max_deg"]), float(r["dilation_at_18"]))
+        return {(r["series"], r["sigma3_mpa"], r["mu"]): (value(r["phi_max_deg"]), value(r["dilation_at_18"]))
                 for r in csv.DictReader(line for line in f if not line.startswith("#"))}
 
 
@@ -140,11 +144,23 @@ def targets(table: list[dict]) -> list[dict]:
     return out
 
 
+def run_cpu(timing: Path):
+    """CPU s of a whole run, or None: no timing.json, or a resumed run's timing.json written before
+    runs summed their processes (no "processes" key: it holds the last process only)."""
+    if not timing.exists():
+        return None
+    t = json.loads(timing.read_text())
+    if t.get("resumed") and "processes" not in t:
+        return None
+    return t.get("cpu_time_s")
+
+
 def cost(res, results: Path) -> dict:
-    """CPU seconds: per case (its run), per prep, and the whole campaign."""
-    def cpu(name):
-        t = results / "runs" / name / "timing.json"
-        return json.loads(t.read_text()).get("cpu_time_s", 0.0) if t.exists() else 0.0
-    cases = {c["name"]: cpu(c["name"]) for c in res.manifest["cases"]}
-    preps = {f"{s}_prep": cpu(f"{s}_prep") for s in ("high", "medium", "round")}
-    return {"cases": cases, "preps": preps, "total_cpu_s": sum(cases.values()) + sum(preps.values())}
+    """CPU seconds: per case (its run), per prep, and the whole campaign; `unknown` lists the runs
+    whose CPU is not known (resumed before runs summed their processes), left out of the sums."""
+    names = [c["name"] for c in res.manifest["cases"]] + [f"{s}_prep" for s in ("high", "medium", "round")]
+    known = {n: run_cpu(results / "runs" / n / "timing.json") for n in names}
+    unknown = [n for n in names if known[n] is None and (results / "runs" / n / "timing.json").exists()]
+    cases = {c["name"]: known[c["name"]] or 0.0 for c in res.manifest["cases"]}
+    preps = {f"{s}_prep": known[f"{s}_prep"] or 0.0 for s in ("high", "medium", "round")}
+    return {"cases": cases, "preps": preps, "total_cpu_s": sum(cases.values()) + sum(preps.values()), "unknown": unknown}

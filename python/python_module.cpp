@@ -176,8 +176,23 @@ state: start from a native state file (mechanical state only). Raises NumericalE
       R"doc(The shear results of a series, as summary.json carries them (the same function the native
 runner uses): sin_phi_max, phi_max_deg, eps_a_at_peak (the row of largest sin(phi)),
 dilation_at_18 (eps_v at eps_a = 18 %, linear between rows; None when not reached),
-phi_residual_deg (mean sin(phi) over the last 2 % of eps_a), eps_a_final, eps_v_final.
-Rows of stage "shear" only are used; None when there is none.)doc");
+phi_residual_deg (mean sin(phi) over the last 2 % of eps_a), phi_max_smoothed_deg (the peak of the
+mean sin(phi) over 0.5 % of eps_a), eps_a_final, eps_v_final. Rows of stage "shear" only are used;
+None when there is none.)doc");
+
+  m.def(
+      "peak_spike_reason",
+      [](const py::dict& metrics) {
+        ShearMetrics sm;
+        sm.phi_max_deg = metrics["phi_max_deg"].cast<double>();
+        sm.eps_a_at_peak = metrics["eps_a_at_peak"].cast<double>();
+        sm.phi_max_smoothed_deg = metrics["phi_max_smoothed_deg"].cast<double>();
+        return peak_spike_reason(sm);
+      },
+      py::arg("metrics"),
+      R"doc(Why the peak of shear_metrics(...) is not a result (phi_max more than the native runner's
+tolerance above phi_max_smoothed_deg: one sample's spike), as the native summary.json's
+invalid_reasons says it; "" when it is a result.)doc");
 
   py::class_<Simulation>(m, "Simulation",
                          "A native scene kept in memory: step it with callbacks, look at it through numpy views, save it "

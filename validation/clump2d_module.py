@@ -51,3 +51,15 @@ def shear_metrics(rows: list[dict]) -> dict:
     m = import_clump2d().shear_metrics([s for s, _ in ok], [v[0] for _, v in ok], [v[1] for _, v in ok],
                                        [v[2] for _, v in ok])
     return m or {}
+
+
+def shear_results(rows: list[dict]) -> dict:
+    """shear_metrics, and, when its peak is one sample's spike, "valid": False with the reason the
+    native runner gives in invalid_reasons (a driver's summary then flags it as a native one does)."""
+    m = shear_metrics(rows)
+    if m:
+        why = import_clump2d().peak_spike_reason(m)
+        if why:
+            m = {**m, "valid": False, "invalid_reasons": [why]}
+    return m
+

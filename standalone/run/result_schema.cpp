@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace clump2d {
@@ -63,15 +64,39 @@ std::optional<ShearMetrics> shear_metrics(const std::vector<SeriesRow>& rows) {
       ++n;
     }
   m.phi_residual_deg = n ? std::asin(std::clamp(sum / n, -1.0, 1.0)) * rad2deg : 0.0;
+  // The window around each row, by eps_a (the shear rows come in strain order; a row out of order
+  // only widens or narrows one window).
+  double best = -1.0;
+  std::size_t lo = 0, hi = 0;
+  double window_sum = 0.0;
+  for (std::size_t i = 0; i < shear.size(); ++i) {
+    const double x = shear[i]->eps_a;
+    while (hi < shear.size() && shear[hi]->eps_a <= x + 0.5 * kPeakWindow) window_sum += shear[hi++]->sin_phi;
+    while (lo < hi && shear[lo]->eps_a < x - 0.5 * kPeakWindow) window_sum -= shear[lo++]->sin_phi;
+    if (hi > lo) best = std::max(best, window_sum / static_cast<double>(hi - lo));
+  }
+  m.phi_max_smoothed_deg = std::asin(std::clamp(best, -1.0, 1.0)) * rad2deg;
   m.eps_a_final = last;
   m.eps_v_final = shear.back()->eps_v;
   return m;
+}
+
+std::string peak_spike_reason(const ShearMetrics& m) {
+  if (!(m.phi_max_deg - m.phi_max_smoothed_deg > kSpikeTolerance)) return {};
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "the peak is a spike: phi_max %.1f deg (one sample at eps_a %.4f) against %.1f deg for the sin(phi) "
+                "curve's mean over %.1f %% of axial strain, more than %.0f deg apart: noise of the stress "
+                "measurement, not the specimen's strength",
+                m.phi_max_deg, m.eps_a_at_peak, m.phi_max_smoothed_deg, 100.0 * kPeakWindow, kSpikeTolerance);
+  return buf;
 }
 
 void write_shear_metrics(const ShearMetrics& m, nlohmann::ordered_json& j) {
   j["sin_phi_max"] = m.sin_phi_max;
   j["phi_max_deg"] = m.phi_max_deg;
   j["eps_a_at_peak"] = m.eps_a_at_peak;
+  j["phi_max_smoothed_deg"] = m.phi_max_smoothed_deg;
   j["dilation_at_18"] = m.dilation_at_18 ? nlohmann::ordered_json(*m.dilation_at_18) : nlohmann::ordered_json(nullptr);
   j["phi_residual_deg"] = m.phi_residual_deg;
   j["eps_a_final"] = m.eps_a_final;

@@ -31,17 +31,29 @@ struct SeriesRow {
 //   peak        the row of largest sin(phi) (the first of equal ones);
 //   dilation    eps_v at eps_a = dilation_strain, linear between the bracketing rows; none when
 //               the shear did not reach it;
-//   residual    the mean sin(phi) of the rows within residual_window of the last eps_a, as an angle.
+//   residual    the mean sin(phi) of the rows within residual_window of the last eps_a, as an angle;
+//   smoothed peak  the largest mean sin(phi) over the rows within +-kPeakWindow/2 of a row's eps_a,
+//               as an angle: the peak of the curve, not of one sample's noise.
 struct ShearMetrics {
   double sin_phi_max = 0.0, phi_max_deg = 0.0, eps_a_at_peak = 0.0;
+  double phi_max_smoothed_deg = 0.0;
   std::optional<double> dilation_at_18;
   double phi_residual_deg = 0.0, eps_a_final = 0.0, eps_v_final = 0.0;
 };
 constexpr double kDilationStrain = 0.18;  // the paper's Tables 3 and 5 read eps_v at 18 % axial strain
 constexpr double kResidualWindow = 0.02;  // - (axial strain)
+constexpr double kPeakWindow = 0.005;     // - (axial strain)
+// A peak more than this above the smoothed peak is one sample's spike, not the specimen's strength
+// (degrees): above the spread of the periodic cells' peaks, below the circular specimen's spikes
+// (docs/shape_study.md, "Peaks that are spikes").
+constexpr double kSpikeTolerance = 3.0;
 
 // None when there is no shear row.
 std::optional<ShearMetrics> shear_metrics(const std::vector<SeriesRow>& rows);
+
+// Why m's peak is not a result (phi_max more than kSpikeTolerance above the smoothed peak), one
+// sentence for summary.json's invalid_reasons; empty when it is one.
+std::string peak_spike_reason(const ShearMetrics& m);
 
 // The summary.json keys of m, in summary.json's order (dilation_at_18 null when unreached).
 void write_shear_metrics(const ShearMetrics& m, nlohmann::ordered_json& j);

@@ -397,6 +397,11 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
+    const bool shear_results =
+        std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); });
+    if (blow_up.empty() && shear_results)
+      if (const std::optional<ShearMetrics> m = shear_metrics(run.rows))
+        if (std::string why = peak_spike_reason(*m); !why.empty()) invalid.push_back(std::move(why));
     if (blow_up.empty()) {
       moved.sample(s);
       if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval

@@ -52,6 +52,8 @@ check("hand rows: dilation at 18 %", abs(m["dilation_at_18"] - (0.01 + 0.8 / 0.9
 check("hand rows: residual over the last 2 %", abs(m["phi_residual_deg"] - math.degrees(math.asin(0.41))) < 1e-12,
       str(m["phi_residual_deg"]))
 check("hand rows: final strain and eps_v", m["eps_a_final"] == 0.2 and m["eps_v_final"] == 0.03)
+# Rows 1 % of strain apart: each 0.5 % window holds one row, so the smoothed peak is the peak.
+check("hand rows: smoothed peak", abs(m["phi_max_smoothed_deg"] - 30.0) < 1e-12, str(m["phi_max_smoothed_deg"]))
 short = clump2d.shear_metrics(["shear", "shear"], [0.0, 0.1], [0.0, 0.01], [0.2, 0.3])
 check("below 18 %: dilation None", short["dilation_at_18"] is None, str(short))
 check("no shear row: None", clump2d.shear_metrics(["compact"], [0.0], [0.0], [0.1]) is None)

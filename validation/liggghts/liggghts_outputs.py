@@ -157,4 +157,4 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
 
 def biaxial_results(rows: list[dict]) -> dict:
     """Same keys as the native summary.json, by the native runner's function (rows of sin_phi nan left out)."""
-    return clump2d_module.shear_metrics(rows)
+    return clump2d_module.shear_results(rows)

@@ -33,6 +33,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the native result schema)
+
 ROOT = Path(__file__).resolve().parents[2]
 
 # What each factor means in the scene. A point is BASE with some of these replaced.
@@ -248,8 +251,20 @@ def read(work, point, series, seed):
     valid = s.get("valid", True) and s.get("phi_max_deg") is not None and not capped
     if capped and not s.get("invalid_reasons"):
         s["invalid_reasons"] = [f"stage {', '.join(capped)} ended on its step cap"]
+    # Binaries before the smoothed peak: the native runner's spike check, on the series it wrote.
+    if valid and "phi_max_smoothed_deg" not in s and (out / "series.csv").exists():
+        with (out / "series.csv").open() as f:
+            m = clump2d_module.shear_results(list(csv.DictReader(f)))
+        s["phi_max_smoothed_deg"] = m.get("phi_max_smoothed_deg")
+        if m.get("valid") is False:
+            valid = False
+            s["invalid_reasons"] = m["invalid_reasons"]
+    # Invalid only because its peak is a spike: the smoothed peak is still the curve's.
+    spike_only = not valid and bool(s.get("invalid_reasons")) and all(
+        r.startswith("the peak is a spike") for r in s["invalid_reasons"]) and not capped
     d18 = s.get("dilation_at_18")
     return {"valid": valid, "reasons": s.get("invalid_reasons", []), "phi": s.get("phi_max_deg"),
+            "phi_smoothed": s.get("phi_max_smoothed_deg"), "spike_only": spike_only,
             "d18": 100.0 * d18 if d18 is not None else float("nan"), "residual": s.get("phi_residual_deg"),
             "sf": shear_start_solid_fraction(out), "cpu": t.get("cpu_time_s", float("nan")),
             "circles": s["elements"] / s["grains"]}
@@ -271,41 +286,50 @@ def fmt(m, se, digits=1):
 
 
 def table(work, points, seeds):
-    head = ("| point | series | n | circles/grain | φ_max (°) | dilation at 18 % (%) | residual φ (°) "
-            "| solid fraction at shear start | CPU s/run |")
-    lines = [head, "|" + "---|" * 9]
-    gaps = ["| point | high − round φ_max (°) | medium − round φ_max (°) | high − disc φ_max (°) "
-            "| high − round dilation (%) | seeds paired |", "|---|---|---|---|---|---|"]
+    # φ_max smoothed: the peak of the 0.5 %-of-strain mean (result schema), over the valid runs and
+    # those invalid only because their peak is a spike.
+    head = ("| point | series | n | circles/grain | φ_max (°) | φ_max smoothed (°) [n] | dilation at 18 % (%) "
+            "| residual φ (°) | solid fraction at shear start | CPU s/run |")
+    lines = [head, "|" + "---|" * 10]
+    gaps = ["| point | high − round φ_max (°) | high − round smoothed [seeds] | medium − round φ_max (°) "
+            "| high − disc φ_max (°) | high − round dilation (%) | seeds paired |", "|---|---|---|---|---|---|---|"]
     invalid = []
     for point in points:
-        runs = {}
+        runs, smooth = {}, {}
         for series in SERIES:
             for seed in seeds:
                 r = read(work, point, series, seed)
                 if r is None:
                     continue
+                if r["valid"] or r["spike_only"]:
+                    smooth[(series, seed)] = r
                 if not r["valid"]:
                     invalid.append(f"- {point}/{series}_s{seed}: {'; '.join(r['reasons']) or 'invalid'}")
                     continue
                 runs[(series, seed)] = r
         for series in SERIES:
             rs = [runs[(series, s)] for s in seeds if (series, s) in runs]
-            if not rs:
+            ss = [smooth[(series, s)] for s in seeds if (series, s) in smooth]
+            if not ss:
                 continue
             cells = [mean_se([r[k] for r in rs]) for k in ("phi", "d18", "residual", "sf", "cpu")]
-            lines.append(f"| {point} | {series} | {len(rs)} | {statistics.mean(r['circles'] for r in rs):.1f} "
-                         f"| {fmt(*cells[0][:2])} | {fmt(*cells[1][:2], 2)} | {fmt(*cells[2][:2])} "
-                         f"| {fmt(*cells[3][:2], 3)} | {cells[4][0]:.0f} |")
+            sm = mean_se([r["phi_smoothed"] for r in ss])
+            circles = statistics.mean(r["circles"] for r in ss)
+            lines.append(f"| {point} | {series} | {len(rs)} | {circles:.1f} | {fmt(*cells[0][:2])} | {fmt(*sm[:2])} [{sm[2]}] "
+                         f"| {fmt(*cells[1][:2], 2)} | {fmt(*cells[2][:2])} | {fmt(*cells[3][:2], 3)} "
+                         f"| {cells[4][0]:.0f} |" if rs else
+                         f"| {point} | {series} | 0 | {circles:.1f} | – | {fmt(*sm[:2])} [{sm[2]}] | – | – | – | – |")
 
-        def paired(a, b, key):
-            d = [runs[(a, s)][key] - runs[(b, s)][key] for s in seeds if (a, s) in runs and (b, s) in runs]
+        def paired(a, b, key, pool=runs):
+            d = [pool[(a, s)][key] - pool[(b, s)][key] for s in seeds if (a, s) in pool and (b, s) in pool]
             m, se, n = mean_se(d)
             return fmt(m, se, 2 if key == "d18" else 1), n
         hr, n = paired("high", "round", "phi")
+        hrs, ns = paired("high", "round", "phi_smoothed", smooth)
         mr, _ = paired("medium", "round", "phi")
         hd, _ = paired("high", "disc", "phi")
         hrd, _ = paired("high", "round", "d18")
-        gaps.append(f"| {point} | {hr} | {mr} | {hd} | {hrd} | {n} |")
+        gaps.append(f"| {point} | {hr} | {hrs} [{ns}] | {mr} | {hd} | {hrd} | {n} |")
     text = "\n".join(lines) + "\n\nPaired gaps (per-seed differences, mean ± s.e.):\n\n" + "\n".join(gaps) + "\n"
     if invalid:
         text += "\nInvalid runs (not averaged):\n" + "\n".join(invalid) + "\n"

@@ -554,7 +554,7 @@ class YadeCase:
 
 def biaxial_results(rows):
     """The same peak / dilation / residual keys as the native runner, by its own function."""
-    return clump2d_module.shear_metrics(rows)
+    return clump2d_module.shear_results(rows)
 
 
 def _yade_version():

@@ -36,12 +36,6 @@ namespace fs = std::filesystem;
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
 
-// Peak, dilation at 18 % and residual from the shear-stage rows (run/result_schema.cpp), so the
-// summary always agrees with the series it sits beside.
-void biaxial_results(const std::vector<SeriesRow>& rows, nlohmann::ordered_json& j) {
-  if (const std::optional<ShearMetrics> m = shear_metrics(rows)) write_shear_metrics(*m, j);
-}
-
 void write_snapshot(const Scene& s, const GrainDisplacement& moved, const fs::path& dir, const std::string& tag) {
   write_vtk_frame(s, moved.displacements(s), dir / ("snapshot_" + tag));
   save_state_file(s, dir / ("state_" + tag + ".state"));
@@ -201,7 +195,8 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
 // Results, in the output directory, after the loop: series.csv, summary.json and timing.json.
 // Anything that fails to write takes the others with it (nothing may look complete).
 void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, const std::vector<std::string>& invalid,
-                   const std::string& blow_up, double wall, double cpu, long long stepped, nlohmann::ordered_json& j) {
+                   const std::optional<ShearMetrics>& shear, const std::string& blow_up, double wall, double cpu,
+                   long long stepped, nlohmann::ordered_json& j) {
   Scene& s = loaded.scene;
   const SceneSettings& set = loaded.settings;
   const bool failed = !blow_up.empty();
@@ -232,10 +227,7 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
                  {"viscous_dissipation", e.viscous_dissipation},
                  {"local_damping_dissipation", e.local_damping_dissipation},
                  {"dashpot_dissipation", e.dashpot_dissipation}};
-  // A run that failed numerically reports what happened, never a result; the shear results are a
-  // biaxial test's, computed when its protocol asks for them.
-  const bool shear_results = std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); });
-  if (!failed && shear_results) biaxial_results(run.rows, j);
+  if (shear) write_shear_metrics(*shear, j);
   for (const auto& eng : s.engines) {
     const std::string extra = eng->summary_json();
     if (extra.empty()) continue;
@@ -397,11 +389,15 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
-    const bool shear_results =
-        std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); });
-    if (blow_up.empty() && shear_results)
-      if (const std::optional<ShearMetrics> m = shear_metrics(run.rows))
-        if (std::string why = peak_spike_reason(*m); !why.empty()) invalid.push_back(std::move(why));
+    // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
+    // test's, computed when its protocol asks for them, from the full-precision rows so that the
+    // summary agrees with the series beside it. A run that failed numerically has none.
+    std::optional<ShearMetrics> shear;
+    if (blow_up.empty() &&
+        std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); }))
+      shear = shear_metrics(run.rows);
+    if (shear)
+      if (std::string why = peak_spike_reason(*shear); !why.empty()) invalid.push_back(std::move(why));
     if (blow_up.empty()) {
       moved.sample(s);
       if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval
@@ -411,7 +407,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         write_snapshot(s, moved, run.dir, tag);
     }
     nlohmann::ordered_json j;
-    write_results(loaded, opt, run, invalid, blow_up, wall, cpu, s.step - first_step, j);
+    write_results(loaded, opt, run, invalid, shear, blow_up, wall, cpu, s.step - first_step, j);
 
     if (!blow_up.empty()) {
       result.exit_code = kExitBlowUp;

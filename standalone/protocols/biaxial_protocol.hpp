@@ -37,6 +37,8 @@ class BiaxialProtocol final : public Engine {
  public:
   enum Stage { Compact = 0, Equilibrate = 1, Consolidate = 2, Shear = 3 };
   static constexpr const char* kStageNames[4] = {"compact", "equilibrate", "consolidate", "shear"};
+  // Largest mean relative error of the lateral stress over the shear stage for a valid result.
+  static constexpr double kLateralStressTolerance = 0.10;
 
   explicit BiaxialProtocol(ParamValues p);
   static std::vector<ParamSpec> param_specs();

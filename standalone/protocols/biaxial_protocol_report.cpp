@@ -3,6 +3,7 @@
 #include "protocols/biaxial_protocol.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -70,6 +71,17 @@ std::vector<std::string> BiaxialProtocol::invalid_reasons() const {
   std::vector<std::string> out;
   for (const StageRecord& r : records_)
     if (!r.failure.empty()) out.push_back(r.failure);
+  // The shear is a constant-sigma3 test only while the servo holds the lateral stress: a mean
+  // deviation above kLateralStressTolerance is another test (docs/shape_study.md: the 400-grain
+  // circular specimen loses 8-47 % in its high series).
+  if (err_n_ > 0 && err_sum_ / static_cast<double>(err_n_) > kLateralStressTolerance) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "stage shear did not hold the lateral stress: mean |s_lateral/sigma0 - 1| = %.1f %% (max %.0f %%) "
+                  "against a tolerance of %.0f %%: not a constant-sigma3 test",
+                  100.0 * err_sum_ / static_cast<double>(err_n_), 100.0 * err_max_, 100.0 * kLateralStressTolerance);
+    out.push_back(buf);
+  }
   if (stage_ >= 0 && records_[stage_].failure.empty() && records_[end_stage_].end_step < 0)
     out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage_] + " (from step " +
                   std::to_string(records_[stage_].start_step) + ") was still running when the run ended");

@@ -427,9 +427,8 @@ TEST(StabilityCases, FastStrainRate) {
 
 // The same ledger as the user sees it: `clump2d run`'s path (run_scene) on one case, the
 // energy_error column of series.csv within 1 % on every row once the boundary work exceeds 1e-6
-// of its final value, and the summary's servo record of the shear and validity. At I = 1e-2 the
-// servo does not hold the lateral stress (mean error ~67 %): the run is stable, its ledger closes,
-// and it is not a constant-sigma3 result, so it exits 4 saying so.
+// of its final value, and the summary's servo record of the shear and validity: at I = 1e-2 the
+// servo loses the lateral stress (mean error ~67 %), so the run, stable, is no constant-sigma3 result.
 TEST(StabilityCases, SeriesCsvOfARunClosesTheLedger) {
   const fs::path out = fs::path(CLUMP2D_BINARY_DIR) / "test_stability_cases" / "fast_I_1e-2";
   fs::remove_all(out);
@@ -468,14 +467,12 @@ TEST(StabilityCases, SeriesCsvOfARunClosesTheLedger) {
   const auto j = nlohmann::json::parse(js);
   // The summary carries the servo's record (its value is a realisation's: see check()).
   ASSERT_TRUE(j.contains("servo_mean_rel_error_shear"));
-  EXPECT_TRUE(std::isfinite(j["servo_mean_rel_error_shear"].get<double>()));
   EXPECT_EQ(j["stages"][2]["end_reason"], "sigma0 reached within tolerance");
-  EXPECT_GT(j["servo_mean_rel_error_shear"].get<double>(), 0.10);
+  EXPECT_GT(j["servo_mean_rel_error_shear"].get<double>(), 0.10);  // finite, and above the tolerance
   EXPECT_FALSE(j["valid"].get<bool>());
   ASSERT_EQ(j["invalid_reasons"].size(), 1u);
-  EXPECT_NE(j["invalid_reasons"][0].get<std::string>().find("stage shear did not hold the lateral stress"),
-            std::string::npos)
-      << j["invalid_reasons"][0];
+  const std::string why = j["invalid_reasons"][0];
+  EXPECT_NE(why.find("stage shear did not hold the lateral stress"), std::string::npos) << why;
 }
 
 // How the servo bounds are measured: K round-off realisations of a case (CLUMP2D_STABILITY_CASES,

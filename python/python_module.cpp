@@ -20,6 +20,7 @@
 
 #include "core/input_error.hpp"
 #include "core/state_io.hpp"
+#include "protocols/biaxial_protocol.hpp"
 #include "run/engine_registry.hpp"
 #include "run/result_schema.hpp"
 #include "run/runner.hpp"
@@ -193,6 +194,11 @@ None when there is none.)doc");
       R"doc(Why the peak of shear_metrics(...) is not a result (phi_max more than the native runner's
 tolerance above phi_max_smoothed_deg: one sample's spike), as the native summary.json's
 invalid_reasons says it; "" when it is a result.)doc");
+
+  m.def("lateral_stress_reason", &lateral_stress_reason, py::arg("mean_rel_error"), py::arg("max_rel_error"),
+        R"doc(Why a shear whose lateral stress deviated from sigma3 by mean_rel_error on average (max_rel_error
+at most; both |s_lateral/sigma3 - 1|) is not a constant-sigma3 result, as the native summary.json's
+invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is one.)doc");
 
   py::class_<Simulation>(m, "Simulation",
                          "A native scene kept in memory: step it with callbacks, look at it through numpy views, save it "

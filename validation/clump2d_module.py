@@ -53,6 +53,20 @@ def shear_metrics(rows: list[dict]) -> dict:
     return m or {}
 
 
+def mark_lateral_stress(summary: dict, mean_rel_error, max_rel_error) -> dict:
+    """A driver's summary after its shear: when the servo's mean |s_lateral/sigma3 - 1| is above the
+    native tolerance, "valid": False and the native runner's reason appended to invalid_reasons (a
+    run that lost sigma3 is not a constant-sigma3 result, whichever engine ran it). No error record
+    (None): left as it is."""
+    if mean_rel_error is None:
+        return summary
+    why = import_clump2d().lateral_stress_reason(float(mean_rel_error), float(max_rel_error or mean_rel_error))
+    if why:
+        summary["valid"] = False
+        summary["invalid_reasons"] = list(summary.get("invalid_reasons") or []) + [why]
+    return summary
+
+
 def shear_results(rows: list[dict]) -> dict:
     """shear_metrics, and, when its peak is one sample's spike, "valid": False with the reason the
     native runner gives in invalid_reasons (a driver's summary then flags it as a native one does)."""

@@ -33,12 +33,21 @@
 
 namespace clump2d {
 
+// A shear is a constant-sigma3 test only while the lateral stress is held: a mean |s_lateral/sigma0 - 1|
+// over the shear stage above this is another test (docs/shape_study.md: the 400-grain circular
+// specimen loses 8-47 % in its high series, every periodic run < 0.1 %). A stated round number.
+constexpr double kLateralStressTolerance = 0.10;
+
+// Why a shear whose lateral stress deviated by mean_rel_error on average (max_rel_error at most, both
+// |s_lateral/sigma0 - 1|) is not a constant-sigma3 result, one sentence for invalid_reasons; empty
+// within the tolerance. The native protocol's check; the YADE and LIGGGHTS drivers call it through
+// the Python module.
+std::string lateral_stress_reason(double mean_rel_error, double max_rel_error);
+
 class BiaxialProtocol final : public Engine {
  public:
   enum Stage { Compact = 0, Equilibrate = 1, Consolidate = 2, Shear = 3 };
   static constexpr const char* kStageNames[4] = {"compact", "equilibrate", "consolidate", "shear"};
-  // Largest mean relative error of the lateral stress over the shear stage for a valid result.
-  static constexpr double kLateralStressTolerance = 0.10;
 
   explicit BiaxialProtocol(ParamValues p);
   static std::vector<ParamSpec> param_specs();

@@ -67,20 +67,23 @@ void BiaxialProtocol::load_state(StateReader& r) {
   servo_y_.set_max_rate(limit);
 }
 
+std::string lateral_stress_reason(double mean_rel_error, double max_rel_error) {
+  if (!(mean_rel_error > kLateralStressTolerance)) return {};
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "stage shear did not hold the lateral stress: mean |s_lateral/sigma0 - 1| = %.1f %% (max %.0f %%) "
+                "against a tolerance of %.0f %%: not a constant-sigma3 test",
+                100.0 * mean_rel_error, 100.0 * max_rel_error, 100.0 * kLateralStressTolerance);
+  return buf;
+}
+
 std::vector<std::string> BiaxialProtocol::invalid_reasons() const {
   std::vector<std::string> out;
   for (const StageRecord& r : records_)
     if (!r.failure.empty()) out.push_back(r.failure);
-  // The shear is a constant-sigma3 test only while the servo holds the lateral stress: a mean
-  // deviation above kLateralStressTolerance is another test (docs/shape_study.md: the 400-grain
-  // circular specimen loses 8-47 % in its high series).
-  if (err_n_ > 0 && err_sum_ / static_cast<double>(err_n_) > kLateralStressTolerance) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "stage shear did not hold the lateral stress: mean |s_lateral/sigma0 - 1| = %.1f %% (max %.0f %%) "
-                  "against a tolerance of %.0f %%: not a constant-sigma3 test",
-                  100.0 * err_sum_ / static_cast<double>(err_n_), 100.0 * err_max_, 100.0 * kLateralStressTolerance);
-    out.push_back(buf);
+  if (err_n_ > 0) {
+    const std::string why = lateral_stress_reason(err_sum_ / static_cast<double>(err_n_), err_max_);
+    if (!why.empty()) out.push_back(why);
   }
   if (stage_ >= 0 && records_[stage_].failure.empty() && records_[end_stage_].end_step < 0)
     out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage_] + " (from step " +

@@ -6,7 +6,9 @@
     eps_v at 18 % between the bracketing rows, residual over the last 2 %, None below 18 %);
   - on a native biaxial run it gives summary.json's values (to the 10 digits series.csv keeps);
   - validation/clump2d_module.shear_metrics (what the drivers call) leaves out rows that are not
-    numbers (LIGGGHTS writes "nan" where it has no value).
+    numbers (LIGGGHTS writes "nan" where it has no value);
+  - clump2d.lateral_stress_reason and clump2d_module.mark_lateral_stress: a driver's shear whose servo
+    lost sigma3 (mean error above 10 %) is marked invalid with the native protocol's reason.
 
     test_result_schema.py MODULE_DIR SCRATCH_DIR
 """
@@ -81,6 +83,17 @@ for k in ("sin_phi_max", "phi_max_deg", "eps_a_at_peak", "dilation_at_18", "phi_
 rows_nan = [dict(r) for r in rows]
 rows_nan[len(rows_nan) // 2]["sin_phi"] = "nan"
 check("driver helper skips rows that are not numbers", clump2d_module.shear_metrics(rows_nan)["phi_max_deg"] > 0)
+
+# A shear that lost sigma3: the drivers mark their summary with the native protocol's reason.
+why = clump2d.lateral_stress_reason(0.105, 0.375)
+check("lateral stress: 10.5 % mean is not a result", "stage shear did not hold the lateral stress" in why
+      and "10.5 %" in why and "max 38 %" in why, why)
+check("lateral stress: 9.9 % mean is one", clump2d.lateral_stress_reason(0.099, 0.9) == "")
+s = clump2d_module.mark_lateral_stress({"invalid_reasons": ["earlier"]}, 0.2, 0.5)
+check("driver helper marks the summary invalid", s.get("valid") is False and s["invalid_reasons"][0] == "earlier"
+      and "lateral stress" in s["invalid_reasons"][1], str(s))
+check("driver helper leaves a held or unknown servo alone",
+      clump2d_module.mark_lateral_stress({}, 0.02, 0.3) == {} and clump2d_module.mark_lateral_stress({}, None, None) == {})
 
 print("python_result_schema: %s" % ("ok" if not failures else "FAILED: " + ", ".join(failures)))
 sys.exit(1 if failures else 0)

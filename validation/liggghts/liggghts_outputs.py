@@ -151,6 +151,7 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
     }
     summary.update(extra or {})
     summary.update(biaxial_results(rows))
+    clump2d_module.mark_lateral_stress(summary, summary.get("servo_mean_error"), summary.get("servo_max_error"))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
 

@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 import run_case as rc
+from liggghts_outputs import clump2d_module  # validation/clump2d_module.py, as liggghts_outputs finds it
 
 L = 100.0      # m -> cm
 M = 1000.0     # kg -> g
@@ -295,5 +296,6 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, wall: 
                "stress": "wall force / (wall length x 1 m); sin_phi from the wall stresses"}
     summary.update(extra or {})
     summary.update(rc.biaxial_results(srows))
+    clump2d_module.mark_lateral_stress(summary, summary.get("servo_mean_error"), summary.get("servo_max_error"))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

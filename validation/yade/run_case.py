@@ -538,6 +538,7 @@ class YadeCase:
         j.update(biaxial_results(rows))
         if self.protocol is not None:
             j.update(self.protocol_driver.summary())
+            clump2d_module.mark_lateral_stress(j, j.get("servo_mean_rel_error_shear"), j.get("servo_max_rel_error_shear"))
         # Read back what Ip2_FrictMat_FrictMat_FrictPhys(kn, ks) gave a contact (expect kn t, ks t).
         for i in O.interactions:
             if i.isReal:

@@ -54,6 +54,7 @@ BASE = {
     "shear_rate": 0.5,
     "strain": 0.20,
     "rolling": 0.0,              # rolling_resistance mu_r (0: none); the discs' stand-in for shape
+    "servo": {},                 # extra biaxial_protocol servo keys (circular_servo_time, servo_max_rate)
 }
 
 POINTS = {
@@ -66,6 +67,16 @@ POINTS = {
     "damping_alt": {"damping": "alt"},
     # Boundary.
     "circular": {"boundary": "circular"},
+    # The paper's own size: the 400-grain circle's measurement disc is 45 % of its area.
+    "circular_n1000": {"boundary": "circular", "grains": 1000},
+    # Consolidation without friction: whether the 400-grain circle's arch (hoop stress) is friction's.
+    "circular_densest": {"boundary": "circular", "prep_mu": (0.0, 0.0, 0.0)},
+    # The circle's lateral servo in shear: a bang-bang limit cycle at servo_max_rate (20 1/s, 40 times
+    # the axial rate) in the high series. A slower response, or a limit of 4 times the axial rate (twice
+    # the lateral rate of a quasi-static shear dilating at 20 degrees).
+    "circular_slow_servo": {"boundary": "circular", "servo": {"circular_servo_time": 200.0}},
+    "circular_rate_limit": {"boundary": "circular", "servo": {"servo_max_rate": 2.0}},
+    "circular_rate_limit_n1000": {"boundary": "circular", "grains": 1000, "servo": {"servo_max_rate": 2.0}},
     # Grain count.
     "n1000": {"grains": 1000},
     # Decomposition.
@@ -87,6 +98,9 @@ POINTS = {
                       "prep_mu": (0.0, 0.0, 0.0)},
     "sharp_literal": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.01,
                       "prep_mu": (None, None, None)},
+    # The sharp library with the corners point's min radius (0.015 d_eq): only the outlines change
+    # against "corners" (at 0.01 the corner circles' overlap reaches one radius at 1 MPa).
+    "sharp_r015": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015},
 }
 
 SERIES = ["disc", "round", "medium", "high"]
@@ -124,7 +138,7 @@ zeta_t = {zeta}
 type = "biaxial_protocol"
 boundary = "{boundary}"
 compact_rate = {compact_rate}
-compact_steps = 500000
+compact_steps = {compact_steps}
 compact_p = 50000
 equilibrate_unbalanced = 0.01
 equilibrate_steps = 2000000
@@ -195,10 +209,14 @@ def scene_text(work, point, c, series, seed, clump2d):
     for key, m in zip(("compact_mu", "equilibrate_mu", "consolidate_mu"), c["prep_mu"]):
         if m is not None:
             mus.append(f"{key} = {m}")
+    mus += [f"{key} = {value}" for key, value in c["servo"].items()]
     zeta, alpha = (0.01, 5) if c["damping"] == "chosen" else (0.05, 0.01)
     cell = "" if c["boundary"] == "circular" else "[cell]\nperiodic = true"
     return RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, assembly="\n".join(lines), cell=cell,
                       mu=c["mu"], zeta=zeta, alpha=alpha, boundary=c["boundary"], compact_rate=c["compact_rate"],
+                      # The compaction cap scales with its duration: 2 M steps at 5 1/s (a loose sharp
+                      # start needs about 1 M), 20 M at 0.5 1/s.
+                      compact_steps=int(round(2e6 * 5.0 / c["compact_rate"])),
                       sigma3=c["sigma3"], shear_rate=c["shear_rate"], strain=c["strain"], stage_mu="\n".join(mus),
                       rolling=(f'[[engine]]\ntype = "rolling_resistance"\nmu_r = {c["rolling"]}\n' if c["rolling"] > 0 else ""),
                       # The fast compaction may unjam at zero strain rate; stage 3 closes the packing.

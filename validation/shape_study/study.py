@@ -77,6 +77,14 @@ POINTS = {
     "circular_slow_servo": {"boundary": "circular", "servo": {"circular_servo_time": 200.0}},
     "circular_rate_limit": {"boundary": "circular", "servo": {"servo_max_rate": 2.0}},
     "circular_rate_limit_n1000": {"boundary": "circular", "grains": 1000, "servo": {"servo_max_rate": 2.0}},
+    "corners_circular": {"decomposition": "corners", "min_radius": 0.015, "boundary": "circular",
+                         "servo": {"servo_max_rate": 2.0}},
+    # The two largest levers together: the sharp outlines (sharp_r015) in the rate-limited circle.
+    "sharp_circular": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,
+                       "boundary": "circular", "servo": {"servo_max_rate": 2.0}},
+    # The hypothesis for that limit cycle: the circle's servo divides its gains by the response time in
+    # steps N (~1e4), so its integral gain g^2/4 per step is N times the critically damped (g/N)^2/4.
+    "circular_ki": {"boundary": "circular", "servo": {"servo_integral_gain": 1e-5}},
     # Grain count.
     "n1000": {"grains": 1000},
     # Decomposition.
@@ -277,6 +285,13 @@ def read(work, point, series, seed):
         if m.get("valid") is False:
             valid = False
             s["invalid_reasons"] = m["invalid_reasons"]
+    # Binaries before the lateral-stress criterion: the native protocol's check, on the servo record
+    # the summary has.
+    if not any("lateral stress" in r for r in s.get("invalid_reasons") or []):
+        before = s.get("valid", True)
+        clump2d_module.mark_lateral_stress(s, s.get("servo_mean_rel_error_shear"), s.get("servo_max_rel_error_shear"))
+        if before and s.get("valid") is False:
+            valid = False
     # Invalid only because its peak is a spike: the smoothed peak is still the curve's.
     spike_only = not valid and bool(s.get("invalid_reasons")) and all(
         r.startswith("the peak is a spike") for r in s["invalid_reasons"]) and not capped
@@ -354,6 +369,41 @@ def table(work, points, seeds):
     return text
 
 
+def changes(work, points, seeds, against):
+    """Each point's change from `against`: of high and round phi_max and of the high - round gap.
+    Paired per seed (mean +- s.e. of the per-seed differences) when both points start from the same
+    assemblies; otherwise (another grain count or region) the difference of the means, with the
+    standard errors added in quadrature."""
+    def values(point):
+        out = {}
+        for seed in seeds:
+            rs = {s: read(work, point, s, seed) for s in ("high", "round")}
+            out[seed] = {s: (r["phi"] if r and r["valid"] else None) for s, r in rs.items()}
+            h, r = out[seed]["high"], out[seed]["round"]
+            out[seed]["gap"] = h - r if h is not None and r is not None else None
+        return out
+    base = values(against)
+    lines = [f"| point | change of high φ_max (°) | of round φ_max (°) | of high − round (°) | against {against} |",
+             "|---|---|---|---|---|"]
+    for point in points:
+        if point == against:
+            continue
+        v = values(point)
+        same = all(assembly_csv(work, config(point), s) == assembly_csv(work, config(against), s) for s in seeds)
+        cells = []
+        for key in ("high", "round", "gap"):
+            if same:
+                d = [v[s][key] - base[s][key] for s in seeds if v[s][key] is not None and base[s][key] is not None]
+                m, se, n = mean_se(d)
+            else:
+                (ma, sa, na), (mb, sb, nb) = (mean_se([x[s][key] for s in seeds]) for x in (v, base))
+                m, n = ma - mb, min(na, nb)
+                se = math.sqrt(sa * sa + sb * sb) if na > 1 and nb > 1 else float("nan")
+            cells.append(f"{fmt(m, se)} [{n}]")
+        lines.append(f"| {point} | {' | '.join(cells)} | {'paired by seed' if same else 'other assemblies: difference of means'} |")
+    return "\n".join(lines) + "\n"
+
+
 def parse_seeds(text):
     out = []
     for part in text.split(","):
@@ -375,6 +425,8 @@ def main():
     ap.add_argument("--seeds", default="1-6")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", help="table: also write it to this file")
+    ap.add_argument("--against", help="table: also each point's change from this point (paired by seed where the "
+                                      "assemblies are the same)")
     a = ap.parse_args()
     if a.command == "list":
         for name, over in POINTS.items():
@@ -396,6 +448,8 @@ def main():
             for fut in [pool.submit(run_case, a.clump2d, work, p, s, sd) for p, s, sd in cases]:
                 fut.result()
     text = table(work, points, seeds)
+    if a.against:
+        text += f"\nChanges from {a.against} (mean ± s.e.; [seeds]):\n\n" + changes(work, points, seeds, a.against)
     print(text)
     if a.out:
         Path(a.out).parent.mkdir(parents=True, exist_ok=True)

@@ -275,6 +275,17 @@ const RunRecord& record() {
 
 }  // namespace
 
+// The circle's lateral servo is limited to 4 times the axial rate unless the scene says otherwise
+// (at the periodic cell's 20 1/s it falls into a bang-bang cycle with angular grains).
+TEST(BiaxialCircular, DefaultLateralRateLimitIsFourTimesTheAxialRate) {
+  LoadedScene by_default = read_scene_text(scene_text(kAssembly, ""), "<circular-default>", kDir);
+  ASSERT_NE(protocol(by_default.scene), nullptr);
+  EXPECT_DOUBLE_EQ(protocol(by_default.scene)->lateral_rate_limit(), 4.0 * 1.0);  // shear_rate = 1 1/s
+  LoadedScene given = read_scene_text(scene_text(kAssembly, "servo_max_rate = 20.0\n"), "<circular-given>", kDir);
+  ASSERT_NE(protocol(given.scene), nullptr);
+  EXPECT_DOUBLE_EQ(protocol(given.scene)->lateral_rate_limit(), 20.0);
+}
+
 TEST(BiaxialCircular, RunReachesShear) {
   const RunRecord& r = record();
   ASSERT_GT(r.shear_steps, 1000);

@@ -44,6 +44,9 @@ constexpr double kLateralStressTolerance = 0.10;
 // the Python module.
 std::string lateral_stress_reason(double mean_rel_error, double max_rel_error);
 
+// The circular specimen's default shear-stage rate limit of the lateral servo, in units of shear_rate.
+constexpr double kCircularRateLimitOverAxialRate = 4.0;
+
 class BiaxialProtocol final : public Engine {
  public:
   enum Stage { Compact = 0, Equilibrate = 1, Consolidate = 2, Shear = 3 };
@@ -73,6 +76,7 @@ class BiaxialProtocol final : public Engine {
   double servo_mean_error() const { return err_n_ > 0 ? err_sum_ / static_cast<double>(err_n_) : 0.0; }
   Vec2 strain_rates() const { return {rate_x_, rate_y_}; }  // 1/s, compression positive, this step
   const CircularSpecimen& specimen() const { return specimen_; }  // boundary = "circular" only
+  double lateral_rate_limit() const { return shear_max_rate_; }  // 1/s, the shear stage's lateral servo limit
   bool circular() const { return circular_; }
 
  private:

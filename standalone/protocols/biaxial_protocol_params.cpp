@@ -51,7 +51,12 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
   ServoSettings s;
   s.gain = params_.number("servo_gain");
   s.integral_gain = optional_or(params_, "servo_integral_gain", -1.0);
-  s.max_rate = params_.number("servo_max_rate");
+  // The circle's lateral servo answers through the specimen's waves, so at 20 1/s (40 times the
+  // axial rate) it falls into a bang-bang cycle with angular grains (docs/shape_study.md, "The circular
+  // specimen"); 4 times the axial rate is twice the lateral rate of a quasi-static shear dilating at
+  // 20 degrees (-eps_lateral' = eps_a' (1 + sin psi) / (1 - sin psi) = 2.04 eps_a').
+  s.max_rate = circular_ && !params_.given("servo_max_rate") ? kCircularRateLimitOverAxialRate * shear_rate_
+                                                             : params_.number("servo_max_rate");
   shear_max_rate_ = s.max_rate;
   servo_x_ = StressServo(s);
   servo_y_ = StressServo(s);
@@ -101,7 +106,8 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
              true),
       optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
       positive("servo_max_rate", "1/s", 20.0,
-               "stage 4: largest |lateral strain rate| the servo may impose (rate limit; reached only in stress drops)"),
+               "stage 4: largest |lateral strain rate| the servo may impose (rate limit; reached only in stress drops); "
+               "circular: absent = 4 * shear_rate"),
       boolean("kinetic_stress", false, "add the kinetic term (1/A) sum m v (x) v to the stress the servo reads"),
       choice("wall_stress", "wall_force", {"wall_force", "love"},
              "walls: the servo reads the wall force / length (default) or the Love stress of the box"),

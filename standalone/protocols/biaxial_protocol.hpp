@@ -34,8 +34,8 @@
 namespace clump2d {
 
 // A shear is a constant-sigma3 test only while the lateral stress is held: a mean |s_lateral/sigma0 - 1|
-// over the shear stage above this is another test (docs/shape_study.md: the 400-grain circular
-// specimen loses 8-47 % in its high series, every periodic run < 0.1 %). A stated round number.
+// over the shear stage above this is another test (docs/shape_study.md: every periodic run < 0.1 %, a
+// circular servo in a bang-bang cycle 26-47 %). A stated round number.
 constexpr double kLateralStressTolerance = 0.10;
 
 // Why a shear whose lateral stress deviated by mean_rel_error on average (max_rel_error at most, both

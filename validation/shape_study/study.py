@@ -25,6 +25,7 @@ share their assembly, so the pairing removes the packing's share of the scatter)
 import argparse
 import concurrent.futures
 import csv
+import fcntl
 import json
 import math
 import os
@@ -240,6 +241,21 @@ def run_case(clump2d, work, point, series, seed):
     e.g. the longer equilibration cap, which leaves every run that ended on its criterion as it
     was, so valid runs are kept)."""
     out = run_dir(work, point, series, seed)
+    # Two study processes must not run the same case into one directory (the second one's start
+    # removes the first one's partial series, and neither leaves a result): the lock is held for
+    # the run and dropped when this process ends, however it ends.
+    out.parent.mkdir(parents=True, exist_ok=True)
+    lock = open(out.parent / f".{out.name}.lock", "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        print(f"study: {point}/{series}_s{seed} is being run by another study process; left to it", file=sys.stderr)
+        return
+    with lock:
+        run_locked(clump2d, work, point, series, seed, out)
+
+
+def run_locked(clump2d, work, point, series, seed, out):
     c = config(point)
     scene = work / "scenes" / point / f"{series}_s{seed}.toml"
     text = scene_text(work, point, c, series, seed, clump2d)
@@ -381,17 +397,20 @@ def changes(work, points, seeds, against):
             out[seed] = {s: (r["phi"] if r and r["valid"] else None) for s, r in rs.items()}
             h, r = out[seed]["high"], out[seed]["round"]
             out[seed]["gap"] = h - r if h is not None and r is not None else None
+            # The smoothed peaks, of the valid runs and those invalid only by a spike (as in the table).
+            sm = [x["phi_smoothed"] if x and (x["valid"] or x["spike_only"]) else None for x in (rs["high"], rs["round"])]
+            out[seed]["gap_smoothed"] = sm[0] - sm[1] if None not in sm else None
         return out
     base = values(against)
-    lines = [f"| point | change of high φ_max (°) | of round φ_max (°) | of high − round (°) | against {against} |",
-             "|---|---|---|---|---|"]
+    lines = [f"| point | change of high φ_max (°) | of round φ_max (°) | of high − round (°) | of high − round, "
+             f"smoothed peaks (°) | against {against} |", "|---|---|---|---|---|---|"]
     for point in points:
         if point == against:
             continue
         v = values(point)
         same = all(assembly_csv(work, config(point), s) == assembly_csv(work, config(against), s) for s in seeds)
         cells = []
-        for key in ("high", "round", "gap"):
+        for key in ("high", "round", "gap", "gap_smoothed"):
             if same:
                 d = [v[s][key] - base[s][key] for s in seeds if v[s][key] is not None and base[s][key] is not None]
                 m, se, n = mean_se(d)

@@ -26,6 +26,7 @@ import argparse
 import concurrent.futures
 import csv
 import fcntl
+import functools
 import json
 import math
 import os
@@ -245,13 +246,12 @@ def run_case(clump2d, work, point, series, seed):
     # removes the first one's partial series, and neither leaves a result): the lock is held for
     # the run and dropped when this process ends, however it ends.
     out.parent.mkdir(parents=True, exist_ok=True)
-    lock = open(out.parent / f".{out.name}.lock", "w")
-    try:
-        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        print(f"study: {point}/{series}_s{seed} is being run by another study process; left to it", file=sys.stderr)
-        return
-    with lock:
+    with open(out.parent / f".{out.name}.lock", "w") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            print(f"study: {point}/{series}_s{seed} is being run by another study process; left to it", file=sys.stderr)
+            return
         run_locked(clump2d, work, point, series, seed, out)
 
 
@@ -282,6 +282,9 @@ def shear_start_solid_fraction(out):
     return float("nan")
 
 
+# table() and changes() read the same runs: cached, from table()'s start (runs done before it in the
+# same process must not be read from the cache).
+@functools.lru_cache(maxsize=None)
 def read(work, point, series, seed):
     out = run_dir(work, point, series, seed)
     if not (out / "summary.json").exists():
@@ -304,10 +307,8 @@ def read(work, point, series, seed):
     # Binaries before the lateral-stress criterion: the native protocol's check, on the servo record
     # the summary has.
     if not any("lateral stress" in r for r in s.get("invalid_reasons") or []):
-        before = s.get("valid", True)
         clump2d_module.mark_lateral_stress(s, s.get("servo_mean_rel_error_shear"), s.get("servo_max_rel_error_shear"))
-        if before and s.get("valid") is False:
-            valid = False
+        valid = valid and s.get("valid", True)
     # Invalid only because its peak is a spike: the smoothed peak is still the curve's.
     spike_only = not valid and bool(s.get("invalid_reasons")) and all(
         r.startswith("the peak is a spike") for r in s["invalid_reasons"]) and not capped
@@ -335,6 +336,7 @@ def fmt(m, se, digits=1):
 
 
 def table(work, points, seeds):
+    read.cache_clear()
     # φ_max smoothed: the peak of the 0.5 %-of-strain mean (result schema), over the valid runs and
     # those invalid only because their peak is a spike.
     head = ("| point | series | n | circles/grain | φ_max (°) | φ_max smoothed (°) [n] | dilation at 18 % (%) "

@@ -256,7 +256,7 @@ TEST_F(CliHostileState, BrokenOrMisplacedStates) {
          write_file(d / "s.state", s);
          return d / "s.state";
        },
-       "format version 5, this clump2d reads version 6 only"},
+       "format version 5, this clump2d reads version 7 only"},
       {"state_truncated", "the first half of a state",
        [&](const fs::path& d) {
          write_file(d / "s.state", good.substr(0, good.size() / 2));

@@ -23,8 +23,9 @@ constexpr char kMagic[8] = {'C', 'L', 'U', 'M', 'P', '2', 'D', 'S'};
 // contact history by name (PairHistoryLayout). 6: the header keeps mechanics only (the initial
 // domain; a protocol's stage, friction override and strain reference are in its own section), and
 // the checksum is FNV-1a with its published offset basis (5 had one digit short). Older files are
-// refused, by their version before their checksum so that the message says why.
-constexpr std::uint64_t kVersion = 6;
+// refused, by their version before their checksum so that the message says why. 7: the circular
+// specimen's cascade servo (its outer correction and time constant).
+constexpr std::uint64_t kVersion = 7;
 
 // FNV-1a, 64 bit.
 std::uint64_t fnv1a(const char* p, std::size_t n) {

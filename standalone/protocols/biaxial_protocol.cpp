@@ -197,6 +197,7 @@ void BiaxialProtocol::enter(Scene& scene, int stage, const std::string& reason_o
                  specimen_.measure_radius());
   }
   if (stage == Consolidate) {
+    circ_servo_.reset();
     servo_x_.reset();
     servo_y_.reset();
     servo_x_.set_max_rate(cons_max_rate_);
@@ -440,18 +441,10 @@ void BiaxialProtocol::step(Scene& scene) {
   // Strain rates of this step for this stage (its last step if it ended).
   if (stage_ >= Consolidate && (stage_steps_ % stiffness_interval_ == 0 || !(stiffness_.x > 0.0))) {
     if (circular_) {
-      // The interior stress answers a boundary increment only once the waves have crossed the
-      // specimen (transit time T = R / c, c = sqrt(E / rho_bulk)): the servo acts on a response
-      // time circular_servo_time * T instead of one step, i.e. it sees the affine stiffness times
-      // that many steps.
-      const Vec2 e = specimen_affine_stiffness(scene, specimen_);
-      double mass = 0.0;
-      for (double m : scene.grains.mass) mass += m;
-      const double r = specimen_.radius;
-      const double rho = mass / (M_PI * r * r * specimen_.since_selection().det());
-      const double e_mean = 0.5 * (e.x + e.y);
-      const double steps = e_mean > 0.0 && scene.dt > 0.0 ? circ_servo_time_ * r / std::sqrt(e_mean / rho) / scene.dt : 1.0;
-      stiffness_ = std::max(1.0, steps) * e;
+      // The inner loop's plant is the boundary tractions (circular_servo.hpp); the outer loop's
+      // time constant follows the specimen's transit time.
+      stiffness_ = boundary_layer_stiffness(scene, specimen_);
+      circ_servo_.response_steps = specimen_response_steps(scene, specimen_, circ_servo_time_);
     } else {
       stiffness_ = servo_stiffness(scene, box_, periodic_);
     }
@@ -464,11 +457,24 @@ void BiaxialProtocol::step(Scene& scene) {
       rate_x_ = rate_y_ = 0.0;
       break;
     case Consolidate:
-      rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
-      rate_y_ = servo_y_.rate(sigma0_, s.yy, stiffness_.y, scene.dt);
+      if (circular_) {
+        const Stress2 b = boundary_layer_stress(scene, specimen_);
+        const double n = circ_servo_.response_steps;
+        rate_x_ = cascade_rate(servo_x_, circ_servo_.correction.x, sigma0_, s.xx, b.xx, stiffness_.x, scene.dt, n);
+        rate_y_ = cascade_rate(servo_y_, circ_servo_.correction.y, sigma0_, s.yy, b.yy, stiffness_.y, scene.dt, n);
+      } else {
+        rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
+        rate_y_ = servo_y_.rate(sigma0_, s.yy, stiffness_.y, scene.dt);
+      }
       break;
     case Shear:
-      rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
+      if (circular_) {
+        const Stress2 b = boundary_layer_stress(scene, specimen_);
+        rate_x_ = cascade_rate(servo_x_, circ_servo_.correction.x, sigma0_, s.xx, b.xx, stiffness_.x, scene.dt,
+                               circ_servo_.response_steps);
+      } else {
+        rate_x_ = servo_x_.rate(sigma0_, s.xx, stiffness_.x, scene.dt);
+      }
       rate_y_ = shear_rate_;
       break;
   }

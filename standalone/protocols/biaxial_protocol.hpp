@@ -28,6 +28,7 @@
 
 #include "core/engine.hpp"
 #include "protocols/biaxial_measure.hpp"
+#include "protocols/circular_servo.hpp"
 #include "protocols/circular_specimen.hpp"
 #include "protocols/stress_servo.hpp"
 
@@ -147,6 +148,7 @@ class BiaxialProtocol final : public Engine {
   StageRecord records_[4];
   double shear_start_solid_fraction_ = 0.0;
   CircularSpecimen specimen_;
+  CircularServo circ_servo_;
   std::vector<double> bounding_radius_;  // circular: per grain, m (derived at setup)
 
   // Derived at setup (not state).

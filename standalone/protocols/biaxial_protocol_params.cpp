@@ -119,8 +119,8 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
              "circular: measurement circle radius = R - (circular_layer + circular_margin) * d_max (grain centroids "
              "inside it; the affine image of that circle once sheared)"),
       positive("circular_servo_time", "-", 20.0,
-               "circular: servo response time in units of the specimen's wave transit time R / sqrt(E / rho) (the "
-               "interior stress answers the boundary only after the waves cross it)"),
+               "circular: time constant of the servo's outer loop (the interior stress, which answers the boundary "
+               "only after the waves cross it) in units of the specimen's wave transit time R / sqrt(E / rho)"),
   };
 }
 

@@ -24,7 +24,10 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
   for (double v : {stiffness_.x, stiffness_.y, rate_x_, rate_y_, err_max_, err_max_settled_, err_sum_, err_sq_,
                    last_unbalanced_, shear_start_solid_fraction_})
     w.f64(v);
-  if (circular_) specimen_.save(w);
+  if (circular_) {
+    specimen_.save(w);
+    circ_servo_.save(w);
+  }
   w.i64(err_n_);
   for (const StageRecord& r : records_) {
     w.i64(r.start_step);
@@ -50,7 +53,10 @@ void BiaxialProtocol::load_state(StateReader& r) {
   for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_,
                     &err_sq_, &last_unbalanced_, &shear_start_solid_fraction_})
     *v = r.f64();
-  if (circular_) specimen_.load(r);
+  if (circular_) {
+    specimen_.load(r);
+    circ_servo_.load(r);
+  }
   err_n_ = r.i64();
   for (StageRecord& rec : records_) {
     rec.start_step = r.i64();

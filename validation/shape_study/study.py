@@ -87,6 +87,15 @@ POINTS = {
     # The hypothesis for that limit cycle: the circle's servo divides its gains by the response time in
     # steps N (~1e4), so its integral gain g^2/4 per step is N times the critically damped (g/N)^2/4.
     "circular_ki": {"boundary": "circular", "servo": {"servo_integral_gain": 1e-5}},
+    # The same scene as circular_rate_limit, run with later servos (the scene does not change, the
+    # binary does; each run records its version):
+    #  - critical: the consolidation's integral scaled to the response time (a build of 2026-12-18
+    #    that was not kept; seed 1 at 1000 grains);
+    #  - cascade: the servo of circular_servo.hpp (inner loop on the boundary tractions, outer on the
+    #    interior stress), state format 7.
+    "circular_critical_n1000": {"boundary": "circular", "grains": 1000},
+    "circular_cascade": {"boundary": "circular"},
+    "circular_cascade_n1000": {"boundary": "circular", "grains": 1000},
     # Grain count.
     "n1000": {"grains": 1000},
     # Decomposition.

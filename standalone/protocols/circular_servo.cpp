@@ -1,0 +1,74 @@
+#include "protocols/circular_servo.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/contact_kinematics.hpp"
+#include "core/state_io.hpp"
+
+namespace clump2d {
+
+void CircularServo::save(StateWriter& w) const {
+  w.f64(correction.x);
+  w.f64(correction.y);
+  w.f64(response_steps);
+}
+
+void CircularServo::load(StateReader& r) {
+  correction.x = r.f64();
+  correction.y = r.f64();
+  response_steps = r.f64();
+}
+
+double cascade_rate(StressServo& inner, double& correction, double sigma0, double interior, double boundary,
+                    double boundary_stiffness, double dt, double response_steps) {
+  if (std::fabs(inner.last_rate()) < inner.settings().max_rate) {
+    const double limit = 4.0 * std::fabs(sigma0);
+    correction = std::clamp(correction + (sigma0 - interior) / std::max(1.0, response_steps), -limit, limit);
+  }
+  return inner.rate(sigma0 + correction, boundary, boundary_stiffness, dt);
+}
+
+Vec2 boundary_layer_stiffness(const Scene& s, const CircularSpecimen& sp) {
+  const double kn = s.stiffness.kn, ks = s.stiffness.ks;
+  const Mat2 back = sp.since_selection().inverse();
+  double kxx = 0.0, kyy = 0.0, wr = 0.0, w = 0.0;
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
+    const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
+    const bool la = sp.in_layer(s, ga), lb = sp.in_layer(s, gb);
+    if (la == lb) return;
+    Vec2 image;
+    const Vec2 sep = pair_separation(s, p, image);
+    const double d = norm(sep);
+    if (!(d > 0.0)) return;
+    const PairFrame f = pair_frame(s, p, sep, image, d);
+    const int layer = la ? ga : gb;
+    const Vec2 xl{s.grains.x[layer] - sp.centre.x, s.grains.y[layer] - sp.centre.y};
+    const Vec2 xc = Vec2{s.grains.x[ga], s.grains.y[ga]} + f.arm_a - sp.centre;
+    kxx += (kn * f.n.x * f.n.x + ks * f.t.x * f.t.x) * xl.x * xc.x;
+    kyy += (kn * f.n.y * f.n.y + ks * f.t.y * f.t.y) * xl.y * xc.y;
+    // The same area as boundary_layer_stress: the ellipse through the contacts, radius weighted
+    // by the contact force.
+    const double m = std::hypot(p.normal_force, p.shear_force);
+    wr += m * norm(back * xc);
+    w += m;
+  });
+  if (!(w > 0.0)) return {0.0, 0.0};
+  const double r = wr / w;
+  const double area = M_PI * r * r * sp.since_selection().det();
+  return {std::max(0.0, kxx) / area, std::max(0.0, kyy) / area};
+}
+
+double specimen_response_steps(const Scene& s, const CircularSpecimen& sp, double transits) {
+  const Vec2 e = specimen_affine_stiffness(s, sp);
+  double mass = 0.0;
+  for (double m : s.grains.mass) mass += m;
+  const double r = sp.radius;
+  const double rho = mass / (M_PI * r * r * sp.since_selection().det());
+  const double e_mean = 0.5 * (e.x + e.y);
+  const double steps = e_mean > 0.0 && s.dt > 0.0 ? transits * r / std::sqrt(e_mean / rho) / s.dt : 1.0;
+  return std::max(1.0, steps);
+}
+
+}  // namespace clump2d

@@ -470,6 +470,10 @@ void BiaxialProtocol::step(Scene& scene) {
     case Shear:
       if (circular_) {
         const Stress2 b = boundary_layer_stress(scene, specimen_);
+        // No consolidation in this run (start_stage = shear, --from a state that does not carry the
+        // protocol's): the outer loop starts from the difference the margin ring makes now, not
+        // from 0, which would first drive the boundary to sigma0 and unload an arched interior.
+        if (stage_steps_ == 0 && records_[Consolidate].start_step < 0) circ_servo_.start_from(s, b, sigma0_);
         rate_x_ = cascade_rate(servo_x_, circ_servo_.correction.x, sigma0_, s.xx, b.xx, stiffness_.x, scene.dt,
                                circ_servo_.response_steps);
       } else {

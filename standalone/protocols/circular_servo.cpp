@@ -20,11 +20,16 @@ void CircularServo::load(StateReader& r) {
   response_steps = r.f64();
 }
 
+void CircularServo::start_from(const Stress2& interior, const Stress2& boundary, double sigma0) {
+  correction.x = std::clamp(boundary.xx - interior.xx, correction_floor(sigma0), correction_ceiling(sigma0));
+  correction.y = std::clamp(boundary.yy - interior.yy, correction_floor(sigma0), correction_ceiling(sigma0));
+}
+
 double cascade_rate(StressServo& inner, double& correction, double sigma0, double interior, double boundary,
                     double boundary_stiffness, double dt, double response_steps) {
   if (std::fabs(inner.last_rate()) < inner.settings().max_rate) {
-    const double limit = 4.0 * std::fabs(sigma0);
-    correction = std::clamp(correction + (sigma0 - interior) / std::max(1.0, response_steps), -limit, limit);
+    correction = std::clamp(correction + (sigma0 - interior) / std::max(1.0, response_steps), correction_floor(sigma0),
+                            correction_ceiling(sigma0));
   }
   return inner.rate(sigma0 + correction, boundary, boundary_stiffness, dt);
 }

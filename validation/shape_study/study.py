@@ -87,12 +87,12 @@ POINTS = {
     # The hypothesis for that limit cycle: the circle's servo divides its gains by the response time in
     # steps N (~1e4), so its integral gain g^2/4 per step is N times the critically damped (g/N)^2/4.
     "circular_ki": {"boundary": "circular", "servo": {"servo_integral_gain": 1e-5}},
-    # The same scene as circular_rate_limit, run with later servos (the scene does not change, the
-    # binary does; each run records its version):
-    #  - critical: the consolidation's integral scaled to the response time (a build of 2026-12-18
-    #    that was not kept; seed 1 at 1000 grains);
-    #  - cascade: the servo of circular_servo.hpp (inner loop on the boundary tractions, outer on the
-    #    interior stress), state format 7.
+    # The circle with later servos (the same settings as circular_rate_limit, whose
+    # servo_max_rate = 2.0 is now the circle's default; the binary is what differs):
+    #  - critical: the consolidation's integral scaled to the response time, a build of 2026-12-18
+    #    that was not committed (seed 1 at 1000 grains; running this point again gives the cascade);
+    #  - cascade: the servo of protocols/circular_servo.hpp (inner loop on the boundary tractions,
+    #    outer loop on the interior stress), state format 7.
     "circular_critical_n1000": {"boundary": "circular", "grains": 1000},
     "circular_cascade": {"boundary": "circular"},
     "circular_cascade_n1000": {"boundary": "circular", "grains": 1000},

@@ -127,6 +127,8 @@ TEST(StabilityGuards, AnOverlapBeyondARadiusWithAFreeGrainIsTheContactsOrTheTime
   const Out r = run("soft", t);
   expect_failure(r, "the contacts are too soft for the load or the timestep too large");
   EXPECT_EQ(r.err.find("physical crush"), std::string::npos) << r.err;
+  // The fixed disc (grain 0) moves as prescribed: the message names the other possible cause.
+  expect_failure(r, "since grain 0 moves as prescribed");
 }
 
 }  // namespace

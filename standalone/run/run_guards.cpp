@@ -47,9 +47,17 @@ std::string overlap_reason(const Scene& s) {
              ", both moving as prescribed (blocked DOFs or the driven layer), overlap by " + g4(ratio) +
              " x the smaller element radius; the prescribed motion drives them into each other and no timestep "
              "fixes it (change the boundary motion or free one of them)";
-    return "an overlap of " + g4(ratio) + " x the smaller element radius between grains " + std::to_string(ga) + " and " +
-           std::to_string(gb) + " (max_overlap_ratio > 1): the contacts are too soft for the load or the timestep too "
-           "large (dt = " + g4(s.dt) + " s); raise kn or lower dt";
+    std::string why = "an overlap of " + g4(ratio) + " x the smaller element radius between grains " + std::to_string(ga) +
+                      " and " + std::to_string(gb) + " (max_overlap_ratio > 1): the contacts are too soft for the load or "
+                      "the timestep too large (dt = " + g4(s.dt) + " s); raise kn or lower dt";
+    // One of the two moves as prescribed (a circular specimen's driven layer, a blocked grain): the
+    // load may be the prescribed motion's, unbounded (1000-grain circle, high seed 6: a free grain
+    // crushed against the layer, its overlap growing with the axial strain from 2 to 14 %).
+    if (prescribed(ga) != prescribed(gb))
+      why += "; or, since grain " + std::to_string(prescribed(ga) ? ga : gb) +
+             " moves as prescribed (blocked DOFs or the driven layer), the prescribed motion presses a grain that cannot "
+             "get away (a jam at the boundary), which no timestep fixes";
+    return why;
   }
   return "an overlap of " + g4(ratio) + " x the smaller element radius (max_overlap_ratio > 1): the contacts are too soft "
          "for the load or the timestep too large (dt = " + g4(s.dt) + " s)";

@@ -268,7 +268,7 @@ def run_locked(clump2d, work, point, series, seed, out):
     c = config(point)
     scene = work / "scenes" / point / f"{series}_s{seed}.toml"
     text = scene_text(work, point, c, series, seed, clump2d)
-    if (out / "summary.json").exists():
+    if (out / "summary.json").exists() or (out / "failure.json").exists():
         old = read(work, point, series, seed)
         if old["valid"] or (scene.exists() and scene.read_text() == text):
             return
@@ -297,6 +297,11 @@ def shear_start_solid_fraction(out):
 def read(work, point, series, seed):
     out = run_dir(work, point, series, seed)
     if not (out / "summary.json").exists():
+        # A run that stopped on a numerical failure (exit 3) writes failure.json and no result: it
+        # is listed with the invalid runs, not left out unseen.
+        if (out / "failure.json").exists():
+            reason = json.loads((out / "failure.json").read_text()).get("reason", "numerical failure")
+            return {"valid": False, "spike_only": False, "reasons": [f"no result (exit 3): {reason}"]}
         return None
     s = json.loads((out / "summary.json").read_text())
     t = json.loads((out / "timing.json").read_text()) if (out / "timing.json").exists() else {}

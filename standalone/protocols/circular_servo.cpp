@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/contact_kinematics.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -36,32 +35,17 @@ double cascade_rate(StressServo& inner, double& correction, double sigma0, doubl
 
 Vec2 boundary_layer_stiffness(const Scene& s, const CircularSpecimen& sp) {
   const double kn = s.stiffness.kn, ks = s.stiffness.ks;
-  const Mat2 back = sp.since_selection().inverse();
-  double kxx = 0.0, kyy = 0.0, wr = 0.0, w = 0.0;
-  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
-    if (!p.touching) return;
-    const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
-    const bool la = sp.in_layer(s, ga), lb = sp.in_layer(s, gb);
-    if (la == lb) return;
-    Vec2 image;
-    const Vec2 sep = pair_separation(s, p, image);
-    const double d = norm(sep);
-    if (!(d > 0.0)) return;
-    const PairFrame f = pair_frame(s, p, sep, image, d);
-    const int layer = la ? ga : gb;
+  LayerContactEllipse ellipse(sp);  // the area of boundary_layer_stress
+  double kxx = 0.0, kyy = 0.0;
+  for_each_layer_contact(s, sp, [&](const ElementPair& p, const PairFrame& f, bool a_in_layer, Vec2 xc) {
+    const int layer = a_in_layer ? f.grain_a : f.grain_b;
     const Vec2 xl{s.grains.x[layer] - sp.centre.x, s.grains.y[layer] - sp.centre.y};
-    const Vec2 xc = Vec2{s.grains.x[ga], s.grains.y[ga]} + f.arm_a - sp.centre;
     kxx += (kn * f.n.x * f.n.x + ks * f.t.x * f.t.x) * xl.x * xc.x;
     kyy += (kn * f.n.y * f.n.y + ks * f.t.y * f.t.y) * xl.y * xc.y;
-    // The same area as boundary_layer_stress: the ellipse through the contacts, radius weighted
-    // by the contact force.
-    const double m = std::hypot(p.normal_force, p.shear_force);
-    wr += m * norm(back * xc);
-    w += m;
+    ellipse.add(std::hypot(p.normal_force, p.shear_force), xc);
   });
-  if (!(w > 0.0)) return {0.0, 0.0};
-  const double r = wr / w;
-  const double area = M_PI * r * r * sp.since_selection().det();
+  const double area = ellipse.area();
+  if (!(area > 0.0)) return {0.0, 0.0};
   return {std::max(0.0, kxx) / area, std::max(0.0, kyy) / area};
 }
 

@@ -165,32 +165,19 @@ Stress2 interior_love_stress(const Scene& s, const CircularSpecimen& sp, bool ki
 
 Stress2 boundary_layer_stress(const Scene& s, const CircularSpecimen& sp) {
   Stress2 out;
-  const Mat2 back = sp.since_selection().inverse();
-  double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0, wr = 0.0, w = 0.0;
-  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
-    if (!p.touching) return;
-    const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
-    const bool la = sp.in_layer(s, ga), lb = sp.in_layer(s, gb);
-    if (la == lb) return;
-    Vec2 image;
-    const Vec2 sep = pair_separation(s, p, image);
-    const double d = norm(sep);
-    if (!(d > 0.0)) return;
-    const PairFrame f = pair_frame(s, p, sep, image, d);
+  LayerContactEllipse ellipse(sp);
+  double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
+  for_each_layer_contact(s, sp, [&](const ElementPair& p, const PairFrame& f, bool a_in_layer, Vec2 xc) {
     const Vec2 fb = p.normal_force * f.n + p.shear_force * f.t;
-    const Vec2 f_int = la ? fb : -1.0 * fb;  // force on the interior grain
-    const Vec2 xc = Vec2{s.grains.x[ga], s.grains.y[ga]} + f.arm_a - sp.centre;
+    const Vec2 f_int = a_in_layer ? fb : -1.0 * fb;  // force on the interior grain
     xx -= f_int.x * xc.x;
     xy -= f_int.x * xc.y;
     yx -= f_int.y * xc.x;
     yy -= f_int.y * xc.y;
-    const double m = norm(fb);
-    wr += m * norm(back * xc);
-    w += m;
+    ellipse.add(norm(fb), xc);
   });
-  if (!(w > 0.0)) return out;
-  const double r = wr / w;
-  const double area = M_PI * r * r * sp.since_selection().det();
+  const double area = ellipse.area();
+  if (!(area > 0.0)) return out;
   out.xx = xx / area;
   out.yy = yy / area;
   out.xy = 0.5 * (xy + yx) / area;

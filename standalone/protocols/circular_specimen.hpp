@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/contact_kinematics.hpp"
 #include "core/math2.hpp"
 #include "core/scene.hpp"
 #include "protocols/biaxial_measure.hpp"
@@ -85,6 +86,44 @@ Stress2 interior_love_stress(const Scene& s, const CircularSpecimen& sp, bool ki
 // tractions): sigma = -(1/A_b) sum_{layer-interior contacts} f_int (x) (x_c - c), with A_b the
 // area of the ellipse through those contact points (radius: mean |X_c| weighted by |f|). Pa.
 Stress2 boundary_layer_stress(const Scene& s, const CircularSpecimen& sp);
+
+// Every touching contact between a driven-layer grain and an interior grain, in pair order:
+// fn(pair, frame, a_in_layer, xc), xc the contact point minus the centre (m).
+template <class Fn>
+void for_each_layer_contact(const Scene& s, const CircularSpecimen& sp, Fn&& fn) {
+  for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
+    if (!p.touching) return;
+    const int ga = s.elements.grain[p.a], gb = s.elements.grain[p.b];
+    const bool la = sp.in_layer(s, ga), lb = sp.in_layer(s, gb);
+    if (la == lb) return;
+    Vec2 image;
+    const Vec2 sep = pair_separation(s, p, image);
+    const double d = norm(sep);
+    if (!(d > 0.0)) return;
+    const PairFrame f = pair_frame(s, p, sep, image, d);
+    fn(p, f, la, Vec2{s.grains.x[ga], s.grains.y[ga]} + f.arm_a - sp.centre);
+  });
+}
+
+// The ellipse through the layer's contacts: its radius is the contacts' reference distance from
+// the centre (selection frame) weighted by their force.
+struct LayerContactEllipse {
+  explicit LayerContactEllipse(const CircularSpecimen& sp) : sp_(sp), back_(sp.since_selection().inverse()) {}
+  void add(double force, Vec2 xc) {  // N/m, m
+    wr_ += force * norm(back_ * xc);
+    w_ += force;
+  }
+  double area() const {  // m^2; 0 without any force
+    if (!(w_ > 0.0)) return 0.0;
+    const double r = wr_ / w_;
+    return M_PI * r * r * sp_.since_selection().det();
+  }
+
+ private:
+  const CircularSpecimen& sp_;
+  Mat2 back_;
+  double wr_ = 0.0, w_ = 0.0;
+};
 
 // Affine stiffness dsigma_ii/deps_ii (Pa) of the specimen's touching pairs over its area, as
 // servo_stiffness for the periodic cell.

@@ -53,12 +53,13 @@ struct CircularServo {
   void load(StateReader& r);
 };
 
-// One axis of the cascade: updates `correction` (Pa) from the interior stress and returns the
-// inner servo's strain rate (1/s, compression positive) towards sigma0 + correction on the boundary
-// stress. Stresses in Pa, compression positive; stiffness in Pa per unit strain; dt in s.
 // The correction's bounds, Pa.
 inline double correction_floor(double sigma0) { return -0.9 * std::fabs(sigma0); }
 inline double correction_ceiling(double sigma0) { return 4.0 * std::fabs(sigma0); }
+
+// One axis of the cascade: updates `correction` (Pa) from the interior stress and returns the
+// inner servo's strain rate (1/s, compression positive) towards sigma0 + correction on the boundary
+// stress. Stresses in Pa, compression positive; stiffness in Pa per unit strain; dt in s.
 double cascade_rate(StressServo& inner, double& correction, double sigma0, double interior, double boundary,
                     double boundary_stiffness, double dt, double response_steps);
 

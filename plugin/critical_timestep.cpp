@@ -127,9 +127,9 @@ void CriticalTimestep::save_state(StateWriter& w) const {
 }
 
 void CriticalTimestep::load_state(StateReader& r) {
-  dt_set_ = r.f64();
-  kn_set_ = r.f64();
-  ks_set_ = r.f64();
+  dt_set_ = r.finite_f64("critical_timestep.dt");
+  kn_set_ = r.finite_f64("critical_timestep.kn");
+  ks_set_ = r.finite_f64("critical_timestep.ks");
   restored_ = true;
 }
 

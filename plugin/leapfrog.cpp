@@ -185,8 +185,8 @@ void Leapfrog::save_state(StateWriter& w) const {
 
 void Leapfrog::load_state(StateReader& r) {
   has_prev_ = r.u64() != 0;
-  pending_ = r.f64();
-  prev_ = r.f64s();
+  pending_ = r.finite_f64("leapfrog.pending");
+  prev_ = r.finite_f64s("leapfrog.prev");
 }
 
 }  // namespace clump2d

@@ -68,16 +68,18 @@ void VerletCollider::save_state(StateWriter& w) const {
 }
 
 void VerletCollider::load_state(StateReader& r) {
-  ref_gx_ = r.f64s();
-  ref_gy_ = r.f64s();
-  ref_theta_ = r.f64s();
-  const std::vector<double> walls = r.f64s();
+  // A NaN reference position would never exceed the skin (comparisons with NaN are false): the
+  // list would never rebuild and new contacts would be missed without a word.
+  ref_gx_ = r.finite_f64s("verlet_collider.ref_x");
+  ref_gy_ = r.finite_f64s("verlet_collider.ref_y");
+  ref_theta_ = r.finite_f64s("verlet_collider.ref_theta");
+  const std::vector<double> walls = r.finite_f64s("verlet_collider.ref_walls");
   ref_wall_points_.clear();
   for (std::size_t i = 0; i + 1 < walls.size(); i += 2) ref_wall_points_.push_back({walls[i], walls[i + 1]});
-  ref_h_inverse_.xx = r.f64();
-  ref_h_inverse_.xy = r.f64();
-  ref_h_inverse_.yx = r.f64();
-  ref_h_inverse_.yy = r.f64();
+  ref_h_inverse_.xx = r.finite_f64("verlet_collider.ref_h_inverse");
+  ref_h_inverse_.xy = r.finite_f64("verlet_collider.ref_h_inverse");
+  ref_h_inverse_.yx = r.finite_f64("verlet_collider.ref_h_inverse");
+  ref_h_inverse_.yy = r.finite_f64("verlet_collider.ref_h_inverse");
   rebuilds_ = r.i64();
   restored_ = ref_gx_.size() == ref_gy_.size() && ref_gx_.size() == ref_theta_.size();
 }

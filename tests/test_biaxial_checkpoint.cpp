@@ -3,10 +3,13 @@
 // like the uninterrupted run. Exact equality: the resumed run performs the same operations.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
+#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
@@ -108,4 +111,48 @@ TEST(BiaxialCheckpoint, ResumeAtTheStepAStageEndsKeepsTheNextStagesFriction) {
   expect_same_motion(a.scene, c.scene);
   EXPECT_EQ(current_stage(b.scene).name, "equilibrate");
   fs::remove(state);
+}
+
+namespace {
+
+// The protocol's section of a state, with the i64 or f64 at `offset` replaced, loaded back into a
+// protocol of the same scene: returns the load's error message ("" if it loaded).
+template <class T>
+std::string load_patched_protocol(std::size_t offset, T value) {
+  const fs::path file = fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "biaxial" / "small_mu05.toml";
+  LoadedScene a = read_scene_file(file);
+  setup_engines(a.scene);
+  advance(a.scene, 10);
+  BiaxialProtocol& p = const_cast<BiaxialProtocol&>(protocol_of(a.scene));
+  StateWriter w;
+  p.save_state(w);
+  std::string bytes = w.buffer();
+  EXPECT_LE(offset + sizeof value, bytes.size());
+  std::memcpy(bytes.data() + offset, &value, sizeof value);
+  StateReader r(bytes, "<patched>");
+  try {
+    p.load_state(r);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// A state whose checksum is right can still carry a saved NaN or a hand-edited field. The stage
+// indexes the stage records, the servo fields feed the step, and the lateral error sums decide
+// validity: a NaN there made lateral_stress_reason's test pass and the run read as valid.
+TEST(BiaxialCheckpoint, ProtocolStateFieldsAreChecked) {
+  // Layout (BiaxialProtocol::save_state): stage, pending stage (i64), pending reason (u64 length
+  // and its bytes: empty 10 steps in), strain reference (2 f64), stage steps, hold (i64), the two
+  // servos (2 f64 each), then stiffness x/y, rate x/y, err_max, err_max_settled, err_sum, ...
+  constexpr std::size_t kStage = 0, kErrSum = 8 + 8 + 8 + 16 + 8 + 8 + 32 + 6 * 8, kServoSum = 8 + 8 + 8 + 16 + 8 + 8;
+  EXPECT_EQ(load_patched_protocol<std::int64_t>(kStage, 0), "") << "the unpatched section (stage 0) must load";
+  EXPECT_NE(load_patched_protocol<std::int64_t>(kStage, 7).find("biaxial_protocol.stage = 7 is outside [-1, 3]"),
+            std::string::npos);
+  EXPECT_NE(load_patched_protocol(kErrSum, std::numeric_limits<double>::quiet_NaN()).find("biaxial_protocol.servo_and_error is not finite"),
+            std::string::npos);
+  EXPECT_NE(load_patched_protocol(kServoSum, std::numeric_limits<double>::infinity()).find("stress_servo.sum is not finite"),
+            std::string::npos);
 }

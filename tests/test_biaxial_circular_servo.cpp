@@ -17,8 +17,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
+#include <string>
 #include <vector>
 
+#include "core/input_error.hpp"
+#include "core/state_io.hpp"
 #include "protocols/circular_servo.hpp"
 
 using namespace clump2d;
@@ -145,4 +150,31 @@ TEST(BiaxialCircularServo, CorrectionHeldAtTheRateLimitAndBounded) {
   cs.start_from(Stress2{1e6, 1e6, 0.0}, Stress2{2.3e6, 9e6, 0.0}, kSigma0);
   EXPECT_DOUBLE_EQ(cs.correction.x, 1.3e6);
   EXPECT_DOUBLE_EQ(cs.correction.y, 4.0 * kSigma0);
+}
+
+// The checkpointed correction and response time: a saved NaN would hold the boundary target at
+// NaN for the rest of the run, and N < 1 would multiply the outer gain; both are refused at load.
+TEST(BiaxialCircularServo, LoadRefusesANonFiniteCorrectionOrAResponseBelowOneStep) {
+  CircularServo saved;
+  saved.correction = {1.3e6, 0.2e6};
+  saved.response_steps = 2.0e4;
+  auto load = [&](std::size_t offset, double value) -> std::string {
+    StateWriter w;
+    saved.save(w);
+    std::string bytes = w.buffer();
+    std::memcpy(bytes.data() + offset, &value, sizeof value);
+    StateReader r(bytes, "<patched>");
+    CircularServo loaded;
+    try {
+      loaded.load(r);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(load(0, 1.3e6), "");
+  EXPECT_NE(load(0, std::numeric_limits<double>::quiet_NaN()).find("circular_servo.correction.x is not finite"), std::string::npos);
+  EXPECT_NE(load(8, std::numeric_limits<double>::infinity()).find("circular_servo.correction.y is not finite"), std::string::npos);
+  EXPECT_NE(load(16, 0.5).find("circular_servo.response_steps = 0.5"), std::string::npos);
+  EXPECT_NE(load(16, std::numeric_limits<double>::quiet_NaN()).find("circular_servo.response_steps is not finite"), std::string::npos);
 }

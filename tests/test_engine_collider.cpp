@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -13,6 +15,7 @@
 
 
 #include "core/input_error.hpp"
+#include "core/state_io.hpp"
 #include "engine_test_util.hpp"
 #include "plugin/verlet_collider.hpp"
 
@@ -190,6 +193,32 @@ TEST(EngineCollider, RadiusRatioTenMovingDiscsNeverMissAnOverlap) {
       }
   }
   EXPECT_GT(checked_overlaps, 0);  // the test saw contacts, so it could fail
+}
+
+// A checkpointed reference position that is NaN would never be farther than the skin from the
+// grain (every comparison with NaN is false): the list would never rebuild, and contacts made
+// after the resume would be missed without a word. The load refuses it.
+TEST(EngineCollider, LoadRefusesANonFiniteReferencePosition) {
+  const std::string toml = "[scene]\ndt = 1e-6\nsteps = 1\n" + disc(0.0, 0.0, 0.01) + disc(0.05, 0.0, 0.01) + engines();
+  LoadedScene l = test::load(toml);
+  setup_engines(l.scene);
+  Engine& collider = *l.scene.engines[0];
+  ASSERT_EQ(collider.type(), "verlet_collider");
+  StateWriter w;
+  collider.save_state(w);
+  auto load = [&](double value) -> std::string {
+    std::string bytes = w.buffer();
+    std::memcpy(bytes.data() + 8 + 8, &value, sizeof value);  // ref_x[1]: after the count and ref_x[0]
+    StateReader r(bytes, "<patched>");
+    try {
+      collider.load_state(r);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(load(0.05), "");
+  EXPECT_NE(load(std::numeric_limits<double>::quiet_NaN()).find("verlet_collider.ref_x[1] is not finite"), std::string::npos);
 }
 
 }  // namespace

@@ -3,10 +3,13 @@
 #include "protocols/biaxial_protocol.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -41,23 +44,27 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
 }
 
 void BiaxialProtocol::load_state(StateReader& r) {
-  stage_ = static_cast<int>(r.i64());
-  pending_stage_ = static_cast<int>(r.i64());
+  // stage_ indexes records_ and kStageNames; the servo fields feed the step; the lateral error sums
+  // decide validity (a NaN mean would pass lateral_stress_reason's test).
+  constexpr std::int64_t kMany = std::numeric_limits<std::int64_t>::max();
+  stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.stage"));
+  pending_stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.pending_stage"));
   pending_reason_ = r.str();
-  strain_reference_.x = r.f64();
-  strain_reference_.y = r.f64();
-  stage_steps_ = r.i64();
-  hold_ = r.i64();
+  strain_reference_.x = r.finite_f64("biaxial_protocol.strain_reference.x");
+  strain_reference_.y = r.finite_f64("biaxial_protocol.strain_reference.y");
+  stage_steps_ = r.i64_in(0, kMany, "biaxial_protocol.stage_steps");
+  hold_ = r.i64_in(0, kMany, "biaxial_protocol.hold");
   servo_x_.load(r);
   servo_y_.load(r);
-  for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_,
-                    &err_sq_, &last_unbalanced_, &shear_start_solid_fraction_})
-    *v = r.f64();
+  for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_, &err_sq_})
+    *v = r.finite_f64("biaxial_protocol.servo_and_error");
+  last_unbalanced_ = r.f64();  // reported, and read afresh at the next check
+  shear_start_solid_fraction_ = r.f64();
   if (circular_) {
     specimen_.load(r);
     circ_servo_.load(r);
   }
-  err_n_ = r.i64();
+  err_n_ = r.i64_in(0, kMany, "biaxial_protocol.lateral_error_count");
   for (StageRecord& rec : records_) {
     rec.start_step = r.i64();
     rec.end_step = r.i64();

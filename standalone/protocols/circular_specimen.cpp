@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/contact_kinematics.hpp"
 #include "core/state_io.hpp"
@@ -30,9 +31,9 @@ void CircularSpecimen::save(StateWriter& w) const {
 void CircularSpecimen::load(StateReader& r) {
   for (double* v : {&layer, &margin, &centre.x, &centre.y, &radius, &d_max, &setup_radius, &F.xx, &F.xy, &F.yx, &F.yy,
                     &sel.xx, &sel.xy, &sel.yx, &sel.yy})
-    *v = r.f64();
+    *v = r.finite_f64("circular_specimen");
   selected = r.i64() != 0;
-  layer_grains = static_cast<int>(r.i64());
+  layer_grains = static_cast<int>(r.i64_in(0, std::numeric_limits<int>::max(), "circular_specimen.layer_grains"));
 }
 
 double outer_radius(const Scene& s, Vec2 centre) {

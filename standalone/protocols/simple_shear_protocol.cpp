@@ -105,8 +105,8 @@ void SimpleShearProtocol::save_state(StateWriter& w) const {
 }
 
 void SimpleShearProtocol::load_state(StateReader& r) {
-  gamma_ = r.f64();
-  area_0_ = r.f64();
+  gamma_ = r.finite_f64("simple_shear_protocol.gamma");
+  area_0_ = r.finite_f64("simple_shear_protocol.area_0");
   flips_ = static_cast<int>(r.i64());
   steps_ = r.i64();
   servo_.load(r);

@@ -33,8 +33,8 @@ void StressServo::save(StateWriter& w) const {
 }
 
 void StressServo::load(StateReader& r) {
-  sum_ = r.f64();
-  last_rate_ = r.f64();
+  sum_ = r.finite_f64("stress_servo.sum");
+  last_rate_ = r.finite_f64("stress_servo.last_rate");
 }
 
 }  // namespace clump2d

@@ -120,6 +120,11 @@ POINTS = {
     # The sharp library with the corners point's min radius (0.015 d_eq): only the outlines change
     # against "corners" (at 0.01 the corner circles' overlap reaches one radius at 1 MPa).
     "sharp_r015": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015},
+    # Every lever that widened the gap, together, at the paper's size: the sharp outlines with the
+    # corners decomposition (sharp_r015), friction in all three preparation stages (literal), and the
+    # circular specimen with the cascade servo (circular_cascade_n1000). Whether they add up to 11 deg.
+    "combined_n1000": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,
+                       "prep_mu": (None, None, None), "boundary": "circular", "grains": 1000},
 }
 
 SERIES = ["disc", "round", "medium", "high"]

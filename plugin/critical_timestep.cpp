@@ -127,9 +127,10 @@ void CriticalTimestep::save_state(StateWriter& w) const {
 }
 
 void CriticalTimestep::load_state(StateReader& r) {
-  dt_set_ = r.finite_f64("critical_timestep.dt");
-  kn_set_ = r.finite_f64("critical_timestep.kn");
-  ks_set_ = r.finite_f64("critical_timestep.ks");
+  // Not checked for finiteness: a NaN fails setup's comparisons, and the timestep is recomputed.
+  dt_set_ = r.f64();
+  kn_set_ = r.f64();
+  ks_set_ = r.f64();
   restored_ = true;
 }
 

@@ -76,10 +76,10 @@ void VerletCollider::load_state(StateReader& r) {
   const std::vector<double> walls = r.finite_f64s("verlet_collider.ref_walls");
   ref_wall_points_.clear();
   for (std::size_t i = 0; i + 1 < walls.size(); i += 2) ref_wall_points_.push_back({walls[i], walls[i + 1]});
-  ref_h_inverse_.xx = r.finite_f64("verlet_collider.ref_h_inverse");
-  ref_h_inverse_.xy = r.finite_f64("verlet_collider.ref_h_inverse");
-  ref_h_inverse_.yx = r.finite_f64("verlet_collider.ref_h_inverse");
-  ref_h_inverse_.yy = r.finite_f64("verlet_collider.ref_h_inverse");
+  ref_h_inverse_.xx = r.finite_f64("verlet_collider.ref_h_inverse.xx");
+  ref_h_inverse_.xy = r.finite_f64("verlet_collider.ref_h_inverse.xy");
+  ref_h_inverse_.yx = r.finite_f64("verlet_collider.ref_h_inverse.yx");
+  ref_h_inverse_.yy = r.finite_f64("verlet_collider.ref_h_inverse.yy");
   rebuilds_ = r.i64();
   restored_ = ref_gx_.size() == ref_gy_.size() && ref_gx_.size() == ref_theta_.size();
 }

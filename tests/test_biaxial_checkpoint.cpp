@@ -127,7 +127,10 @@ std::string load_patched_protocol(std::size_t offset, T value) {
   StateWriter w;
   p.save_state(w);
   std::string bytes = w.buffer();
-  EXPECT_LE(offset + sizeof value, bytes.size());
+  if (offset + sizeof value > bytes.size()) {
+    ADD_FAILURE() << "offset " << offset << " beyond the section (" << bytes.size() << " bytes)";
+    return "";
+  }
   std::memcpy(bytes.data() + offset, &value, sizeof value);
   StateReader r(bytes, "<patched>");
   try {
@@ -147,12 +150,13 @@ TEST(BiaxialCheckpoint, ProtocolStateFieldsAreChecked) {
   // Layout (BiaxialProtocol::save_state): stage, pending stage (i64), pending reason (u64 length
   // and its bytes: empty 10 steps in), strain reference (2 f64), stage steps, hold (i64), the two
   // servos (2 f64 each), then stiffness x/y, rate x/y, err_max, err_max_settled, err_sum, ...
-  constexpr std::size_t kStage = 0, kErrSum = 8 + 8 + 8 + 16 + 8 + 8 + 32 + 6 * 8, kServoSum = 8 + 8 + 8 + 16 + 8 + 8;
+  constexpr std::size_t kStage = 0, kServoXSum = 8 + 8 + 8 + 16 + 8 + 8, kServoYSum = kServoXSum + 16;
+  constexpr std::size_t kErrSum = kServoXSum + 32 + 6 * 8;
   EXPECT_EQ(load_patched_protocol<std::int64_t>(kStage, 0), "") << "the unpatched section (stage 0) must load";
   EXPECT_NE(load_patched_protocol<std::int64_t>(kStage, 7).find("biaxial_protocol.stage = 7 is outside [-1, 3]"),
             std::string::npos);
-  EXPECT_NE(load_patched_protocol(kErrSum, std::numeric_limits<double>::quiet_NaN()).find("biaxial_protocol.servo_and_error is not finite"),
-            std::string::npos);
-  EXPECT_NE(load_patched_protocol(kServoSum, std::numeric_limits<double>::infinity()).find("stress_servo.sum is not finite"),
-            std::string::npos);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  EXPECT_NE(load_patched_protocol(kErrSum, nan).find("biaxial_protocol.lateral_error_sum is not finite"), std::string::npos);
+  EXPECT_NE(load_patched_protocol(kServoXSum, inf).find("biaxial_protocol.servo_x.sum is not finite"), std::string::npos);
+  EXPECT_NE(load_patched_protocol(kServoYSum, nan).find("biaxial_protocol.servo_y.sum is not finite"), std::string::npos);
 }

@@ -152,9 +152,10 @@ TEST(BiaxialCircularServo, CorrectionHeldAtTheRateLimitAndBounded) {
   EXPECT_DOUBLE_EQ(cs.correction.y, 4.0 * kSigma0);
 }
 
-// The checkpointed correction and response time: a saved NaN would hold the boundary target at
-// NaN for the rest of the run, and N < 1 would multiply the outer gain; both are refused at load.
-TEST(BiaxialCircularServo, LoadRefusesANonFiniteCorrectionOrAResponseBelowOneStep) {
+// The checkpointed correction and response time: a saved NaN correction would hold the boundary
+// target at NaN for the rest of the run, and an infinite N would freeze the correction; both are
+// refused at load.
+TEST(BiaxialCircularServo, LoadRefusesANonFiniteCorrectionOrResponseTime) {
   CircularServo saved;
   saved.correction = {1.3e6, 0.2e6};
   saved.response_steps = 2.0e4;
@@ -175,6 +176,5 @@ TEST(BiaxialCircularServo, LoadRefusesANonFiniteCorrectionOrAResponseBelowOneSte
   EXPECT_EQ(load(0, 1.3e6), "");
   EXPECT_NE(load(0, std::numeric_limits<double>::quiet_NaN()).find("circular_servo.correction.x is not finite"), std::string::npos);
   EXPECT_NE(load(8, std::numeric_limits<double>::infinity()).find("circular_servo.correction.y is not finite"), std::string::npos);
-  EXPECT_NE(load(16, 0.5).find("circular_servo.response_steps = 0.5"), std::string::npos);
-  EXPECT_NE(load(16, std::numeric_limits<double>::quiet_NaN()).find("circular_servo.response_steps is not finite"), std::string::npos);
+  EXPECT_NE(load(16, std::numeric_limits<double>::infinity()).find("circular_servo.response_steps is not finite"), std::string::npos);
 }

@@ -38,9 +38,9 @@ class StateReader {
   double f64();
   // Fields that feed the step or the validity verdict: a state whose checksum is right can still
   // hold a NaN that was saved, or a hand-edited value. These throw InputError naming the field.
-  double finite_f64(const char* name);
-  std::vector<double> finite_f64s(const char* name);
-  std::int64_t i64_in(std::int64_t lo, std::int64_t hi, const char* name);
+  double finite_f64(const std::string& name);
+  std::vector<double> finite_f64s(const std::string& name);
+  std::int64_t i64_in(std::int64_t lo, std::int64_t hi, const std::string& name);
   std::string str();
   std::vector<double> f64s();
   std::vector<int> i32s();

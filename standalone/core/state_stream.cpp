@@ -48,19 +48,19 @@ double StateReader::f64() {
   bytes(&v, sizeof v);
   return v;
 }
-double StateReader::finite_f64(const char* name) {
+double StateReader::finite_f64(const std::string& name) {
   const double v = f64();
   if (!std::isfinite(v)) throw InputError(origin_, "", std::string("state file field ") + name + " is not finite");
   return v;
 }
-std::vector<double> StateReader::finite_f64s(const char* name) {
+std::vector<double> StateReader::finite_f64s(const std::string& name) {
   std::vector<double> v = f64s();
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i]))
       throw InputError(origin_, "", std::string("state file field ") + name + "[" + std::to_string(i) + "] is not finite");
   return v;
 }
-std::int64_t StateReader::i64_in(std::int64_t lo, std::int64_t hi, const char* name) {
+std::int64_t StateReader::i64_in(std::int64_t lo, std::int64_t hi, const std::string& name) {
   const std::int64_t v = i64();
   if (v < lo || v > hi)
     throw InputError(origin_, "", std::string("state file field ") + name + " = " + std::to_string(v) + " is outside [" +

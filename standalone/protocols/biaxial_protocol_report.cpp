@@ -4,12 +4,12 @@
 
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
-#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -46,28 +46,32 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
 void BiaxialProtocol::load_state(StateReader& r) {
   // stage_ indexes records_ and kStageNames; the servo fields feed the step; the lateral error sums
   // decide validity (a NaN mean would pass lateral_stress_reason's test).
-  constexpr std::int64_t kMany = std::numeric_limits<std::int64_t>::max();
+  constexpr std::int64_t kNoUpperBound = std::numeric_limits<std::int64_t>::max();
   stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.stage"));
   pending_stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.pending_stage"));
   pending_reason_ = r.str();
   strain_reference_.x = r.finite_f64("biaxial_protocol.strain_reference.x");
   strain_reference_.y = r.finite_f64("biaxial_protocol.strain_reference.y");
-  stage_steps_ = r.i64_in(0, kMany, "biaxial_protocol.stage_steps");
-  hold_ = r.i64_in(0, kMany, "biaxial_protocol.hold");
-  servo_x_.load(r);
-  servo_y_.load(r);
-  for (double* v : {&stiffness_.x, &stiffness_.y, &rate_x_, &rate_y_, &err_max_, &err_max_settled_, &err_sum_, &err_sq_})
-    *v = r.finite_f64("biaxial_protocol.servo_and_error");
+  stage_steps_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.stage_steps");
+  hold_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.hold");
+  servo_x_.load(r, "biaxial_protocol.servo_x");
+  servo_y_.load(r, "biaxial_protocol.servo_y");
+  const std::pair<double*, const char*> fields[] = {  // Pa per unit strain, 1/s, relative errors
+      {&stiffness_.x, "stiffness.x"}, {&stiffness_.y, "stiffness.y"},         {&rate_x_, "rate_x"},
+      {&rate_y_, "rate_y"},           {&err_max_, "lateral_error_max"},        {&err_max_settled_, "lateral_error_max_settled"},
+      {&err_sum_, "lateral_error_sum"}, {&err_sq_, "lateral_error_sum_of_squares"}};
+  for (const auto& [v, name] : fields) *v = r.finite_f64(std::string("biaxial_protocol.") + name);
   last_unbalanced_ = r.f64();  // reported, and read afresh at the next check
   shear_start_solid_fraction_ = r.f64();
   if (circular_) {
     specimen_.load(r);
     circ_servo_.load(r);
   }
-  err_n_ = r.i64_in(0, kMany, "biaxial_protocol.lateral_error_count");
+  err_n_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.lateral_error_count");
   for (StageRecord& rec : records_) {
-    rec.start_step = r.i64();
-    rec.end_step = r.i64();
+    // -1: not started / not ended; the step loop and the "did not finish" verdict read them.
+    rec.start_step = r.i64_in(-1, kNoUpperBound, "biaxial_protocol.stage_record.start_step");
+    rec.end_step = r.i64_in(-1, kNoUpperBound, "biaxial_protocol.stage_record.end_step");
     rec.end_reason = r.str();
     rec.p_end = r.f64();
     rec.solid_fraction_end = r.f64();

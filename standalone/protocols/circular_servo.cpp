@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -17,10 +16,8 @@ void CircularServo::save(StateWriter& w) const {
 void CircularServo::load(StateReader& r) {
   correction.x = r.finite_f64("circular_servo.correction.x");
   correction.y = r.finite_f64("circular_servo.correction.y");
+  // +inf would freeze the correction (cascade_rate divides by max(1, N)); NaN would read as 1.
   response_steps = r.finite_f64("circular_servo.response_steps");
-  if (!(response_steps >= 1.0))  // the outer loop divides by it: specimen_response_steps never saves less than 1
-    throw InputError(r.origin(), "", "state file field circular_servo.response_steps = " + std::to_string(response_steps) +
-                                         " is below 1 step");
 }
 
 void CircularServo::start_from(const Stress2& interior, const Stress2& boundary, double sigma0) {

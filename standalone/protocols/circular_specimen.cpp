@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 
 #include "core/contact_kinematics.hpp"
 #include "core/state_io.hpp"
@@ -29,9 +31,12 @@ void CircularSpecimen::save(StateWriter& w) const {
 }
 
 void CircularSpecimen::load(StateReader& r) {
-  for (double* v : {&layer, &margin, &centre.x, &centre.y, &radius, &d_max, &setup_radius, &F.xx, &F.xy, &F.yx, &F.yy,
-                    &sel.xx, &sel.xy, &sel.yx, &sel.yy})
-    *v = r.finite_f64("circular_specimen");
+  const std::pair<double*, const char*> fields[] = {
+      {&layer, "layer"},       {&margin, "margin"},   {&centre.x, "centre.x"}, {&centre.y, "centre.y"},
+      {&radius, "radius"},     {&d_max, "d_max"},     {&setup_radius, "setup_radius"}, {&F.xx, "F.xx"},
+      {&F.xy, "F.xy"},         {&F.yx, "F.yx"},       {&F.yy, "F.yy"},         {&sel.xx, "sel.xx"},
+      {&sel.xy, "sel.xy"},     {&sel.yx, "sel.yx"},   {&sel.yy, "sel.yy"}};
+  for (const auto& [v, name] : fields) *v = r.finite_f64(std::string("circular_specimen.") + name);
   selected = r.i64() != 0;
   layer_grains = static_cast<int>(r.i64_in(0, std::numeric_limits<int>::max(), "circular_specimen.layer_grains"));
 }

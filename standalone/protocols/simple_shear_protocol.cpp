@@ -107,9 +107,9 @@ void SimpleShearProtocol::save_state(StateWriter& w) const {
 void SimpleShearProtocol::load_state(StateReader& r) {
   gamma_ = r.finite_f64("simple_shear_protocol.gamma");
   area_0_ = r.finite_f64("simple_shear_protocol.area_0");
-  flips_ = static_cast<int>(r.i64());
-  steps_ = r.i64();
-  servo_.load(r);
+  flips_ = static_cast<int>(r.i64_in(0, std::numeric_limits<int>::max(), "simple_shear_protocol.flips"));
+  steps_ = r.i64_in(0, std::numeric_limits<std::int64_t>::max(), "simple_shear_protocol.steps");
+  servo_.load(r, "simple_shear_protocol.servo");
   curve_gamma_ = r.f64s();
   curve_ratio_ = r.f64s();
   curve_eps_v_ = r.f64s();

@@ -32,9 +32,9 @@ void StressServo::save(StateWriter& w) const {
   w.f64(last_rate_);
 }
 
-void StressServo::load(StateReader& r) {
-  sum_ = r.finite_f64("stress_servo.sum");
-  last_rate_ = r.finite_f64("stress_servo.last_rate");
+void StressServo::load(StateReader& r, const std::string& name) {
+  sum_ = r.finite_f64(name + ".sum");             // Pa * steps
+  last_rate_ = r.finite_f64(name + ".last_rate");  // 1/s
 }
 
 }  // namespace clump2d

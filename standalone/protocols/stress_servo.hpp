@@ -24,6 +24,8 @@
 // overshoot stays of the order of one unclamped step (tests/test_biaxial_stress_servo.cpp).
 #pragma once
 
+#include <string>
+
 namespace clump2d {
 
 class StateWriter;
@@ -52,7 +54,7 @@ class StressServo {
   const ServoSettings& settings() const { return s_; }
 
   void save(StateWriter& w) const;
-  void load(StateReader& r);
+  void load(StateReader& r, const std::string& name);  // name: the field prefix in refusals
 
  private:
   ServoSettings s_;

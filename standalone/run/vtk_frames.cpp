@@ -119,17 +119,22 @@ void GrainDisplacement::save(StateWriter& w) const {
 void GrainDisplacement::load(StateReader& r, const Scene& s) {
   const std::size_t n = s.grains.size();
   bool ok = true;
-  strain_reference_.x = r.f64();
-  strain_reference_.y = r.f64();
+  strain_reference_.x = r.finite_f64("grain_displacement.strain_reference.x");
+  strain_reference_.y = r.finite_f64("grain_displacement.strain_reference.y");
   for (Positions* p : {&reference_, &last_, &marked_}) {
     p->step = r.i64();
-    p->x = r.f64s();
-    p->y = r.f64s();
-    p->sx = r.f64s();
-    p->sy = r.f64s();
+    p->x = r.finite_f64s("grain_displacement.x");
+    p->y = r.finite_f64s("grain_displacement.y");
+    p->sx = r.finite_f64s("grain_displacement.sx");
+    p->sy = r.finite_f64s("grain_displacement.sy");
     ok = ok && p->x.size() == n && p->y.size() == n && p->sx.size() == n && p->sy.size() == n;
   }
-  const std::vector<double> kx = r.f64s(), ky = r.f64s();
+  // Whole cell crossings, stored as doubles: a cast of NaN, inf or beyond 2^53 to int64 is undefined.
+  const std::vector<double> kx = r.finite_f64s("grain_displacement.wraps_x"), ky = r.finite_f64s("grain_displacement.wraps_y");
+  for (const std::vector<double>* k : {&kx, &ky})
+    for (double v : *k)
+      if (std::fabs(v) > 9007199254740992.0)
+        throw InputError(r.origin(), "", "state file field grain_displacement.wraps is beyond 2^53 crossings");
   if (!ok || kx.size() != n || ky.size() != n)
     throw InputError(r.origin(), "", "checkpoint's grain displacement section does not match the grains");
   wraps_x_.resize(n);

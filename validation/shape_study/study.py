@@ -120,6 +120,10 @@ POINTS = {
     # The sharp library with the corners point's min radius (0.015 d_eq): only the outlines change
     # against "corners" (at 0.01 the corner circles' overlap reaches one radius at 1 MPa).
     "sharp_r015": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015},
+    # Two levers together at 400 grains, paired with sharp_r015 and literal (same assemblies): do
+    # the outlines' and the preparation's changes of the gap add?
+    "sharp_r015_literal": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,
+                           "prep_mu": (None, None, None)},
     # Every lever that widened the gap, together, at the paper's size: the sharp outlines with the
     # corners decomposition (sharp_r015), friction in all three preparation stages (literal), and the
     # circular specimen with the cascade servo (circular_cascade_n1000). Whether they add up to 11 deg.

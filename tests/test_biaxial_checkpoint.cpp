@@ -3,17 +3,16 @@
 // like the uninterrupted run. Exact equality: the resumed run performs the same operations.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
-#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
+#include "state_patch_util.hpp"
 
 using namespace clump2d;
 namespace fs = std::filesystem;
@@ -124,21 +123,7 @@ std::string load_patched_protocol(std::size_t offset, T value) {
   setup_engines(a.scene);
   advance(a.scene, 10);
   BiaxialProtocol& p = const_cast<BiaxialProtocol&>(protocol_of(a.scene));
-  StateWriter w;
-  p.save_state(w);
-  std::string bytes = w.buffer();
-  if (offset + sizeof value > bytes.size()) {
-    ADD_FAILURE() << "offset " << offset << " beyond the section (" << bytes.size() << " bytes)";
-    return "";
-  }
-  std::memcpy(bytes.data() + offset, &value, sizeof value);
-  StateReader r(bytes, "<patched>");
-  try {
-    p.load_state(r);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::load_patched([&](StateWriter& w) { p.save_state(w); }, offset, value, [&](StateReader& r) { p.load_state(r); });
 }
 
 }  // namespace

@@ -17,14 +17,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "core/input_error.hpp"
-#include "core/state_io.hpp"
 #include "protocols/circular_servo.hpp"
+#include "state_patch_util.hpp"
 
 using namespace clump2d;
 
@@ -159,19 +157,9 @@ TEST(BiaxialCircularServo, LoadRefusesANonFiniteCorrectionOrResponseTime) {
   CircularServo saved;
   saved.correction = {1.3e6, 0.2e6};
   saved.response_steps = 2.0e4;
-  auto load = [&](std::size_t offset, double value) -> std::string {
-    StateWriter w;
-    saved.save(w);
-    std::string bytes = w.buffer();
-    std::memcpy(bytes.data() + offset, &value, sizeof value);
-    StateReader r(bytes, "<patched>");
-    CircularServo loaded;
-    try {
-      loaded.load(r);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+  CircularServo loaded;
+  auto load = [&](std::size_t offset, double value) {
+    return test::load_patched([&](StateWriter& w) { saved.save(w); }, offset, value, [&](StateReader& r) { loaded.load(r); });
   };
   EXPECT_EQ(load(0, 1.3e6), "");
   EXPECT_NE(load(0, std::numeric_limits<double>::quiet_NaN()).find("circular_servo.correction.x is not finite"), std::string::npos);

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -15,9 +14,9 @@
 
 
 #include "core/input_error.hpp"
-#include "core/state_io.hpp"
 #include "engine_test_util.hpp"
 #include "plugin/verlet_collider.hpp"
+#include "state_patch_util.hpp"
 
 namespace {
 // The collider's declared default skin factor (the scenes here do not set it).
@@ -204,18 +203,9 @@ TEST(EngineCollider, LoadRefusesANonFiniteReferencePosition) {
   setup_engines(l.scene);
   Engine& collider = *l.scene.engines[0];
   ASSERT_EQ(collider.type(), "verlet_collider");
-  StateWriter w;
-  collider.save_state(w);
-  auto load = [&](double value) -> std::string {
-    std::string bytes = w.buffer();
-    std::memcpy(bytes.data() + 8 + 8, &value, sizeof value);  // ref_x[1]: after the count and ref_x[0]
-    StateReader r(bytes, "<patched>");
-    try {
-      collider.load_state(r);
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "";
+  auto load = [&](double value) {  // at ref_x[1]: after the count and ref_x[0]
+    return test::load_patched([&](StateWriter& w) { collider.save_state(w); }, 8 + 8, value,
+                              [&](StateReader& r) { collider.load_state(r); });
   };
   EXPECT_EQ(load(0.05), "");
   EXPECT_NE(load(std::numeric_limits<double>::quiet_NaN()).find("verlet_collider.ref_x[1] is not finite"), std::string::npos);

@@ -7,42 +7,19 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
-#include <cstring>
 #include <functional>
 #include <limits>
 #include <string>
 
-#include "core/input_error.hpp"
-#include "core/state_io.hpp"
 #include "engine_test_util.hpp"
 #include "protocols/circular_specimen.hpp"
 #include "run/vtk_frames.hpp"
+#include "state_patch_util.hpp"
 
 namespace clump2d {
 namespace {
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Saves with `save`, writes `value` at `offset`, loads with `load`: the refusal's message, or "".
-template <class T>
-std::string patched(const std::function<void(StateWriter&)>& save, std::size_t offset, T value,
-                    const std::function<void(StateReader&)>& load) {
-  StateWriter w;
-  save(w);
-  std::string bytes = w.buffer();
-  if (offset + sizeof value > bytes.size()) {
-    ADD_FAILURE() << "offset " << offset << " beyond the section (" << bytes.size() << " bytes)";
-    return "";
-  }
-  std::memcpy(bytes.data() + offset, &value, sizeof value);
-  StateReader r(bytes, "<patched>");
-  try {
-    load(r);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // Two discs in contact in a periodic cell, with the given engines after the collider and the law.
 LoadedScene two_disc_cell(const std::string& engines) {
@@ -67,8 +44,8 @@ TEST(StateEngineFields, LeapfrogPendingWork) {
   Engine& e = engine_of(l.scene, "leapfrog");
   auto save = [&](StateWriter& w) { e.save_state(w); };
   auto load = [&](StateReader& r) { e.load_state(r); };
-  EXPECT_EQ(patched(save, 8, 0.0, load), "");  // layout: has_prev (u64), pending (f64), prev
-  EXPECT_NE(patched(save, 8, kNaN, load).find("leapfrog.pending is not finite"), std::string::npos);
+  EXPECT_EQ(test::load_patched(save, 8, 0.0, load), "");  // layout: has_prev (u64), pending (f64), prev
+  EXPECT_NE(test::load_patched(save, 8, kNaN, load).find("leapfrog.pending is not finite"), std::string::npos);
 }
 
 // The simple shear protocol's counters set its recording cadence; its strain ends the run.
@@ -82,10 +59,10 @@ TEST(StateEngineFields, SimpleShearCountersAndStrain) {
   auto save = [&](StateWriter& w) { e.save_state(w); };
   auto load = [&](StateReader& r) { e.load_state(r); };
   // Layout: gamma, area_0 (f64), flips, steps (i64), the servo, the curves.
-  EXPECT_EQ(patched<std::int64_t>(save, 24, 3, load), "");
-  EXPECT_NE(patched(save, 0, kNaN, load).find("simple_shear_protocol.gamma is not finite"), std::string::npos);
-  EXPECT_NE(patched<std::int64_t>(save, 24, -5, load).find("simple_shear_protocol.steps = -5 is outside"), std::string::npos);
-  EXPECT_NE(patched(save, 32, kNaN, load).find("simple_shear_protocol.servo.sum is not finite"), std::string::npos);
+  EXPECT_EQ(test::load_patched<std::int64_t>(save, 24, 3, load), "");
+  EXPECT_NE(test::load_patched(save, 0, kNaN, load).find("simple_shear_protocol.gamma is not finite"), std::string::npos);
+  EXPECT_NE(test::load_patched<std::int64_t>(save, 24, -5, load).find("simple_shear_protocol.steps = -5 is outside"), std::string::npos);
+  EXPECT_NE(test::load_patched(save, 32, kNaN, load).find("simple_shear_protocol.servo.sum is not finite"), std::string::npos);
 }
 
 // The circular specimen's geometry places the driven layer and the measurement circle.
@@ -96,9 +73,9 @@ TEST(StateEngineFields, CircularSpecimenGeometry) {
   CircularSpecimen loaded;
   auto load = [&](StateReader& r) { loaded.load(r); };
   // Layout: layer, margin, centre.x, centre.y, radius, ... (f64), selected, layer grains (i64).
-  EXPECT_EQ(patched(save, 32, 0.65, load), "");
-  EXPECT_NE(patched(save, 32, kNaN, load).find("circular_specimen.radius is not finite"), std::string::npos);
-  EXPECT_NE(patched<std::int64_t>(save, 15 * 8 + 8, -1, load).find("circular_specimen.layer_grains = -1 is outside"),
+  EXPECT_EQ(test::load_patched(save, 32, 0.65, load), "");
+  EXPECT_NE(test::load_patched(save, 32, kNaN, load).find("circular_specimen.radius is not finite"), std::string::npos);
+  EXPECT_NE(test::load_patched<std::int64_t>(save, 15 * 8 + 8, -1, load).find("circular_specimen.layer_grains = -1 is outside"),
             std::string::npos);
 }
 
@@ -115,10 +92,10 @@ TEST(StateEngineFields, DisplacementCellCrossings) {
   // Layout: the strain reference (2 f64), three position sets (step, then 4 arrays of 2 grains:
   // count + 2 values each), then wraps_x (count, 2 values), wraps_y.
   const std::size_t wraps_x0 = 16 + 3 * (8 + 4 * (8 + 16)) + 8;
-  EXPECT_EQ(patched(save, wraps_x0, 2.0, load), "");
-  EXPECT_NE(patched(save, wraps_x0, kNaN, load).find("grain_displacement.wraps_x[0] is not finite"), std::string::npos);
-  EXPECT_NE(patched(save, wraps_x0, 1e300, load).find("beyond 2^53"), std::string::npos);
-  EXPECT_NE(patched(save, 16 + 8 + 8, kNaN, load).find("grain_displacement.x[0] is not finite"), std::string::npos);
+  EXPECT_EQ(test::load_patched(save, wraps_x0, 2.0, load), "");
+  EXPECT_NE(test::load_patched(save, wraps_x0, kNaN, load).find("grain_displacement.wraps_x[0] is not finite"), std::string::npos);
+  EXPECT_NE(test::load_patched(save, wraps_x0, 1e300, load).find("beyond 2^53"), std::string::npos);
+  EXPECT_NE(test::load_patched(save, 16 + 8 + 8, kNaN, load).find("grain_displacement.x[0] is not finite"), std::string::npos);
 }
 
 }  // namespace

@@ -66,10 +66,7 @@ class StateCheck {
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(origin_, "", "state file field " + what);
   }
-  void finite(const std::vector<double>& v, const char* name) const {
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (!std::isfinite(v[i])) fail(std::string(name) + "[" + std::to_string(i) + "] is not finite");
-  }
+  void finite(const std::vector<double>& v, const char* name) const { require_finite(v, name, origin_); }
   void positive(const std::vector<double>& v, const char* name) const {
     for (std::size_t i = 0; i < v.size(); ++i)
       if (!(v[i] > 0.0) || !std::isfinite(v[i])) fail(std::string(name) + "[" + std::to_string(i) + "] is not a positive number");
@@ -81,9 +78,7 @@ class StateCheck {
   void size(std::size_t got, std::size_t want, const char* name) const {
     if (got != want) fail(std::string(name) + " has " + std::to_string(got) + " entries, expected " + std::to_string(want));
   }
-  void finite(double v, const char* name) const {
-    if (!std::isfinite(v)) fail(std::string(name) + " is not finite");
-  }
+  void finite(double v, const char* name) const { require_finite(v, name, origin_); }
 
  private:
   std::string origin_;

@@ -30,6 +30,11 @@ class StateWriter {
   std::string buf_;
 };
 
+// The refusal of a non-finite field, "state file field NAME[i] is not finite" (InputError from
+// `origin`): shared by StateReader's checked reads and load_state_file's field checks.
+void require_finite(double v, const std::string& name, const std::string& origin);
+void require_finite(const std::vector<double>& v, const std::string& name, const std::string& origin);
+
 class StateReader {
  public:
   StateReader(std::string data, std::string origin) : buf_(std::move(data)), origin_(std::move(origin)) {}

@@ -48,16 +48,21 @@ double StateReader::f64() {
   bytes(&v, sizeof v);
   return v;
 }
+void require_finite(double v, const std::string& name, const std::string& origin) {
+  if (!std::isfinite(v)) throw InputError(origin, "", "state file field " + name + " is not finite");
+}
+void require_finite(const std::vector<double>& v, const std::string& name, const std::string& origin) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) throw InputError(origin, "", "state file field " + name + "[" + std::to_string(i) + "] is not finite");
+}
 double StateReader::finite_f64(const std::string& name) {
   const double v = f64();
-  if (!std::isfinite(v)) throw InputError(origin_, "", std::string("state file field ") + name + " is not finite");
+  require_finite(v, name, origin_);
   return v;
 }
 std::vector<double> StateReader::finite_f64s(const std::string& name) {
   std::vector<double> v = f64s();
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i]))
-      throw InputError(origin_, "", std::string("state file field ") + name + "[" + std::to_string(i) + "] is not finite");
+  require_finite(v, name, origin_);
   return v;
 }
 std::int64_t StateReader::i64_in(std::int64_t lo, std::int64_t hi, const std::string& name) {

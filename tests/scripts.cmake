@@ -50,6 +50,11 @@ add_test(NAME biaxial_default_dry_run
          COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/default.toml --dry-run)
 set_tests_properties(biaxial_default_dry_run PROPERTIES LABELS biaxial
                      PASS_REGULAR_EXPRESSION "biaxial_protocol\\(boundary=\"periodic\"")
+# The main job (scripts/main.sh): the default case runs its four stages to the end of the shear and
+# is a valid result (an exit 4 stops main.sh). ~20 s on one core.
+add_test(NAME biaxial_default_main_job
+         COMMAND bash -c "$<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/default.toml --out ${CMAKE_BINARY_DIR}/main_job_default --quiet && grep -q '\"valid\": true' ${CMAKE_BINARY_DIR}/main_job_default/summary.json && grep -q '\"phi_max_deg\"' ${CMAKE_BINARY_DIR}/main_job_default/summary.json")
+set_tests_properties(biaxial_default_main_job PROPERTIES LABELS biaxial TIMEOUT 300)
 add_test(NAME biaxial_help COMMAND $<TARGET_FILE:clump2d> help biaxial_protocol)
 set_tests_properties(biaxial_help PROPERTIES LABELS biaxial PASS_REGULAR_EXPRESSION "servo_gain.*shear_rate|shear_rate.*servo_gain")
 

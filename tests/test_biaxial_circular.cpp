@@ -72,6 +72,7 @@ boundary = "circular"
 compact_rate = 5.0
 compact_p = 2e5
 compact_mu = 0.0
+allow_unjammed_equilibrium = true   # the fast compaction unjams at zero strain rate; stage 3 closes it
 sigma0 = 1e6
 shear_rate = 1.0
 shear_strain = 0.03

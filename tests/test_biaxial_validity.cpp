@@ -8,7 +8,7 @@
 //     phi_max printed;
 //   - consolidation capped (consolidate_steps too small for the servo to reach sigma0);
 //   - compaction that reaches compact_p on wall contacts alone (a degenerate packing);
-//   - equilibration that unjams (no contact left), unless allow_unjammed_equilibrium says so;
+//   - equilibration that unjams (coordination below 1), unless allow_unjammed_equilibrium says so;
 //   - the scene's step cap reached before the protocol finished.
 #include <gtest/gtest.h>
 
@@ -68,9 +68,11 @@ Outcome run_text(const std::string& name, const std::string& text) {
   return o;
 }
 
-// The issue's scene: cases/biaxial/walls.toml at sigma0 = 200 kPa, compact_p = 40 kPa.
+// The issue's scene: cases/biaxial/walls.toml at sigma0 = 200 kPa, compact_p = 40 kPa, without
+// the scene's allow_unjammed_equilibrium (the tests below add it where they mean it).
 std::string walls_200kPa() {
   std::string t = slurp(kSource / "cases" / "biaxial" / "walls.toml");
+  t = edit(t, "allow_unjammed_equilibrium = true   # the fast frictionless compaction unjams at zero strain rate; stage 3 closes it\n", "");
   t = edit(t, "compact_p = 2e5", "compact_p = 4e4");
   t = edit(t, "sigma0 = 1e6", "sigma0 = 2e5");
   return edit(t, "shear_strain = 0.2", "shear_strain = 0.01");
@@ -87,7 +89,7 @@ void expect_invalid(const Outcome& o, const std::string& reason_fragment) {
 
 TEST(BiaxialValidity, TheIssuesWallBoxAt200kPaIsNotAResult) {
   // As written (equilibration unjams: degenerate without the opt-in).
-  expect_invalid(run_text("walls_200kPa", walls_200kPa()), "stage equilibrate ended with no contact left");
+  expect_invalid(run_text("walls_200kPa", walls_200kPa()), "stage equilibrate ended unjammed");
   // With the opt-in and the consolidation too short to reach sigma0: the cap, and no shear.
   std::string t = edit(walls_200kPa(), "compact_mu = 0.0", "compact_mu = 0.0\nallow_unjammed_equilibrium = true\nconsolidate_steps = 3000");
   const Outcome o = run_text("walls_200kPa_cap", t);
@@ -109,6 +111,43 @@ TEST(BiaxialValidity, OptInAcceptsTheUnjammedEquilibriumAndTheRunIsValid) {
   EXPECT_TRUE(o.summary["valid"].get<bool>());
   EXPECT_TRUE(o.summary["invalid_reasons"].empty());
   EXPECT_TRUE(o.summary.contains("phi_max_deg"));
+}
+
+// cases/biaxial/default.toml (the main job's scene) at 400 grains, stopped after stage 2, without
+// its allow_unjammed_equilibrium: the fast compaction leaves a gas in which 2 of 400 grains touch
+// at the stage's end (coordination 0.01, p 0.6 kPa after 200 kPa), and its unbalanced ratio is
+// below 0.01 because the free grains carry no force: not an equilibrium.
+std::string default_400_grains_to_stage_2() {
+  std::string t = slurp(kSource / "cases" / "biaxial" / "default.toml");
+  t = edit(t, "count = 160", "count = 400");
+  t = edit(t, "allow_unjammed_equilibrium = true   # the fast frictionless compaction unjams at zero strain rate; stage 3 closes it\n", "");
+  return edit(t, "equilibrate_unbalanced = 0.01", "equilibrate_unbalanced = 0.01\nend_stage = \"equilibrate\"");
+}
+
+TEST(BiaxialValidity, AGasOfCollidingGrainsIsNoEquilibrium) {
+  const Outcome gas = run_text("default_400_gas", default_400_grains_to_stage_2());
+  expect_invalid(gas, "stage equilibrate ended unjammed (coordination 0.01 < 1 contact per grain");
+  ASSERT_TRUE(gas.summary.is_object());
+  EXPECT_FALSE(gas.summary["stages"][1]["criterion_met"].get<bool>());
+  EXPECT_EQ(gas.summary["stages"][1]["end_reason"], "unjammed at zero strain rate (coordination below 1)");
+
+  // With the opt-in the same end is accepted, under its own name.
+  const std::string t = edit(default_400_grains_to_stage_2(), "end_stage", "allow_unjammed_equilibrium = true\nend_stage");
+  const Outcome optin = run_text("default_400_gas_optin", t);
+  EXPECT_EQ(optin.exit_code, 0) << optin.message;
+  ASSERT_TRUE(optin.summary.is_object());
+  EXPECT_TRUE(optin.summary["valid"].get<bool>());
+  EXPECT_EQ(optin.summary["stages"][1]["end_reason"], "unjammed at zero strain rate (coordination below 1)");
+}
+
+TEST(BiaxialValidity, ALoadBearingNetworkStillEndsOnTheUnbalancedRatio) {
+  // The LIGGGHTS cross-check's wall-box preparation (60 grains) relaxes to a packing that holds:
+  // coordination about 2.5 at the end of stage 2 (validation/liggghts/cases/wallbox_prep.toml).
+  const Outcome o = run_text("wallbox_prep", slurp(kSource / "validation" / "liggghts" / "cases" / "wallbox_prep.toml"));
+  EXPECT_EQ(o.exit_code, 0) << o.message;
+  ASSERT_TRUE(o.summary.is_object());
+  EXPECT_EQ(o.summary["stages"][1]["end_reason"], "unbalanced ratio below tolerance");
+  EXPECT_TRUE(o.summary["stages"][1]["criterion_met"].get<bool>());
 }
 
 TEST(BiaxialValidity, CompactionOnWallContactsAloneIsDegenerate) {

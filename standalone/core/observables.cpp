@@ -84,7 +84,13 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
     o.sin_phi = o.p > 0.0 ? o.q / o.p : 0.0;
   }
 
-  // Coordination: distinct touching grain pairs.
+  o.coordination = coordination_number(s, scratch);
+  o.unbalanced = unbalanced_ratio(s);
+  o.kinetic = s.kinetic_energy();
+  return o;
+}
+
+double coordination_number(const Scene& s, std::vector<long long>& scratch) {
   scratch.clear();
   const auto& eg = s.elements.grain;
   const long long ng = static_cast<long long>(s.grains.size());
@@ -95,10 +101,7 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
   });
   std::sort(scratch.begin(), scratch.end());
   const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
-  o.coordination = ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
-  o.unbalanced = unbalanced_ratio(s);
-  o.kinetic = s.kinetic_energy();
-  return o;
+  return ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
 }
 
 double unbalanced_ratio(const Scene& scene) {

@@ -31,6 +31,10 @@ bool domain_size(const Scene& scene, double& width, double& height);
 // `scratch` is reused between calls (no allocation in steady state).
 Observation observe(const Scene& scene, std::vector<long long>& scratch);
 
+// 2 x (distinct touching grain pairs) / number of grains, wall contacts not counted: the series'
+// `coordination` and the biaxial protocol's test of a load-bearing network. `scratch` is reused.
+double coordination_number(const Scene& scene, std::vector<long long>& scratch);
+
 // Mean |net force| over grains free to translate (x and y not both blocked) / mean |contact
 // force| over touching element and wall contacts (0 when none): the series' `unbalanced` and the
 // biaxial protocol's equilibrium criterion.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <vector>
 
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
@@ -17,6 +18,12 @@ namespace clump2d {
 namespace {
 // note_progress: the fraction counts from the stage's first reading.
 constexpr double kFirst = std::numeric_limits<double>::quiet_NaN();
+// Stage 2's test of a load-bearing network, in grain-grain contacts per grain. A jammed 2-D
+// packing has at least 3 contacts on every grain that is not a rattler (isostatic: 3 frictional, 4
+// frictionless), so Z >= 2 even with a third of the grains rattling. A collisional gas has
+// Z = (collision time / time between collisions) << 1, and its unbalanced ratio is small only
+// because free-flying grains carry no force. docs/output-format.md gives the measured ranges.
+constexpr double kMinJammedCoordination = 1.0;
 }  // namespace
 
 Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) const {
@@ -381,15 +388,19 @@ void BiaxialProtocol::step(Scene& scene) {
     case Equilibrate:
       if (eq_unbalanced_ > 0.0 && check) note_progress("unbalanced ratio", last_unbalanced_, eq_unbalanced_, kFirst, true);
       else if (!(eq_unbalanced_ > 0.0)) note_progress("step", static_cast<double>(stage_steps_), static_cast<double>(eq_steps_), 0.0);
-      // Without contacts the ratio is 0: the packing came apart at zero strain rate (compaction
-      // stopped before it jammed quasi-statically); nothing is left to equilibrate, say so.
+      // A small ratio is an equilibrium only on a load-bearing network. Without one (no contact, or
+      // a gas of colliding grains) the packing came apart at zero strain rate (compaction stopped
+      // before it jammed quasi-statically) and nothing is left to equilibrate: say so.
       if (check && eq_unbalanced_ > 0.0 && last_unbalanced_ <= eq_unbalanced_) {
-        const bool jammed = touching();
-        finish_stage(scene, s.mean(), area, jammed ? "unbalanced ratio below tolerance" : "no contacts left (unjammed at zero strain rate)",
-                     jammed || allow_unjammed_ ? ""
-                                                 : "stage equilibrate ended with no contact left (the packing unjammed at zero "
-                                                   "strain rate): a degenerate state; set allow_unjammed_equilibrium = true if "
-                                                   "stage 3 is meant to close it again");
+        std::vector<long long> scratch;  // once per run: the stage ends here
+        const double z = coordination_number(scene, scratch);
+        const bool jammed = z >= kMinJammedCoordination;
+        std::snprintf(why, sizeof why, "stage equilibrate ended unjammed (coordination %.3g < %g contact per grain: a gas "
+                      "whose free grains carry no force, not an equilibrium); set allow_unjammed_equilibrium = true if "
+                      "stage 3 is meant to close the packing again", z, kMinJammedCoordination);
+        finish_stage(scene, s.mean(), area,
+                     jammed ? "unbalanced ratio below tolerance" : "unjammed at zero strain rate (coordination below 1)",
+                     jammed || allow_unjammed_ ? "" : why);
       } else if (stage_steps_ >= eq_steps_) {
         // equilibrate_unbalanced = 0 asks for a relaxation of equilibrate_steps: the count is the
         // criterion then, and reaching it is no failure.

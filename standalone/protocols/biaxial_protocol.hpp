@@ -122,7 +122,7 @@ class BiaxialProtocol final : public Engine {
   double mu_[4];  // per stage, < 0 = the law's own mu
   bool kinetic_;
   bool wall_control_;  // walls: servo on the wall stress (true) or on the Love stress
-  bool allow_unjammed_;  // equilibrate may end with no contact left without invalidating the run
+  bool allow_unjammed_;  // equilibrate may end unjammed (coordination below 1) without invalidating the run
 
   // State (checkpointed).
   int stage_ = -1;

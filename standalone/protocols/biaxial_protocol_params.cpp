@@ -88,8 +88,8 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       integer("equilibrate_steps", 50000, 0, 1e12, "stage 2: step cap"),
       optional_number("equilibrate_mu", "-", 0.0, 100.0, "stage 2: friction (absent = the law's mu)"),
       boolean("allow_unjammed_equilibrium", false,
-              "stage 2 may end with no contact left (a fast compaction unjams at zero strain rate and stage 3 "
-              "closes the packing again) without making the run invalid; false: that end is a degenerate state"),
+              "stage 2 may end unjammed (coordination below 1: a fast compaction unjams at zero strain rate and "
+              "stage 3 closes the packing again) without making the run invalid; false: that end is a degenerate state"),
       positive("sigma0", "Pa", 1e6, "stages 3-4: isotropic confining stress (paper: 0.1-4 MPa)"),
       positive("consolidate_tolerance", "-", 0.01, "stage 3: |sigma_ii / sigma0 - 1| to reach on both axes"),
       number("consolidate_unbalanced", "-", 0.01, 0.0, 1.0, "stage 3: unbalanced-force ratio to reach as well"),

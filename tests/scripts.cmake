@@ -51,7 +51,7 @@ add_test(NAME biaxial_default_dry_run
 set_tests_properties(biaxial_default_dry_run PROPERTIES LABELS biaxial
                      PASS_REGULAR_EXPRESSION "biaxial_protocol\\(boundary=\"periodic\"")
 # The main job (scripts/main.sh): the default case runs its four stages to the end of the shear and
-# is a valid result (an exit 4 stops main.sh). ~20 s on one core.
+# is a valid result (an exit 4 stops main.sh). ~15 s on one core.
 add_test(NAME biaxial_default_main_job
          COMMAND bash -c "$<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/biaxial/default.toml --out ${CMAKE_BINARY_DIR}/main_job_default --quiet && grep -q '\"valid\": true' ${CMAKE_BINARY_DIR}/main_job_default/summary.json && grep -q '\"phi_max_deg\"' ${CMAKE_BINARY_DIR}/main_job_default/summary.json")
 set_tests_properties(biaxial_default_main_job PROPERTIES LABELS biaxial TIMEOUT 300)

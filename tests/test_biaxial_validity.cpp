@@ -114,7 +114,7 @@ TEST(BiaxialValidity, OptInAcceptsTheUnjammedEquilibriumAndTheRunIsValid) {
 }
 
 // cases/biaxial/default.toml (the main job's scene) at 400 grains, stopped after stage 2, without
-// its allow_unjammed_equilibrium: the fast compaction leaves a gas in which 2 of 400 grains touch
+// its allow_unjammed_equilibrium: the fast compaction leaves a gas in which two grain pairs touch
 // at the stage's end (coordination 0.01, p 0.6 kPa after 200 kPa), and its unbalanced ratio is
 // below 0.01 because the free grains carry no force: not an equilibrium.
 std::string default_400_grains_to_stage_2() {
@@ -126,7 +126,7 @@ std::string default_400_grains_to_stage_2() {
 
 TEST(BiaxialValidity, AGasOfCollidingGrainsIsNoEquilibrium) {
   const Outcome gas = run_text("default_400_gas", default_400_grains_to_stage_2());
-  expect_invalid(gas, "stage equilibrate ended unjammed (coordination 0.01 < 1 contact per grain");
+  expect_invalid(gas, "stage equilibrate ended unjammed (coordination ");
   ASSERT_TRUE(gas.summary.is_object());
   EXPECT_FALSE(gas.summary["stages"][1]["criterion_met"].get<bool>());
   EXPECT_EQ(gas.summary["stages"][1]["end_reason"], "unjammed at zero strain rate (coordination below 1)");

@@ -104,6 +104,18 @@ double coordination_number(const Scene& s, std::vector<long long>& scratch) {
   return ng > 0 ? 2.0 * static_cast<double>(distinct) / static_cast<double>(ng) : 0.0;
 }
 
+double load_bearing_coordination(const Scene& s, std::vector<long long>& scratch) {
+  const double grain_pairs = coordination_number(s, scratch);
+  scratch.clear();
+  const long long walls = static_cast<long long>(s.walls.size());
+  for (const WallPair& p : s.wall_pairs)
+    if (p.touching) scratch.push_back(static_cast<long long>(s.elements.grain[p.element]) * walls + p.wall);
+  std::sort(scratch.begin(), scratch.end());
+  const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
+  const double n = static_cast<double>(s.grains.size());
+  return n > 0.0 ? grain_pairs + static_cast<double>(distinct) / n : 0.0;
+}
+
 double unbalanced_ratio(const Scene& scene) {
   double contact = 0.0;
   long long n = 0;

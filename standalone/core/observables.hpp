@@ -35,6 +35,16 @@ Observation observe(const Scene& scene, std::vector<long long>& scratch);
 // `coordination` and the biaxial protocol's test of a load-bearing network. `scratch` is reused.
 double coordination_number(const Scene& scene, std::vector<long long>& scratch);
 
+// Contacts per grain, walls included: coordination_number plus the distinct touching grain-wall
+// pairs / N (a small box held by its walls is a load-bearing network). Biaxial stage 2's test.
+double load_bearing_coordination(const Scene& scene, std::vector<long long>& scratch);
+
+// Below this load_bearing_coordination nothing carries the load. Jammed 2-D discs have a mean of 3
+// (mu -> infinity) to 4 (mu = 0) contacts over non-rattlers (isostaticity), non-circular grains
+// more; rattlers lower it, not near 1. A collisional gas has << 1, and its unbalanced ratio is small
+// only because free grains carry no force. Measured ranges: docs/output-format.md (stage 2).
+constexpr double kMinLoadBearingCoordination = 1.0;
+
 // Mean |net force| over grains free to translate (x and y not both blocked) / mean |contact
 // force| over touching element and wall contacts (0 when none): the series' `unbalanced` and the
 // biaxial protocol's equilibrium criterion.

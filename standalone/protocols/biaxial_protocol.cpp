@@ -18,30 +18,7 @@ namespace clump2d {
 namespace {
 // note_progress: the fraction counts from the stage's first reading.
 constexpr double kFirst = std::numeric_limits<double>::quiet_NaN();
-// Stage 2's test of a load-bearing network, in contacts per grain (grain pairs and grain-wall
-// pairs). A jammed packing of 2-D discs has a mean of 3 (mu -> infinity) to 4 (mu = 0) contacts
-// over the grains that are not rattlers (isostaticity), more for non-circular grains. Rattlers,
-// and clump pairs that touch at two points but count once, lower it, but not near 1. A collisional
-// gas has (collision time / time between collisions) << 1 contact per grain, and its unbalanced
-// ratio is small only because free-flying grains carry no force. docs/output-format.md gives the
-// measured ranges.
-constexpr double kMinJammedCoordination = 1.0;
-static_assert(kMinJammedCoordination == 1.0, "the stage's end reason names the threshold: 'coordination below 1'");
-
-// Contacts per grain: the series' coordination (2 x distinct touching grain pairs / N) plus the
-// distinct touching grain-wall pairs / N, so that a small box held by its walls counts as jammed.
-double load_bearing_coordination(const Scene& scene) {
-  std::vector<long long> scratch;  // once per run: stage 2 ends here
-  const double grain_pairs = coordination_number(scene, scratch);
-  scratch.clear();
-  const long long walls = static_cast<long long>(scene.walls.size());
-  for (const WallPair& p : scene.wall_pairs)
-    if (p.touching) scratch.push_back(static_cast<long long>(scene.elements.grain[p.element]) * walls + p.wall);
-  std::sort(scratch.begin(), scratch.end());
-  const long long distinct = std::unique(scratch.begin(), scratch.end()) - scratch.begin();
-  const double n = static_cast<double>(scene.grains.size());
-  return n > 0.0 ? grain_pairs + static_cast<double>(distinct) / n : 0.0;
-}
+static_assert(kMinLoadBearingCoordination == 1.0, "stage 2's end reason names it: 'coordination below 1'");
 }  // namespace
 
 Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) const {
@@ -406,20 +383,19 @@ void BiaxialProtocol::step(Scene& scene) {
     case Equilibrate:
       if (eq_unbalanced_ > 0.0 && check) note_progress("unbalanced ratio", last_unbalanced_, eq_unbalanced_, kFirst, true);
       else if (!(eq_unbalanced_ > 0.0)) note_progress("step", static_cast<double>(stage_steps_), static_cast<double>(eq_steps_), 0.0);
-      // A small ratio is an equilibrium only on a load-bearing network. Without one (no contact, or
-      // a gas of colliding grains) the packing came apart at zero strain rate (compaction stopped
-      // before it jammed quasi-statically) and nothing is left to equilibrate: say so.
+      // A small ratio is an equilibrium only on a load-bearing network; without one (a gas, no contact)
+      // the packing came apart at zero strain rate.
       if (check && eq_unbalanced_ > 0.0 && last_unbalanced_ <= eq_unbalanced_) {
-        const double z = load_bearing_coordination(scene);
-        const bool jammed = z >= kMinJammedCoordination;
+        std::vector<long long> scratch;  // once per run: stage 2 ends here
+        const double z = load_bearing_coordination(scene, scratch);
+        const bool jammed = z >= kMinLoadBearingCoordination;
         if (!jammed)
           std::snprintf(why, sizeof why, "stage equilibrate ended unjammed (coordination %.3g < %g contact per grain, walls "
                         "included: a gas whose free grains carry no force, not an equilibrium); set "
-                        "allow_unjammed_equilibrium = true if stage 3 is meant to close the packing again",
-                        z, kMinJammedCoordination);
-        finish_stage(scene, s.mean(), area,
-                     jammed ? "unbalanced ratio below tolerance" : "unjammed at zero strain rate (coordination below 1)",
-                     jammed || allow_unjammed_ ? "" : why);
+                        "allow_unjammed_equilibrium = true if stage 3 is meant to close the packing again", z,
+                        kMinLoadBearingCoordination);
+        finish_stage(scene, s.mean(), area, jammed ? "unbalanced ratio below tolerance" : "unjammed at zero strain rate "
+                     "(coordination below 1)", jammed || allow_unjammed_ ? "" : why);
       } else if (stage_steps_ >= eq_steps_) {
         // equilibrate_unbalanced = 0 asks for a relaxation of equilibrate_steps: the count is the
         // criterion then, and reaching it is no failure (nor a claim of equilibrium: no network test).

@@ -129,10 +129,11 @@ POINTS = {
     # circular specimen with the cascade servo (circular_cascade_n1000). Whether they add up to 11 deg.
     "combined_n1000": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,
                        "prep_mu": (None, None, None), "boundary": "circular", "grains": 1000},
-    # The outlines' and the preparation's levers and their interaction at 1000 grains in the periodic
-    # cell, paired with n1000 (the same assemblies): combined_n1000's high runs reach the overlap
-    # guard in the circle (docs/shape_study.md, "Levers together").
+    # The preparation's, the damping's and the outlines' levers, and the interaction of the first and
+    # the last, at 1000 grains in the periodic cell, paired with n1000 (the same assemblies):
+    # combined_n1000's high runs reach the overlap guard in the circle (docs/shape_study.md).
     "literal_n1000": {"prep_mu": (None, None, None), "grains": 1000},
+    "damping_alt_n1000": {"damping": "alt", "grains": 1000},
     "sharp_r015_n1000": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,
                          "grains": 1000},
     "sharp_r015_literal_n1000": {"library": "cases/shapes_sharp", "decomposition": "corners", "min_radius": 0.015,

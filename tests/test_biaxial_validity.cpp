@@ -68,11 +68,16 @@ Outcome run_text(const std::string& name, const std::string& text) {
   return o;
 }
 
+// The opt-in line of the example scenes (cases/biaxial/walls.toml, default.toml), removed where a
+// test needs the scene without it.
+const char* kSceneOptIn =
+    "allow_unjammed_equilibrium = true   # the fast frictionless compaction unjams at zero strain rate; stage 3 closes it\n";
+
 // The scene: cases/biaxial/walls.toml at sigma0 = 200 kPa, compact_p = 40 kPa, without
 // the scene's allow_unjammed_equilibrium (the tests below add it where they mean it).
 std::string walls_200kPa() {
   std::string t = slurp(kSource / "cases" / "biaxial" / "walls.toml");
-  t = edit(t, "allow_unjammed_equilibrium = true   # the fast frictionless compaction unjams at zero strain rate; stage 3 closes it\n", "");
+  t = edit(t, kSceneOptIn, "");
   t = edit(t, "compact_p = 2e5", "compact_p = 4e4");
   t = edit(t, "sigma0 = 1e6", "sigma0 = 2e5");
   return edit(t, "shear_strain = 0.2", "shear_strain = 0.01");
@@ -120,7 +125,7 @@ TEST(BiaxialValidity, OptInAcceptsTheUnjammedEquilibriumAndTheRunIsValid) {
 std::string default_400_grains_to_stage_2() {
   std::string t = slurp(kSource / "cases" / "biaxial" / "default.toml");
   t = edit(t, "count = 160", "count = 400");
-  t = edit(t, "allow_unjammed_equilibrium = true   # the fast frictionless compaction unjams at zero strain rate; stage 3 closes it\n", "");
+  t = edit(t, kSceneOptIn, "");
   return edit(t, "equilibrate_unbalanced = 0.01", "equilibrate_unbalanced = 0.01\nend_stage = \"equilibrate\"");
 }
 

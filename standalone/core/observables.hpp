@@ -32,7 +32,7 @@ bool domain_size(const Scene& scene, double& width, double& height);
 Observation observe(const Scene& scene, std::vector<long long>& scratch);
 
 // 2 x (distinct touching grain pairs) / number of grains, wall contacts not counted: the series'
-// `coordination` and the biaxial protocol's test of a load-bearing network. `scratch` is reused.
+// `coordination`. `scratch` is reused.
 double coordination_number(const Scene& scene, std::vector<long long>& scratch);
 
 // Contacts per grain, walls included: coordination_number plus the distinct touching grain-wall

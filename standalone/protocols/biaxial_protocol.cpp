@@ -27,13 +27,6 @@ Stress2 BiaxialProtocol::controlled_stress(const Scene& scene, double area) cons
   return love_stress(scene, area, kinetic_);
 }
 
-double BiaxialProtocol::solid_fraction(const Scene& scene, double area) const {
-  if (circular_) return measured_solid_fraction(scene, specimen_);
-  double total = 0.0;
-  for (double a : scene.grains.area) total += a;
-  return area > 0.0 ? total / area : 0.0;
-}
-
 Vec2 BiaxialProtocol::domain(const Scene& scene) const {
   if (!circular_) return biaxial_domain(scene, box_);
   // The driven boundary's extent: the setup diameter stretched by F (diagonal: L has no shear).
@@ -63,6 +56,7 @@ void BiaxialProtocol::setup(Scene& scene) {
     throw InputError(scene.scene_file, "biaxial_protocol.end_stage",
                      std::string("end_stage = \"") + kStageNames[end_stage_] + "\" comes before start_stage = \"" +
                          kStageNames[start_stage_] + "\": no stage would run");
+  setup_compaction(scene);
   // The servo's stiffness estimate in a periodic cell reads the laws' axis sums (servo_stiffness).
   scene.axis_sums_requested = true;
   if (circular_) {
@@ -329,11 +323,6 @@ Engine::StageProgress BiaxialProtocol::stage_progress() const {
   return p;
 }
 
-double BiaxialProtocol::compaction_stress(const Scene& scene, double area) const {
-  if (circular_ || periodic_) return controlled_stress(scene, area).mean();
-  return love_stress(scene, area, kinetic_).mean();
-}
-
 void BiaxialProtocol::step(Scene& scene) {
   stage_end_tag_.clear();
   if (pending_stage_ >= 0) {  // the previous step ended a stage: the next one starts now
@@ -355,11 +344,17 @@ void BiaxialProtocol::step(Scene& scene) {
     return std::any_of(scene.pairs.begin(), scene.pairs.end(), [](const ElementPair& p) { return p.touching != 0; });
   };
   char why[320];
+  double compact_p_now = 0.0;  // Pa, the compaction stage's mean stress read this step
   switch (stage_) {
     case Compact: {
       // The criterion is the mean Love stress of the grains (the help's), in a wall box too: the
       // walls' force per length can reach compact_p from a few grains hitting a wall.
       const double p_love = stage_steps_ > 0 ? compaction_stress(scene, area) : 0.0;
+      compact_p_now = p_love;
+      if (compact_volume_ > 0.0) {
+        compact_to_volume(scene, p_love, area);
+        break;
+      }
       // The solid fraction when it is the criterion (read once for the display and the test).
       const double sf = compact_p_ < 0.0 && compact_sf_ >= 0.0 ? solid_fraction(scene, area) : -1.0;
       if (compact_p_ >= 0.0) note_progress("mean stress (Pa)", p_love, compact_p_, 0.0);
@@ -457,7 +452,7 @@ void BiaxialProtocol::step(Scene& scene) {
   }
   switch (stage_) {
     case Compact:
-      rate_x_ = rate_y_ = compact_rate_;
+      rate_x_ = rate_y_ = compact_volume_ > 0.0 ? volume_approach_rate(area, compact_p_now, scene.dt) : compact_rate_;
       break;
     case Equilibrate:
       rate_x_ = rate_y_ = 0.0;

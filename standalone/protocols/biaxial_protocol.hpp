@@ -112,6 +112,18 @@ class BiaxialProtocol final : public Engine {
   int end_stage_;  // the last stage: the run stops when it ends on its criterion
   long long check_interval_, stiffness_interval_;
   double compact_rate_, compact_p_, compact_sf_;
+  // Equal-volume stage 1 (compact_volume > 0): the target area of the cell or box (m^2 per unit
+  // thickness), the braking stress (Pa) at which the series is taken to jam looser than the
+  // target, and the grains' total area (m^2, constant: rigid clumps), set at setup.
+  double compact_volume_, compact_p_max_, solids_area_ = 0.0;
+  // Stage 1's strain rate (1/s) towards compact_volume: slowed by the mean stress, and cut on the
+  // step that lands on the volume.
+  double volume_approach_rate(double area, double p, double dt) const;
+  // Stage 1's criterion with compact_volume: landed on it, jammed at compact_p_max, or capped.
+  void compact_to_volume(Scene& scene, double p, double area);
+  // Checks the compaction keys against each other and the boundary; the grains' total area.
+  void setup_compaction(const Scene& scene);
+  static constexpr double kVolumeLandingTolerance = 1e-9;  // relative; the test asks 1e-6 across series
   long long compact_steps_;
   double eq_unbalanced_;
   long long eq_steps_;

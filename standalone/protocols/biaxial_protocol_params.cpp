@@ -32,6 +32,8 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
       compact_rate_(params_.number("compact_rate")),
       compact_p_(optional_or(params_, "compact_p", -1.0)),
       compact_sf_(optional_or(params_, "compact_solid_fraction", -1.0)),
+      compact_volume_(optional_or(params_, "compact_volume", -1.0)),
+      compact_p_max_(optional_or(params_, "compact_p_max", params_.number("sigma0"))),
       compact_steps_(params_.integer("compact_steps")),
       eq_unbalanced_(params_.number("equilibrate_unbalanced")),
       eq_steps_(params_.integer("equilibrate_steps")),
@@ -82,6 +84,15 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       integer("compact_steps", 200000, 0, 1e12, "stage 1: step cap"),
       optional_number("compact_p", "Pa", 0.0, inf, "stage 1: stop when the mean Love stress reaches this"),
       optional_number("compact_solid_fraction", "-", 0.0, 1.0, "stage 1: stop when the solid fraction reaches this"),
+      optional_number("compact_volume", "m^2", 0.0, inf,
+                      "stage 1: compress (or expand) the periodic cell or the wall box to this area (m^2 per unit "
+                      "thickness) and end exactly on it: the paper's fixed strain, one volume for every series of one "
+                      "assembly (not with compact_p / compact_solid_fraction, nor boundary = \"circular\"). The rate "
+                      "falls linearly with the mean stress to a tenth of compact_rate at compact_p_max; the last step "
+                      "is cut to land on the volume"),
+      optional_number("compact_p_max", "Pa", 0.0, inf,
+                      "stage 1 with compact_volume: the mean Love stress at which the series is taken to have jammed "
+                      "looser than the target, which fails the stage with the volume it reached (absent = sigma0)"),
       optional_number("compact_mu", "-", 0.0, 100.0, "stage 1: inter-element friction (absent = the law's mu)"),
       number("equilibrate_unbalanced", "-", 0.01, 0.0, 1.0,
              "stage 2: unbalanced-force ratio to reach; 0 = relax for equilibrate_steps (the count is the criterion)"),

@@ -143,6 +143,9 @@ std::string BiaxialProtocol::summary_json() const {
       s["criterion_met"] = r.failure.empty();
       s["p_end_Pa"] = r.p_end;
       s["solid_fraction_end"] = r.solid_fraction_end;
+      // The cell's or box's area at the stage's end (m^2 per unit thickness): the grains' total
+      // area over the solid fraction; what an equal-volume preparation of another series targets.
+      if (!circular_ && r.solid_fraction_end > 0.0) s["volume_end_m2"] = solids_area_ / r.solid_fraction_end;
       s["unbalanced_end"] = r.unbalanced_end;
     }
     stages.push_back(s);

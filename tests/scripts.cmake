@@ -299,3 +299,15 @@ add_test(NAME campaign_report_lists
          COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/campaign/check_report_lists.py
                  --work ${CMAKE_BINARY_DIR}/campaign_report_lists)
 set_tests_properties(campaign_report_lists PROPERTIES LABELS cli TIMEOUT 300)
+
+# The reference set (issue 31, item 1; tests/reference/README.md): 20 short runs over every engine,
+# boundary and output (tests/reference/runs.toml), every output file compared bit for bit with
+# its SHA-256 in tests/reference/manifest.json (timings and the version normalised); a difference
+# is named by run, file, and the CSV row/column, JSON key or VTK array. The runs stay in
+# build/reference_set for inspection. After a deliberate change:
+#   python3 tests/reference/refset.py regenerate --clump2d build/bin/clump2d   (the reason goes in the commit)
+# ~10 s on one core.
+add_test(NAME reference_set
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/reference/refset.py check
+                 --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/reference_set)
+set_tests_properties(reference_set PROPERTIES LABELS unit TIMEOUT 120)

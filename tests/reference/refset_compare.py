@@ -88,6 +88,80 @@ def vtp_arrays(data):
     return arrays
 
 
+class _Reader:
+    """Little-endian reader of the state file's encoding (docs/output-format.md, "Encoding")."""
+
+    def __init__(self, data):
+        self.data, self.at = data, 0
+
+    def take(self, n):
+        if n < 0 or self.at + n > len(self.data):
+            raise ValueError("truncated")
+        chunk = self.data[self.at:self.at + n]
+        self.at += n
+        return chunk
+
+    def u64(self):
+        return int.from_bytes(self.take(8), "little")
+
+    def counted(self, width):
+        return self.take(self.u64() * width)
+
+
+def state_sections(data):
+    """Per-field SHA-256 (16 hex digits) of a state file of format version 7, keyed by the field
+    names of docs/output-format.md ("State files", Layout). None for another version or a file
+    this reader does not follow, so that a deliberate format change falls back to the whole-file
+    hash instead of failing."""
+    try:
+        r = _Reader(data)
+        if r.take(8) != b"CLUMP2DS" or r.u64() != 7:
+            return None
+        out = {}
+
+        def field(name, chunk):
+            out[name] = sha256(chunk)[:16]
+
+        field("scene_hash", r.counted(1))
+        field("clock", r.take(24))
+        field("initial_domain", r.take(16))
+        field("energy", r.take(72))
+        field("cell", r.take(8 + 12 * 8))
+        for name in ("x", "y", "theta", "vx", "vy", "omega", "mass", "inertia", "inv_mass", "inv_inertia", "area"):
+            field("grains." + name, r.counted(8))
+        field("grains.blocked", r.counted(1))
+        for name in ("first_element", "element_count", "type"):
+            field("grains." + name, r.counted(4))
+        field("elements.grain", r.counted(4))
+        for name in ("ox", "oy", "radius"):
+            field("elements." + name, r.counted(8))
+        start = r.at
+        for _ in range(r.u64()):
+            r.counted(1)
+            r.take(48)
+        field("walls", data[start:r.at])
+        for name in ("a", "b", "image_x", "image_y", "touching"):
+            field("pairs." + name, r.counted(4))
+        for name in ("normal_force", "shear_force"):
+            field("pairs." + name, r.counted(8))
+        for name in ("element", "wall", "touching"):
+            field("wall_pairs." + name, r.counted(4))
+        for name in ("normal_force", "shear_force"):
+            field("wall_pairs." + name, r.counted(8))
+        for _ in range(r.u64()):
+            slot = r.counted(1).decode("utf-8", "replace")
+            field("history." + slot, r.counted(8) + r.counted(8))
+        for i in range(r.u64()):
+            kind = r.counted(1).decode("utf-8", "replace")
+            field("engine.%d.%s.parameters" % (i, kind), r.counted(1))
+            field("engine.%d.%s.state" % (i, kind), r.counted(1))
+        field("runner", r.counted(1))
+        r.take(8)  # the checksum, which differs whenever anything else does
+        return out if r.at == len(data) else None
+    except (ValueError, OverflowError):
+        return None
+
+
 def describe(relpath, data):
     """The manifest entry of one normalised file (without where it is stored)."""
     entry = {"sha256": sha256(data), "bytes": len(data)}
@@ -95,6 +169,10 @@ def describe(relpath, data):
         arrays = vtp_arrays(data)
         if arrays is not None:
             entry["arrays"] = arrays
+    elif relpath.endswith(".state"):
+        sections = state_sections(data)
+        if sections is not None:
+            entry["sections"] = sections
     return entry
 
 
@@ -175,6 +253,10 @@ def explain_csv(ref_bytes, new_bytes):
         if a == b:
             continue
         differing += 1
+        if first is None and (a == "" or b == ""):
+            first = ("line %d: a row the reference does not have (%s = %s)" % (i + 1, header[0], b.split(",")[0])
+                     if a == "" else
+                     "line %d: the reference's row (%s = %s) is missing" % (i + 1, header[0], a.split(",")[0]))
         if first is None:
             fa, fb = a.split(","), b.split(",")
             cols = [j for j in range(max(len(fa), len(fb))) if j >= len(fa) or j >= len(fb) or fa[j] != fb[j]]
@@ -202,15 +284,16 @@ def explain(relpath, ref_entry, ref_bytes, new_entry, new_bytes):
         if relpath.endswith(".csv"):
             return explain_csv(ref_bytes, new_bytes)
         return explain_lines(ref_bytes, new_bytes)
-    ref_arrays, new_arrays = ref_entry.get("arrays"), new_entry.get("arrays")
-    if ref_arrays and new_arrays:
-        differ = [k for k in ref_arrays if new_arrays.get(k) != ref_arrays[k]]
-        added = [k for k in new_arrays if k not in ref_arrays]
-        out = []
-        if differ:
-            out.append("arrays differ: " + ", ".join(differ))
-        if added:
-            out.append("new arrays: " + ", ".join(added))
-        return out or ["same arrays, other bytes"]
+    for kind in ("arrays", "sections"):
+        ref_parts, new_parts = ref_entry.get(kind), new_entry.get(kind)
+        if ref_parts and new_parts:
+            differ = [k for k in ref_parts if k in new_parts and new_parts[k] != ref_parts[k]]
+            gone = [k for k in ref_parts if k not in new_parts]
+            added = [k for k in new_parts if k not in ref_parts]
+            out = []
+            for what, keys in (("differ", differ), ("gone", gone), ("new", added)):
+                if keys:
+                    out.append("%s %s: %s" % (kind, what, ", ".join(keys)))
+            return out or ["same %s, other bytes" % kind]
     return ["binary content differs (sha256 %s..., %d bytes; reference %s..., %d bytes)" % (
         new_entry["sha256"][:12], new_entry["bytes"], ref_entry["sha256"][:12], ref_entry["bytes"])]

@@ -14,6 +14,7 @@ Stdlib only (Debian's python3).
 import argparse
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -117,6 +118,26 @@ def execute(runs, clump2d, work, threads):
         results[run["name"]] = {"exit": proc.returncode, "stderr": proc.stderr, "seconds": seconds, "files": files}
         print("  %-34s exit %d  %3d files  %5.2f s" % (run["name"], proc.returncode, len(files), seconds), flush=True)
     return results
+
+
+def coverage_gaps(clump2d, runs):
+    """Engines that `clump2d help` lists and no scene of the set uses, and biaxial_protocol
+    boundaries no scene sets: a new engine or boundary needs a run here."""
+    def help_text(*args):
+        return subprocess.run([clump2d, "help", *args], capture_output=True, text=True, env=environment(False)).stdout
+
+    texts = {r["scene"]: (SCENES / r["scene"]).read_text() for r in runs if "scene" in r}
+    everything = "\n".join(texts.values())
+    gaps = []
+    for engine in re.findall(r"^  ([a-z0-9_]+) \[", help_text(), flags=re.MULTILINE):
+        if not re.search(r'^type\s*=\s*"%s"' % engine, everything, flags=re.MULTILINE):
+            gaps.append("engine '%s' (clump2d help) is in no scene of the reference set" % engine)
+    choices = re.search(r"^  boundary \(string.*one of: (.*)$", help_text("biaxial_protocol"), flags=re.MULTILINE)
+    for boundary in choices.group(1).split() if choices else []:
+        if not any('type = "biaxial_protocol"' in s and re.search(r'^boundary\s*=\s*"%s"' % boundary, s, flags=re.MULTILINE)
+                   for s in texts.values()):
+            gaps.append("biaxial_protocol boundary '%s' is set in no scene of the reference set" % boundary)
+    return ["coverage: %s; add a run (tests/reference/README.md, Adding a run)" % g for g in gaps]
 
 
 def load_manifest():
@@ -275,6 +296,8 @@ def main():
     seconds = time.monotonic() - start
     manifest = load_manifest()
     lines = compare(manifest, results, compared)
+    if not a.only:
+        lines += coverage_gaps(clump2d, runs)
     nfiles = sum(len(results[n]["files"]) for n in compared)
     if a.action == "regenerate":
         for line in lines:

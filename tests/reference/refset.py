@@ -23,7 +23,8 @@ import time
 import tomllib
 from pathlib import Path
 
-import refset_compare as rc
+sys.dont_write_bytecode = True  # ctest runs this from the source tree: leave no __pycache__ in it
+import refset_compare as rc  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
@@ -185,12 +186,21 @@ def compare_run(name, ref, new):
     return out
 
 
-def compare(manifest, results, compared):
-    lines = []
-    for name in results:
-        if name in compared:
-            lines += compare_run(name, manifest["runs"].get(name), results[name])
-    return lines
+def compare(manifest, runs, results, compared):
+    """Difference lines of every compared run, each run's block headed by its scene and command."""
+    lines, count = [], 0
+    for run in runs:
+        name = run["name"]
+        if name not in compared or name not in results:
+            continue
+        found = compare_run(name, manifest["runs"].get(name), results[name])
+        if found:
+            count += len({line.split(":")[0] for line in found})  # files (or the run) that differ
+            scene = "scenes/%s, " % run["scene"] if "scene" in run else ""
+            cmd = " ".join(command_line(run, "clump2d", None)).replace(str(REPO), rc.REPO_PLACEHOLDER)
+            lines.append("%s: %s`%s`" % (name, scene, cmd))
+            lines += found
+    return lines, count
 
 
 def normalisation_rules():
@@ -295,24 +305,26 @@ def main():
             shutil.rmtree(work, ignore_errors=True)
     seconds = time.monotonic() - start
     manifest = load_manifest()
-    lines = compare(manifest, results, compared)
-    if not a.only:
-        lines += coverage_gaps(clump2d, runs)
+    lines, ndiff = compare(manifest, selected, results, compared)
+    gaps = [] if a.only else coverage_gaps(clump2d, runs)
     nfiles = sum(len(results[n]["files"]) for n in compared)
     if a.action == "regenerate":
         for line in lines:
             print("CHANGED " + line)
+        for line in gaps:
+            print("WARNING " + line)
         write_reference(manifest, runs, results, compared)
-        print("refset: regenerated %d runs, %d files (%d changes against the old reference listed above), %.1f s"
-              % (len(compared), nfiles, len(lines), seconds))
+        print("refset: regenerated %d runs, %d files (%d files changed against the old reference, listed above), %.1f s"
+              % (len(compared), nfiles, ndiff, seconds))
         print("refset: commit tests/reference/ with the reason for the change in the commit message")
         return 0
-    for line in lines:
+    for line in lines + gaps:
         print("DIFF " + line)
+    ndiff += len(gaps)
     gone = [n for n in manifest["runs"] if n not in {r["name"] for r in runs}]
     for name in gone:
         print("DIFF %s: in the reference but no longer in runs.toml" % name)
-    ndiff = len({line.split(":")[0] for line in lines}) + len(gone)
+    ndiff += len(gone)
     print("refset: %d runs, %d files, %d differ (%.1f s)" % (len(compared), nfiles, ndiff, seconds))
     if ndiff:
         print("refset: " + REGENERATE_HINT)

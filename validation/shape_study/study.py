@@ -104,6 +104,14 @@ POINTS = {
     "corners_densest": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.0)},
     "corners_literal": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (None, None, None)},
     "corners_n1000": {"decomposition": "corners", "min_radius": 0.015, "grains": 1000},
+    # The strength-density map (issue 35): the campaign's corners clumps prepared to a ladder of
+    # densities by the friction of consolidation (stage 3; stages 1-2 frictionless), between
+    # corners_densest (mu 0 in stages 1-3, the densest) and corners_literal (mu 0.5 in every stage,
+    # the loosest); corners itself is the 0.5 rung. Friction in the isotropic compression is the
+    # usual DEM way to set the density of one assembly without changing the test's contact law.
+    "corners_cmu0.05": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.05)},
+    "corners_cmu0.1": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.1)},
+    "corners_cmu0.2": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.2)},
     # Rolling resistance (rolling_resistance, LIGGGHTS epsd2: kr = ks R^2): can discs stand in for
     # the clumps' shape? Run on the disc series.
     "rolling_0": {"rolling": 0.0},      # the discs' zero point, run with the same template and binary

@@ -43,6 +43,8 @@ std::string BenchCase::key() const {
   std::ostringstream o;
   o.precision(6);
   o << series << "_n" << grains << "_seed" << seed << "_f" << fidelity << "_rmin" << min_radius << "_mc" << max_circles
+    // Greedy keys stay as they were, so the states cached before the option are still found.
+    << (decomposition == "greedy" ? "" : "_d" + decomposition)
     << "_s" << sigma0 << "_kn" << kn << "_ks" << ks << "_mu" << mu << "_rho" << density << "_" << damping << "_cr"
     << compact_rate << "_cp" << compact_p << "_sf" << safety
     // A state of another format is another cache entry (it could not be read back).
@@ -77,7 +79,10 @@ std::string bench_scene_toml(const BenchCase& c, const std::filesystem::path& hi
     << "\nsteps = 100000000\noutput_interval = " << output_interval << "\n\n[cell]\nperiodic = true\n\n"
     << "[assembly]\nseries = \"" << c.series << "\"\nfrom = \"" << high_assembly_csv.string() << "\"\n"
     << "overlap_rule = \"expand\"\nfidelity = " << num(c.fidelity) << "\nmin_radius = " << num(c.min_radius)
-    << "\nmax_circles = " << c.max_circles << "\n\n"
+    << "\nmax_circles = " << c.max_circles << "\n";
+  // Written only when not the default, so a greedy case's scene text is what it was.
+  if (c.series != "disc" && c.decomposition != "greedy") o << "decomposition = \"" << c.decomposition << "\"\n";
+  o << "\n"
     << bench_engines_toml(c, start_stage, shear_strain);
   return o.str();
 }

@@ -26,6 +26,9 @@ struct BenchCase {
   double fidelity = 0.02;   // fraction of d_eq ([assembly] fidelity)
   double min_radius = 0.03; // fraction of d_eq
   int max_circles = 0;      // circle budget per grain (0 = as fidelity needs)
+  // "greedy" (area cover) or "corners" (the campaign's corner-keeping clumps, cases/paper:
+  // fidelity 0.02, min_radius 0.015); [assembly] decomposition.
+  std::string decomposition = "greedy";
   double sigma0 = 1e6;      // Pa, consolidation / lateral stress
   double kn = 2.45e9, ks = 2.45e9;  // N/m per unit thickness (Table 1)
   double mu = 0.5;

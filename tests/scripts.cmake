@@ -89,6 +89,18 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   set_tests_properties(yade_route_checks PROPERTIES LABELS yade TIMEOUT 300
                        ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
 endif()
+# The speed harness (validation/speed/side_by_side.py) end to end on a small prepared state: the
+# native timed partial shear (exit 4, "still running", accepted as a timing only), YADE -j1 and
+# LIGGGHTS step the same state; every engine must be timed. Figures are printed, not asserted. ~1 min.
+if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE AND EXISTS /usr/bin/liggghts)
+  add_test(NAME yade_side_by_side_smoke
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/speed/side_by_side.py
+                   --clump2d $<TARGET_FILE:clump2d> --grains 60 --steps 200 --expect native,yade,liggghts
+                   --cache ${CMAKE_BINARY_DIR}/side_by_side/cache --work ${CMAKE_BINARY_DIR}/side_by_side/work
+                   --out ${CMAKE_BINARY_DIR}/side_by_side/figures.json)
+  set_tests_properties(yade_side_by_side_smoke PROPERTIES LABELS "yade;liggghts" TIMEOUT 600
+                       ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+endif()
 if(EXISTS /usr/bin/liggghts)
   add_test(NAME liggghts_route_checks
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/route_checks.py --engine liggghts
@@ -165,6 +177,13 @@ add_test(NAME cli_bench_speed_smoke
                  --out ${CMAKE_BINARY_DIR}/bench_smoke/speed.csv)
 set_tests_properties(cli_bench_speed_smoke PROPERTIES LABELS cli TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "high +spatial +2 +400 +[0-9]+ +[0-9]+ +[0-9]+ +[0-9.e+-]+ +1 +[0-9]+ +[0-9]+ +[0-9]+")
+# The campaign's corner-keeping clumps (--decomposition corners, min radius 0.015 d_eq by default):
+# the header names the decomposition and a round row is printed (~15 circles a grain).
+add_test(NAME cli_bench_speed_corners_smoke
+         COMMAND $<TARGET_FILE:clump2d> bench speed --series round --grains 40 --decomposition corners --tiles 1
+                 --threads 1 --steps 50 --warmup 10 --min-steps 10 --cache ${CMAKE_BINARY_DIR}/bench_smoke/corners)
+set_tests_properties(cli_bench_speed_corners_smoke PROPERTIES LABELS cli TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "corners decomposition, fidelity 0.02, min radius 0.015 d_eq.*round +spatial +1 +40 +[0-9]+")
 # (The bench targets are defined after this file is included: test for what creates them.)
 find_package(benchmark QUIET)
 if(CLUMP2D_BUILD_BENCH AND benchmark_FOUND AND EXISTS ${CMAKE_SOURCE_DIR}/bench/bench_kernels.cpp)

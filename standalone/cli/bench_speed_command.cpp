@@ -71,7 +71,10 @@ struct SpeedArgs {
   std::string cache = "bench_cache";
   std::string out;
   std::string damping = "paper";
-  double fidelity = 0.02, min_radius = 0.03;
+  // greedy (the default) or corners, the campaign's clumps (cases/paper/assembly_*.toml).
+  std::string decomposition = "greedy";
+  double fidelity = 0.02;
+  double min_radius = -1;  // fraction of d_eq; < 0: the decomposition's campaign value (greedy 0.03, corners 0.015)
   int max_circles = 0;
 };
 
@@ -88,9 +91,10 @@ void run_speed(const SpeedArgs& a) {
   if (a.min_parallel >= 0) set_min_parallel_items(static_cast<std::size_t>(a.min_parallel));
   std::printf("clump2d bench speed: %s\n", prov.c_str());
   std::printf("threaded loops from %zu items (elements or candidate pairs; fewer run on one thread)\n", min_parallel_items());
+  const double min_radius = a.min_radius >= 0 ? a.min_radius : (a.decomposition == "corners" ? 0.015 : 0.03);
   std::printf("state: %d grains prepared through biaxial_protocol to the end of consolidation (cache %s), "
-              "timed in the shear stage; damping %s\n",
-              a.grains, a.cache.c_str(), a.damping.c_str());
+              "timed in the shear stage; damping %s; %s decomposition, fidelity %g, min radius %g d_eq\n",
+              a.grains, a.cache.c_str(), a.damping.c_str(), a.decomposition.c_str(), a.fidelity, min_radius);
   std::fflush(stdout);
   auto log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
   std::vector<SpeedRow> rows;
@@ -102,8 +106,9 @@ void run_speed(const SpeedArgs& a) {
     c.grains = a.grains;
     c.damping = a.damping;
     c.fidelity = a.fidelity;
-    c.min_radius = a.min_radius;
+    c.min_radius = min_radius;
     c.max_circles = a.max_circles;
+    c.decomposition = a.decomposition;
     const std::filesystem::path state = prepared_state(c, a.cache, log);
     for (int tiles : a.tiles)
       for (const std::string& order : a.orders)
@@ -160,26 +165,32 @@ void run_speed(const SpeedArgs& a) {
   std::ostringstream csv;
   csv << "series,order,tiles,grains,elements,contacts,candidate_pairs,dt_s,threads,steps,collider_rebuilds,wall_s,cpu_s,ns_per_step_wall,"
          "ns_per_step_cpu,ns_per_element_step_wall,ns_per_element_step_cpu,ns_per_contact_step_wall,"
-         "ns_per_contact_step_cpu,steps_per_s_wall,peak_rss_MiB\n";
+         "ns_per_contact_step_cpu,steps_per_s_wall,peak_rss_MiB,ns_per_grain_step_cpu,candidates_per_contact\n";
   nlohmann::ordered_json j;
   j["provenance"] = prov;
   j["prepared_grains"] = a.grains;
   j["damping"] = a.damping;
+  j["decomposition"] = a.decomposition;
+  j["fidelity"] = a.fidelity;
+  j["min_radius"] = min_radius;
   j["rows"] = nlohmann::ordered_json::array();
   for (const SpeedRow& r : rows) {
     const double nw = 1e9 * r.wall / static_cast<double>(r.steps), nc = 1e9 * r.cpu / static_cast<double>(r.steps);
     const double ct = r.contacts ? static_cast<double>(r.contacts) : 1.0;
-    char line[512];
-    std::snprintf(line, sizeof line, "%s,%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f\n",
+    const double per_grain = nc / static_cast<double>(r.grains), cand_per_contact = static_cast<double>(r.candidates) / ct;
+    char line[640];
+    std::snprintf(line, sizeof line, "%s,%s,%d,%zu,%zu,%zu,%zu,%.6g,%d,%lld,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.1f,%.6g,%.6g\n",
                   r.series.c_str(), r.order.c_str(), r.tiles, r.grains, r.elements, r.contacts, r.candidates, r.dt, r.threads, r.steps,
-                  r.rebuilds, r.wall, r.cpu, nw, nc, nw / static_cast<double>(r.elements), nc / static_cast<double>(r.elements), nw / ct, nc / ct, static_cast<double>(r.steps) / r.wall, r.rss);
+                  r.rebuilds, r.wall, r.cpu, nw, nc, nw / static_cast<double>(r.elements), nc / static_cast<double>(r.elements), nw / ct, nc / ct,
+                  static_cast<double>(r.steps) / r.wall, r.rss, per_grain, cand_per_contact);
     csv << line;
     j["rows"].push_back({{"series", r.series}, {"order", r.order}, {"tiles", r.tiles}, {"grains", r.grains}, {"elements", r.elements},
                          {"contacts", r.contacts}, {"candidate_pairs", r.candidates}, {"dt_s", r.dt},
                          {"threads", r.threads}, {"steps", r.steps}, {"collider_rebuilds", r.rebuilds}, {"wall_s", r.wall}, {"cpu_s", r.cpu},
                          {"ns_per_step_wall", nw}, {"ns_per_step_cpu", nc}, {"ns_per_element_step_wall", nw / static_cast<double>(r.elements)},
                          {"ns_per_element_step_cpu", nc / static_cast<double>(r.elements)}, {"ns_per_contact_step_cpu", nc / ct},
-                         {"steps_per_s_wall", static_cast<double>(r.steps) / r.wall}, {"peak_rss_MiB", r.rss}});
+                         {"steps_per_s_wall", static_cast<double>(r.steps) / r.wall}, {"peak_rss_MiB", r.rss},
+                         {"ns_per_grain_step_cpu", per_grain}, {"candidates_per_contact", cand_per_contact}});
   }
   std::filesystem::path out = a.out;
   if (out.extension() == ".json") out.replace_extension(".csv");
@@ -214,7 +225,10 @@ void register_bench_command(CLI::App& app) {
   sp->add_option("--out", a->out, "write the table as CSV (and JSON beside it)");
   sp->add_option("--damping", a->damping, "paper (global 5 1/s + dashpots 0.01, cases/paper) or local (local_damping 0.3)");
   sp->add_option("--fidelity", a->fidelity, "[assembly] fidelity of the decomposition");
-  sp->add_option("--min-radius", a->min_radius, "[assembly] min_radius");
+  sp->add_option("--decomposition", a->decomposition,
+                 "[assembly] decomposition: greedy (area cover) or corners (the campaign's corner-keeping clumps)")
+      ->check(CLI::IsMember({"greedy", "corners"}));
+  sp->add_option("--min-radius", a->min_radius, "[assembly] min_radius (default: greedy 0.03, corners 0.015, the campaign's)");
   sp->add_option("--max-circles", a->max_circles, "[assembly] max_circles (0 = none)");
   sp->callback([a] {
     try {

@@ -2,14 +2,16 @@
 """Native vs YADE (-j1) vs LIGGGHTS (2-D fix rigid) time per step on the same dense scene, as ratios.
 
     /usr/bin/python3.11 validation/speed/side_by_side.py [--clump2d build/bin/clump2d] [--series high]
-        [--grains 1000] [--steps 2000] [--cache bench_cache] [--work side_by_side] [--out FILE.json]
+        [--grains 1000] [--decomposition greedy|corners] [--steps 2000] [--cache bench_cache] [--work side_by_side] [--out FILE.json]
 
 The scene is the shear stage of a biaxial test on the state `clump2d bench speed` prepares and caches
 (--grains grains of --series, consolidated at 1 MPa through biaxial_protocol, paper damping). The
 same state is stepped for --steps steps at the same fixed dt (the native critical_timestep x 0.5 of
 the prepared state) by the three engines, through the repository's drivers:
   native    `clump2d run SCENE --from STATE --threads 1`; timing.json wall_time_s is the
-            stepping loop only (after setup);
+            stepping loop only (after setup). The shear is cut at --steps, so clump2d exits 4
+            ("stage shear was still running"): a timing, not a result; the harness accepts that
+            one reason only (TIMING_ONLY_REASON) and stops on any other;
   YADE      `yade -n -j1 -x validation/yade/run_case.py SCENE --state STATE` (the driver's clump
             mapping); its wall_time_s covers O.run only (the scene is built before);
   LIGGGHTS  `validation/liggghts/run_case.py SCENE --from STATE --approximate` (setup a: true 2-D
@@ -105,12 +107,30 @@ def children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def run(cmd, env=None, log=None):
+# A timed run shears for --steps steps, not to the end of the protocol: clump2d marks such a run
+# invalid (exit 4, "the protocol did not finish: stage shear ... was still running when the run
+# ended"), which is right for a result and expected for a timing. The harness accepts exactly that
+# one reason and nothing else: any other invalid reason (a lost servo, a blow-up) stops it.
+TIMING_ONLY_REASON = re.compile(r"^the protocol did not finish: stage shear \(from step -?\d+\) was still running "
+                                r"when the run ended$")
+
+
+def timing_only(out: Path) -> bool:
+    """Whether `out` is a timed partial shear: exit 4 whose only invalid reason is the unfinished shear."""
+    try:
+        s = json.loads((out / "summary.json").read_text())
+    except (OSError, ValueError):
+        return False
+    reasons = s.get("invalid_reasons") or []
+    return s.get("valid") is False and bool(reasons) and all(TIMING_ONLY_REASON.match(r) for r in reasons)
+
+
+def run(cmd, env=None, log=None, accept=None):
     t0, c0 = time.time(), children_cpu()
     r = subprocess.run([str(c) for c in cmd], env=env, capture_output=True, text=True)
     if log:
         Path(log).write_text(r.stdout + r.stderr)
-    if r.returncode != 0:
+    if r.returncode != 0 and not (accept and accept(r.returncode)):
         sys.stderr.write((r.stdout + r.stderr)[-4000:])
         raise SystemExit("side_by_side: failed: " + " ".join(map(str, cmd)))
     return time.time() - t0, children_cpu() - c0
@@ -121,11 +141,16 @@ def main() -> int:
     ap.add_argument("--clump2d")
     ap.add_argument("--series", default="high")
     ap.add_argument("--grains", type=int, default=1000)
+    ap.add_argument("--decomposition", default="greedy", choices=["greedy", "corners"],
+                    help="clumps of the prepared state: greedy 0.02 (min radius 0.03) or the campaign's corners "
+                         "(min radius 0.015)")
     ap.add_argument("--steps", type=int, default=2000)
     ap.add_argument("--cache", default="bench_cache")
     ap.add_argument("--work", default="side_by_side")
     ap.add_argument("--out", help="write the figures as JSON")
     ap.add_argument("--skip", default="", help="comma list of engines to skip: yade, liggghts")
+    ap.add_argument("--expect", default="", help="comma list of engines that must be timed (the ctest smoke run: an "
+                                                 "engine that is not installed is then a failure, not a skip)")
     a = ap.parse_args()
     clump2d = find_clump2d(a.clump2d)
     work = Path(a.work).resolve()
@@ -133,12 +158,13 @@ def main() -> int:
     skip = set(x for x in a.skip.split(",") if x)
 
     # The prepared dense state (cached by `clump2d bench speed`; prepared here if absent).
-    pattern = os.path.join(a.cache, f"{a.series}_n{a.grains}_seed1_f0.02_rmin0.03_mc0_*_paper_*", "consolidated.state")
+    decomp = "_rmin0.03_mc0" if a.decomposition == "greedy" else "_rmin0.015_mc0_dcorners"
+    pattern = os.path.join(a.cache, f"{a.series}_n{a.grains}_seed1_f0.02{decomp}_s*_paper_*", "consolidated.state")
     found = sorted(glob.glob(pattern))
     if not found:
         print("side_by_side: preparing the state with clump2d bench speed (minutes)", flush=True)
         run([clump2d, "bench", "speed", "--series", a.series, "--grains", str(a.grains), "--tiles", "1", "--steps", "10",
-             "--warmup", "0", "--cache", a.cache])
+             "--warmup", "0", "--cache", a.cache, "--decomposition", a.decomposition])
         found = sorted(glob.glob(pattern))
     state = Path(found[0]).resolve()
     prep = json.loads((state.parent / "prepared.json").read_text())
@@ -147,6 +173,7 @@ def main() -> int:
           f"{a.steps} steps", flush=True)
 
     res = {"grains": prep["grains"], "elements": prep["elements"], "dt_s": dt, "steps": a.steps, "state": str(state),
+           "decomposition": a.decomposition,
            "date": time.strftime("%Y-%m-%d %H:%M"), "engines": {}}
     try:
         res["commit"] = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
@@ -162,10 +189,13 @@ def main() -> int:
         out = work / ("native" + tag)
         scene_n = work / ("scene%s.toml" % tag)
         scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet", "--threads", "1"])
+        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet", "--threads", "1"],
+                        accept=lambda rc: rc == 4 and timing_only(out))
         s = json.loads((out / "summary.json").read_text())
         t = json.loads((out / "timing.json").read_text())
-        return t["wall_time_s"], s["steps"], wall, cpu
+        # summary.json's steps is the state's step counter (the preparation's steps included):
+        # the steps this run took are timing.json's.
+        return t["wall_time_s"], t["steps_this_process"], wall, cpu
 
     def yade(steps, tag):
         out = work / ("yade" + tag)
@@ -222,6 +252,12 @@ def main() -> int:
     if a.out:
         Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
         print("side_by_side: wrote", a.out)
+    missing = [e for e in a.expect.split(",") if e and e not in res["engines"]]
+    bad = [n for n, e in res["engines"].items() if not (e["cpu_per_step_s"] > 0 and e["steps"] == a.steps)]
+    if missing or bad:
+        print(f"side_by_side: not timed: {', '.join(missing) or '-'}; no valid per-step time: {', '.join(bad) or '-'}",
+              file=sys.stderr)
+        return 1
     return 0
 
 

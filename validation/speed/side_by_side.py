@@ -253,7 +253,10 @@ def main() -> int:
         Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
         print("side_by_side: wrote", a.out)
     missing = [e for e in a.expect.split(",") if e and e not in res["engines"]]
-    bad = [n for n, e in res["engines"].items() if not (e["cpu_per_step_s"] > 0 and e["steps"] == a.steps)]
+    # The stepping time and step count each engine reports (its own loop timer) must be there; the
+    # CPU difference of a long and a short run is not checked: at a smoke run's few hundred steps
+    # it is within the startup's scatter (YADE's ~1 s) and can come out negative.
+    bad = [n for n, e in res["engines"].items() if not (e["stepping_s"] > 0 and e["steps"] == a.steps)]
     if missing or bad:
         print(f"side_by_side: not timed: {', '.join(missing) or '-'}; no valid per-step time: {', '.join(bad) or '-'}",
               file=sys.stderr)

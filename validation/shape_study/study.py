@@ -57,6 +57,11 @@ BASE = {
     "strain": 0.20,
     "rolling": 0.0,              # rolling_resistance mu_r (0: none); the discs' stand-in for shape
     "servo": {},                 # extra biaxial_protocol servo keys (circular_servo_time, servo_max_rate)
+    # Stage 1's end: "pressure" (compact_p = 50 kPa, each series at its own volume) or "high_volume"
+    # (the equal-volume preparation: every series of the seed compacted to compact_volume = the
+    # volume at which the seed's high series reaches compact_p, read from a reference run of its
+    # stage 1; the paper's fixed strain, which made the high assembly first).
+    "compact": "pressure",
 }
 
 POINTS = {
@@ -104,6 +109,9 @@ POINTS = {
     "corners_densest": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.0)},
     "corners_literal": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (None, None, None)},
     "corners_n1000": {"decomposition": "corners", "min_radius": 0.015, "grains": 1000},
+    # The equal-volume preparation on the campaign's corners clumps (issue 35): the three series and
+    # the discs of a seed start stage 2 at the high series' jamming volume at 50 kPa.
+    "corners_equal_volume": {"decomposition": "corners", "min_radius": 0.015, "compact": "high_volume"},
     # The strength-density map (issue 35): the campaign's corners clumps prepared to a ladder of
     # densities by the friction of consolidation (stage 3; stages 1-2 frictionless), between
     # corners_densest (mu 0 in stages 1-3, the densest) and corners_literal (mu 0.5 in every stage,
@@ -257,7 +265,7 @@ def scene_text(work, point, c, series, seed, clump2d):
     mus += [f"{key} = {value}" for key, value in c["servo"].items()]
     zeta, alpha = (0.01, 5) if c["damping"] == "chosen" else (0.05, 0.01)
     cell = "" if c["boundary"] == "circular" else "[cell]\nperiodic = true"
-    return RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, assembly="\n".join(lines), cell=cell,
+    text = RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, assembly="\n".join(lines), cell=cell,
                       mu=c["mu"], zeta=zeta, alpha=alpha, boundary=c["boundary"], compact_rate=c["compact_rate"],
                       # The compaction cap scales with its duration: 2 M steps at 5 1/s (a loose sharp
                       # start needs about 1 M), 20 M at 0.5 1/s.
@@ -266,6 +274,32 @@ def scene_text(work, point, c, series, seed, clump2d):
                       rolling=(f'[[engine]]\ntype = "rolling_resistance"\nmu_r = {c["rolling"]}\n' if c["rolling"] > 0 else ""),
                       # The fast compaction may unjam at zero strain rate; stage 3 closes the packing.
                       unjammed="allow_unjammed_equilibrium = true" if knows_unjammed(clump2d) else "")
+    if c.get("compact_volume"):
+        text = text.replace("compact_p = 50000\n", f"compact_volume = {c['compact_volume']!r}\n")
+    return text
+
+
+def reference_volume(clump2d, work, point, c, seed):
+    """The cell area (m^2) at which the seed's high series ends stage 1 on compact_p: a run of stage 1
+    alone (end_stage = "compact"), cached in WORK/out/<point>/_reference_high_s<seed>."""
+    out = work / "out" / point / f"_reference_high_s{seed}"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out.parent / f".{out.name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # the series of a seed wait for one reference run
+        if not (out / "summary.json").exists():
+            ref = dict(c, compact="pressure")
+            text = scene_text(work, point, ref, "high", seed, clump2d)
+            text = text.replace('type = "biaxial_protocol"\n', 'type = "biaxial_protocol"\nend_stage = "compact"\n', 1)
+            scene = work / "scenes" / point / f"_reference_high_s{seed}.toml"
+            scene.parent.mkdir(parents=True, exist_ok=True)
+            scene.write_text(text)
+            subprocess.run(["nice", "-n", "10", clump2d, "run", str(scene), "--out", str(out), "--quiet"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        s = json.loads((out / "summary.json").read_text()) if (out / "summary.json").exists() else {}
+    stage = (s.get("stages") or [{}])[0]
+    if not s.get("valid") or stage.get("volume_end_m2") is None:
+        raise SystemExit(f"study: the reference run {out} did not end stage 1 on compact_p (see its summary.json)")
+    return stage["volume_end_m2"]
 
 
 def run_dir(work, point, series, seed):
@@ -292,6 +326,8 @@ def run_case(clump2d, work, point, series, seed):
 
 def run_locked(clump2d, work, point, series, seed, out):
     c = config(point)
+    if c["compact"] == "high_volume":
+        c["compact_volume"] = reference_volume(clump2d, work, point, c, seed)
     scene = work / "scenes" / point / f"{series}_s{seed}.toml"
     text = scene_text(work, point, c, series, seed, clump2d)
     if (out / "summary.json").exists() or (out / "failure.json").exists():

@@ -35,6 +35,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenMP)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the scene file (core/sha256.cpp)
+find_package(pugixml 1.11 CONFIG REQUIRED)  # SVG outline files (shapes/outline_svg.cpp; Debian libpugixml-dev)
 
 # The codebase in layers (issue 17; README.md, Layout), one static library each, linking only the
 # layer below it (PUBLIC, so a user of one gets the lower ones too):
@@ -79,6 +80,7 @@ clump2d_layer(clump2d_geometry DIRS standalone/geometry)
 clump2d_layer(clump2d_core DIRS standalone/core BELOW clump2d_geometry)
 target_link_libraries(clump2d_core PRIVATE OpenSSL::Crypto)  # core/sha256.cpp only
 clump2d_layer(clump2d_shapes DIRS standalone/shapes BELOW clump2d_core)
+target_link_libraries(clump2d_shapes PRIVATE pugixml::pugixml)  # shapes/outline_svg.cpp only
 clump2d_layer(clump2d_effects DIRS plugin BELOW clump2d_shapes)
 clump2d_layer(clump2d_protocols DIRS standalone/protocols BELOW clump2d_effects)
 clump2d_layer(clump2d_run DIRS standalone/run BELOW clump2d_protocols)

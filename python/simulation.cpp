@@ -8,6 +8,7 @@
 
 #include "core/engine.hpp"
 #include "core/observables.hpp"
+#include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"
 #include "run/contact_network.hpp"
@@ -268,6 +269,9 @@ py::dict Simulation::summary() const {
 }
 
 py::dict Simulation::state() const { return scene_dict(loaded_); }
-void Simulation::save_state(const std::string& path) const { save_state_file(loaded_.scene, path); }
+void Simulation::save_state(const std::string& path) const {
+  check_output_target(path, "", "path");  // InputError: a device, pipe or link is never replaced
+  save_state_file(loaded_.scene, path);
+}
 
 }  // namespace clump2d::py_module

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git
-  libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-dev libssl-dev
+  libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-dev libssl-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev
   python3.11 python3.11-dev python3-numpy python3-matplotlib python3-vtk9
   python3-pip python3.11-venv python3-setuptools python3-wheel

@@ -30,6 +30,8 @@
 
 #include "bench/prepared_state.hpp"
 #include "bench_command.hpp"
+#include "cli/cli_errors.hpp"
+#include "core/output_target.hpp"
 #include "core/csv.hpp"
 #include "core/data_dir.hpp"
 #include "core/state_io.hpp"
@@ -452,12 +454,11 @@ void register_bench_accuracy(CLI::App& bench) {
   ac->add_flag("--plot", a->plot, "also write accuracy.png (validation/plot_accuracy.py)");
   ac->add_option("--python", a->python, "interpreter with matplotlib");
   ac->callback([a] {
-    try {
+    guarded([&] {
+      for (const char* f : {"accuracy_fidelity.csv", "accuracy_timestep.csv", "accuracy_tables.md"})
+        if (!a->out.empty()) check_output_target(std::filesystem::path(a->out) / f, "", "--out");
       run_accuracy(*a);
-    } catch (const std::exception& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(1);
-    }
+    });
   });
 }
 

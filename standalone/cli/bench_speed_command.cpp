@@ -17,6 +17,8 @@
 
 #include "bench/prepared_state.hpp"
 #include "bench_command.hpp"
+#include "cli/cli_errors.hpp"
+#include "core/output_target.hpp"
 #include "clump2d_build_info.hpp"  // generated: CLUMP2D_GIT_COMMIT
 #include "core/parallel.hpp"
 #include "core/state_io.hpp"
@@ -217,12 +219,16 @@ void register_bench_command(CLI::App& app) {
   sp->add_option("--min-radius", a->min_radius, "[assembly] min_radius");
   sp->add_option("--max-circles", a->max_circles, "[assembly] max_circles (0 = none)");
   sp->callback([a] {
-    try {
+    guarded([&] {
+      if (!a->out.empty()) {
+        // The CSV and the JSON beside it, refused up front when either is not a regular file.
+        std::filesystem::path out = a->out;
+        if (out.extension() == ".json") out.replace_extension(".csv");
+        check_output_target(out, "", "--out");
+        check_output_target(std::filesystem::path(out).replace_extension(".json"), "", "--out");
+      }
       run_speed(*a);
-    } catch (const std::exception& e) {
-      std::cerr << "clump2d: error: " << e.what() << "\n";
-      throw CLI::RuntimeError(1);
-    }
+    });
   });
   register_bench_accuracy(*bench);
 }

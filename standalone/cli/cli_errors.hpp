@@ -1,5 +1,6 @@
 // How a subcommand body reports failure: our errors become one "clump2d: error: ..." line and a
-// CLI exit code, 2 for bad input (InputError) and `other_code` for anything else; CLI11's own errors
+// CLI exit code, 2 for bad input (InputError), 5 for a write that failed or was refused (OutputError,
+// docs/exit-codes.md) and `other_code` for anything else; CLI11's own errors
 // pass through. Shared by the subcommands that live in their own files.
 #pragma once
 
@@ -8,6 +9,7 @@
 #include <iostream>
 
 #include "core/input_error.hpp"
+#include "core/state_io.hpp"
 
 namespace clump2d {
 
@@ -18,6 +20,9 @@ void guarded(F&& f, int other_code = 1) {
   } catch (const InputError& e) {
     std::cerr << "clump2d: error: " << e.what() << "\n";
     throw CLI::RuntimeError(2);
+  } catch (const OutputError& e) {
+    std::cerr << "clump2d: error: " << e.what() << "\n";
+    throw CLI::RuntimeError(5);
   } catch (const CLI::Error&) {
     throw;
   } catch (const std::exception& e) {

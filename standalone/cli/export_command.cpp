@@ -10,6 +10,7 @@
 
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
+#include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
@@ -139,6 +140,7 @@ void register_export_command(CLI::App& app) {
   ex->add_flag("--no-setup", args->no_setup, "do not set up the engines (dt stays as the scene gives it)");
   ex->callback([args] {
     guarded([&] {
+      if (args->out != "-") check_output_target(args->out, "", "--out");
       LoadedScene loaded = read_scene_file(args->scene);
       // As `run --from` (engines of the same type and parameters restored): the exported dt is the
       // one the native run from this state uses, not a recomputation on the loaded contacts.

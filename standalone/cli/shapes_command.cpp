@@ -10,6 +10,7 @@
 
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
+#include "core/output_target.hpp"
 #include "shapes/assembly.hpp"
 #include "shapes/decompose.hpp"
 #include "shapes/shape_library.hpp"
@@ -47,6 +48,24 @@ std::vector<std::filesystem::path> outline_list(const ShapesArgs& a) {
   return files;
 }
 
+// Every file a shapes subcommand will write, refused up front (exit 2, naming the option) when it
+// exists and is not a regular file: the write would replace a device, pipe or link.
+void check_shapes_outputs(const ShapesArgs& a, const std::string& out_option = "") {
+  if (!a.table.empty()) check_output_target(a.table, "", "--table");
+  if (!a.svg.empty()) check_output_target(a.svg, "", "--svg");
+  if (!a.assembly_out.empty())
+    for (const std::filesystem::path& f : {std::filesystem::path(a.assembly_out), types_file_for(a.assembly_out)})
+      check_output_target(f, "", "--out");
+  if (out_option.empty()) return;
+  const std::filesystem::path dir = a.out_dir;
+  std::error_code ec;
+  if (std::filesystem::exists(std::filesystem::symlink_status(dir, ec)) && !std::filesystem::is_directory(std::filesystem::symlink_status(dir, ec)))
+    check_output_target(dir, "", out_option);
+  for (int i = 0; i < kLibraryTypes; ++i)
+    for (const std::string& s : kSeries) check_output_target(dir / library_file(i, s), "", out_option);
+  for (const char* f : {"metrics.csv", "README.md"}) check_output_target(dir / f, "", out_option);
+}
+
 void metrics_columns(std::ostream& o, const ShapeMetrics& m) {
   o << m.area * 1e6 << "," << m.equivalent_diameter * 1e3 << "," << m.elongation << "," << m.convexity << ","
     << m.roundness << "," << m.corners << "," << m.angularity;
@@ -61,6 +80,7 @@ std::string prefixed(const std::string& prefix) {
 }
 
 void run_decompose(const ShapesArgs& a, bool decompose) {
+  check_shapes_outputs(a);
   std::ostringstream table;
   table.precision(6);
   table << "outline," << prefixed("outline_");
@@ -78,7 +98,16 @@ void run_decompose(const ShapesArgs& a, bool decompose) {
     metrics_columns(table, mo);
     ShapePanel panel{o.vertices, {}, f.stem().string()};
     if (decompose) {
-      Decomposition d = decompose_outline(o.vertices, a.decomposition);
+      Decomposition d;
+      try {
+        d = decompose_outline(o.vertices, a.decomposition);
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::runtime_error& err) {
+        // A needle or sliver thinner than the smallest circle: the outline's fault, named (exit 2).
+        throw InputError(f.string(), "--min-radius", std::string("cannot be decomposed: ") + err.what() +
+                                                         " (the outline is thinner than its smallest circle: lower --min-radius, or widen the outline)");
+      }
       const DecompositionReport& r = d.report;
       ShapeMetrics mc = measure_shape(clump_boundary_ring(d.circles, mo.equivalent_diameter));
       table << "," << a.decomposition.method << "," << a.decomposition.tolerance << "," << a.decomposition.min_radius
@@ -155,6 +184,7 @@ void register_shapes_command(CLI::App& app) {
   gen->add_option("--svg", args->svg, "also draw all outlines (SVG)");
   gen->callback([args] {
     guarded([&] {
+      check_shapes_outputs(*args, "--out");
       int n = write_library(args->out_dir, args->seed, generator_preset(args->preset));
       std::cout << "wrote " << n << " outlines, metrics.csv and README.md to " << args->out_dir << "\n";
       if (!args->svg.empty()) {
@@ -212,6 +242,7 @@ void register_shapes_command(CLI::App& app) {
   asmb->add_option("--svg", args->svg, "SVG picture of the assembly");
   asmb->callback([args] {
     guarded([&] {
+      check_shapes_outputs(*args);
       toml::table t = assembly_table(args->scene);
       std::filesystem::path dir = std::filesystem::path(args->scene).parent_path();
       Assembly as = build_assembly(t, dir.empty() ? "." : dir, args->scene);
@@ -227,6 +258,7 @@ void register_shapes_command(CLI::App& app) {
   pic->add_option("--svg", args->svg, "SVG to write")->required();
   pic->callback([args] {
     guarded([&] {
+      check_shapes_outputs(*args);
       Assembly as = read_assembly_csv(args->assembly_in, "");
       write_assembly_svg(as, args->svg);
     });

@@ -99,7 +99,9 @@ std::uint64_t state_format_version();
 
 // Writes `content` to `path` through a temporary file in the same directory and a rename, so a
 // reader never sees half a file. Every write is checked: a full disk or a file-size limit throws
-// OutputError (the temporary file removed) instead of leaving a short file behind.
+// OutputError (the temporary file removed) instead of leaving a short file behind. A target that
+// exists and is not a regular file (a device, pipe, socket, directory, symbolic link) is never
+// renamed over: OutputError (core/output_target.hpp; callers refuse such paths up front).
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
 // A failed write of a result file (disk full, file-size limit, permissions): the runner exits 5.

@@ -1,14 +1,16 @@
 // The byte streams of the state file (StateWriter, StateReader: little-endian raw values, length-
-// prefixed strings and arrays, reads checked against the end) and the atomic file write every output uses.
+// prefixed strings and arrays, reads checked against the end) and the atomic file write every output uses
+// (which replaces only a regular file: core/output_target.hpp).
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include "core/input_error.hpp"
+#include "core/output_target.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -101,24 +103,59 @@ std::vector<std::uint8_t> StateReader::u8s() {
   return v;
 }
 
+namespace {
+
+// Creates the temporary file itself (O_EXCL | O_NOFOLLOW): a name planted beforehand, a link to a
+// device say, is never opened and written through. A regular file of that name is a temporary of
+// an earlier process of the same pid that was killed: it is removed and the create retried.
+int create_temporary(const std::filesystem::path& tmp) {
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST || !output_target_refusal(tmp).empty()) return fd;
+    ::unlink(tmp.c_str());
+  }
+  return -1;
+}
+
+}  // namespace
+
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+  // Refused before the temporary file exists, and again just before the rename below (the last
+  // line of defence: whatever the caller checked, a device is never renamed over).
+  auto refuse = [&](const std::string& why) {
+    throw OutputError("refused to write " + path.string() + ": it " + why + ", and an output replaces only a regular file");
+  };
+  if (const std::string why = output_target_refusal(path); !why.empty()) refuse(why);
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());  // as the shapes callers expect
   const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
-  auto fail = [&](const std::string& what) {
-    const int err = errno;
+  auto fail = [&](const std::string& what, int err) {
     std::error_code ec;
-    std::filesystem::remove(tmp, ec);
+    if (output_target_refusal(tmp).empty()) std::filesystem::remove(tmp, ec);
     throw OutputError("cannot write " + path.string() + ": " + what + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
   };
-  {
-    errno = 0;
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot create " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) fail("short write");
-    out.close();
-    if (!out) fail("close failed");
+  const int fd = create_temporary(tmp);
+  if (fd < 0) {
+    const int err = errno;
+    const std::string why = output_target_refusal(tmp);
+    throw OutputError("cannot write " + path.string() + ": cannot create " + tmp.string() +
+                      (why.empty() ? "" : " (it " + why + ")") + (err ? std::string(" (") + std::strerror(err) + ")" : ""));
+  }
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : 0;
+      ::close(fd);
+      fail("short write", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("close failed", errno);
+  if (const std::string why = output_target_refusal(path); !why.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    refuse(why);
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

@@ -118,47 +118,21 @@ std::string PolyData::file_text() const {
 
 void write_vtp(const PolyData& data, const std::filesystem::path& path) { write_file_atomic(path, data.file_text()); }
 
-std::string pvd_text(const std::vector<PvdEntry>& entries) {
-  std::ostringstream o;
-  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-    << "  <Collection>\n";
+std::string pvd_line(const PvdEntry& e) {
+  // 17 significant digits: the time reads back as the same double (a resumed run rewrites the
+  // collection from it, byte for byte).
   char time[32];
-  for (const PvdEntry& e : entries) {
-    // 17 significant digits: the time reads back as the same double (a resumed run rewrites the
-    // collection from it, byte for byte).
-    std::snprintf(time, sizeof time, "%.17g", e.time);
-    o << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << xml_escape(e.file) << "\"/>\n";
-  }
-  o << "  </Collection>\n</VTKFile>\n";
-  return o.str();
+  std::snprintf(time, sizeof time, "%.17g", e.time);
+  return std::string("    <DataSet timestep=\"") + time + "\" group=\"\" part=\"0\" file=\"" + xml_escape(e.file) + "\"/>\n";
 }
 
-std::vector<PvdEntry> read_pvd(const std::filesystem::path& path) {
-  std::vector<PvdEntry> out;
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return out;
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "", "cannot open the collection");
-  std::string line;
-  auto attribute = [&](const std::string& key) -> std::string {
-    const std::string tag = key + "=\"";
-    const std::size_t at = line.find(tag);
-    if (at == std::string::npos) throw InputError(path.string(), "", "a DataSet line without " + key + ": " + line);
-    const std::size_t from = at + tag.size(), to = line.find('"', from);
-    return line.substr(from, to - from);
-  };
-  while (std::getline(in, line)) {
-    if (line.find("<DataSet ") == std::string::npos) continue;
-    PvdEntry e;
-    try {
-      e.time = std::stod(attribute("timestep"));
-    } catch (const std::invalid_argument&) {
-      throw InputError(path.string(), "", "a DataSet line with an unreadable timestep: " + line);
-    }
-    e.file = attribute("file");
-    out.push_back(e);
-  }
-  return out;
+const char* const kPvdTail = "  </Collection>\n</VTKFile>\n";
+
+std::string pvd_text(const std::vector<PvdEntry>& entries) {
+  std::string o = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                  "  <Collection>\n";
+  for (const PvdEntry& e : entries) o += pvd_line(e);
+  return o + kPvdTail;
 }
 
 }  // namespace clump2d

@@ -67,8 +67,20 @@ struct PvdEntry {
   std::string file;
 };
 std::string pvd_text(const std::vector<PvdEntry>& entries);
+// One entry's line of pvd_text, and the closing tags that follow the last one.
+std::string pvd_line(const PvdEntry& e);
+extern const char* const kPvdTail;
+// Appends one entry to a collection of `bytes` bytes that this process wrote (pvd_text, then
+// appends): the entry's line and the closing tags overwrite the old closing tags in place, so the
+// cost of a frame does not grow with the frames before it and the file stays a complete
+// collection after every append. A file that is not the one written (another size, not a regular
+// file) is rewritten whole from `entries` instead (which must include `e`). Returns the new size.
+std::uintmax_t append_pvd_entry(const std::filesystem::path& path, std::uintmax_t bytes, const PvdEntry& e,
+                                const std::vector<PvdEntry>& entries);
 // The entries of a .pvd this program wrote (an absent file: none). A resumed run reads them back
-// to continue the collection; a line it cannot read is an InputError.
+// to continue the collection. Refused (InputError naming the file, the line and the reason): a
+// path that is not a regular file, a DataSet line without its timestep or file, a timestep that
+// is not a finite number. A last DataSet line cut short (a kill during an append) is dropped.
 std::vector<PvdEntry> read_pvd(const std::filesystem::path& path);
 
 }  // namespace clump2d

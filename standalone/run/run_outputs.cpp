@@ -12,6 +12,7 @@
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
 #include "core/observables.hpp"
+#include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "run/vtk_frames.hpp"
 
@@ -171,6 +172,32 @@ bool is_run_output(const std::string& name) {
 }
 
 }  // namespace
+
+void check_run_outputs_replaceable(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return;
+  auto refuse = [&](const std::filesystem::path& p, const std::string& why) {
+    throw InputError(dir.string(), "--out",
+                     "'" + p.string() + "' " + why +
+                         ": a run replaces only regular files (remove it or choose another --out); nothing written");
+  };
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!is_run_output(name) && name != "vtk") continue;
+    const std::string why = output_target_refusal(entry.path());
+    if (name == "vtk") {
+      // The frames' folder: a real directory (a link would send the frames elsewhere).
+      if (!why.empty() && why != "is a directory") refuse(entry.path(), why);
+      continue;
+    }
+    if (!why.empty()) refuse(entry.path(), why);
+  }
+  const std::filesystem::path vtk = dir / "vtk";
+  if (output_target_refusal(vtk) != "is a directory") return;
+  for (const auto& entry : std::filesystem::directory_iterator(vtk, ec))
+    if (const std::string why = output_target_refusal(entry.path()); !why.empty() && entry.path().extension() == ".vtp")
+      refuse(entry.path(), why);
+}
 
 void clear_run_outputs(const std::filesystem::path& dir) {
   std::error_code ec;

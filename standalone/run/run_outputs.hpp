@@ -63,6 +63,12 @@ class SeriesFile {
   std::ofstream out_;
 };
 
+// Refuses (InputError naming --out, exit 2) an output directory where a name the run writes
+// (series.csv, summary.json, checkpoint.state, snapshots, vtk_*.pvd, vtk/ and its frames, ...)
+// exists and is not a regular file: a device, pipe, socket, directory or symbolic link is never
+// replaced (core/output_target.hpp). Called before a run or a resume touches the directory.
+void check_run_outputs_replaceable(const std::filesystem::path& dir);
+
 // Removes what an earlier run left in `dir` (results, snapshots, states, checkpoint, partial and
 // temporary files) so that a failed run cannot leave an old result looking current. Other files
 // are kept.

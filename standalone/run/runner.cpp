@@ -139,6 +139,7 @@ struct RunState {
   std::string kept_series;  // resumed: the partial series' rows up to the checkpoint
   std::string displacement_section;  // resumed: the checkpoint's GrainDisplacement ("" before it had one)
   RunCost earlier;  // resumed: what the earlier processes spent up to the checkpoint
+  VtkSeries frames{"", 0};  // the VTK time series (resumed: checked against the checkpoint)
 };
 
 // Loads the checkpoint or the --from state and sets up the engines, then (a fresh run) creates the
@@ -152,6 +153,7 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
   if (opt.resume && opt.from_state)
     throw InputError(opt.from_state->string(), "--from", "--from and --resume exclude each other (--resume continues "
                                                           "the checkpoint in --out; --from starts a new run from a state)");
+  check_run_outputs_replaceable(run.dir);
   if (opt.resume) {
     if (!fs::exists(run.checkpoint, ec)) throw InputError(run.checkpoint.string(), "", "no checkpoint to resume from");
     report = load_state_file(s, run.checkpoint, StateUse::resume);
@@ -159,6 +161,8 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
                        run.displacement_section);
     run.kept_series = kept_series_text(run.partial, run.rows, s.step);
     setup_engines(s, false);
+    run.frames = VtkSeries(run.dir, loaded.settings.vtk_interval);
+    run.frames.resume(s.step, run.run_start);
     return report;
   }
   if (fs::exists(run.dir, ec) && !fs::is_directory(run.dir, ec))
@@ -178,6 +182,7 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
   }
   run.run_start = s.step;
   setup_engines(s, true);
+  run.frames = VtkSeries(run.dir, loaded.settings.vtk_interval);
   // Inputs are valid: what an earlier run left goes, so that this run's failure cannot leave an old
   // result looking current.
   fs::create_directories(run.dir, ec);
@@ -328,15 +333,14 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     // The VTK output's grain displacements (sampled on fixed steps, so a resumed run's match an
     // uninterrupted run's) and its time series.
     GrainDisplacement moved;
-    VtkSeries frames(run.dir, set.vtk_interval);
+    VtkSeries& frames = run.frames;
     if (opt.resume && !run.displacement_section.empty()) {
       StateReader r(run.displacement_section, run.checkpoint.string());
       moved.load(r, s);
     } else {
       moved.reset(s);
     }
-    if (opt.resume) frames.resume(s.step);
-    else if (frames.enabled()) frames.write(s, moved.displacements(s));
+    if (!opt.resume && frames.enabled()) frames.write(s, moved.displacements(s));
 
     const StepGuard guard(s);
     std::string blow_up;

@@ -283,17 +283,44 @@ long long frame_step(const std::string& file) {
 
 }  // namespace
 
-void VtkSeries::resume(long long step) {
+fs::path VtkSeries::collection(int k) const { return dir_ / (std::string("vtk_") + kDatasets[k] + ".pvd"); }
+
+void VtkSeries::resume(long long step, long long run_start) {
   if (!enabled()) return;
+  // The frames the run wrote up to its checkpoint: its first step, then every interval.
+  std::vector<long long> expected{run_start};
+  for (long long f = (run_start / interval_ + 1) * interval_; f <= step; f += interval_) expected.push_back(f);
+  std::vector<PvdEntry> kept[4];
   for (int k = 0; k < 4; ++k) {
-    std::vector<PvdEntry> kept;
-    for (const PvdEntry& e : read_pvd(dir_ / (std::string("vtk_") + kDatasets[k] + ".pvd")))
-      if (frame_step(e.file) <= step) {
-        kept.push_back(e);
-        last_step_ = std::max(last_step_, frame_step(e.file));
+    const fs::path pvd = collection(k);
+    std::vector<long long> listed;
+    std::error_code ec;
+    for (const PvdEntry& e : read_pvd(pvd))
+      if (const long long f = frame_step(e.file); f <= step) {
+        kept[k].push_back(e);
+        listed.push_back(f);
       }
-    entries_[k] = kept;
+    // A collection or frames removed since (or a collection of another run) would continue as a
+    // series with holes, or listing frames that do not exist: refused, before anything is written.
+    auto refuse = [&](const std::string& why) {
+      throw InputError(pvd.string(), "--resume",
+                       why + ": the VTK series up to the checkpoint's step " + std::to_string(step) +
+                           " cannot be continued exactly (run again without --resume)");
+    };
+    if (listed != expected)
+      refuse("lists " + std::to_string(listed.size()) + " frames up to step " + std::to_string(step) + ", the run wrote " +
+             std::to_string(expected.size()) + (fs::exists(fs::symlink_status(pvd, ec)) ? "" : " (the collection is missing)"));
+    for (const PvdEntry& e : kept[k])
+      if (!fs::is_regular_file(fs::symlink_status(dir_ / e.file, ec)))
+        refuse("lists " + e.file + ", which is missing or not a regular file");
   }
+  for (int k = 0; k < 4; ++k) {
+    entries_[k] = std::move(kept[k]);
+    const std::string text = pvd_text(entries_[k]);
+    write_file_atomic(collection(k), text);  // the frames after the checkpoint go (they are written again)
+    pvd_bytes_[k] = text.size();
+  }
+  last_step_ = expected.back();
 }
 
 void VtkSeries::write(const Scene& s, const std::vector<Vec2>& displacement) {
@@ -307,7 +334,7 @@ void VtkSeries::write(const Scene& s, const std::vector<Vec2>& displacement) {
     const std::string file = frame_name(kDatasets[k], s.step);
     write_vtp(data[k], dir_ / file);
     entries_[k].push_back({s.time, file});
-    write_file_atomic(dir_ / (std::string("vtk_") + kDatasets[k] + ".pvd"), pvd_text(entries_[k]));
+    pvd_bytes_[k] = append_pvd_entry(collection(k), pvd_bytes_[k], entries_[k].back(), entries_[k]);
   }
   last_step_ = s.step;
 }

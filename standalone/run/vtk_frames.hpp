@@ -74,15 +74,18 @@ PolyData boundary_dataset(const Scene& s);
 void write_vtk_frame(const Scene& s, const std::vector<Vec2>& displacement, const std::filesystem::path& stem);
 
 // The time series: frames vtk/<dataset>_<step>.vtp every `interval` steps (0 = none) and the
-// collections vtk_<dataset>.pvd beside them, rewritten after every frame so that an interrupted
-// run leaves a collection of the frames written so far.
+// collections vtk_<dataset>.pvd beside them, appended after every frame (core/vtp_file.hpp:
+// the cost of a frame does not grow with the frames before it) so that an interrupted run leaves
+// a complete collection of the frames written so far.
 class VtkSeries {
  public:
   VtkSeries(std::filesystem::path run_dir, long long interval) : dir_(std::move(run_dir)), interval_(interval) {}
   bool enabled() const { return interval_ > 0; }
   bool due(long long step) const { return interval_ > 0 && step % interval_ == 0; }
-  // A resumed run keeps the frames up to its checkpoint step (later ones are written again).
-  void resume(long long step);
+  // A resumed run keeps the frames up to its checkpoint step (later ones are written again). The
+  // collections must list exactly the frames a run started at run_start wrote up to `step`, and
+  // those frames must exist; else InputError (exit 2), before anything is written.
+  void resume(long long step, long long run_start);
   void write(const Scene& s, const std::vector<Vec2>& displacement);
   long long last_step() const { return last_step_; }
 
@@ -90,7 +93,9 @@ class VtkSeries {
   std::filesystem::path dir_;
   long long interval_;
   long long last_step_ = -1;
+  std::filesystem::path collection(int dataset) const;
   std::vector<PvdEntry> entries_[4];
+  std::uintmax_t pvd_bytes_[4] = {0, 0, 0, 0};  // each collection's size as this process wrote it
 };
 
 // The names the run writes (clear_run_outputs): vtk_<dataset>.pvd in the run directory, and the

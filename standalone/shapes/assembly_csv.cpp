@@ -8,6 +8,7 @@
 
 #include "core/csv.hpp"
 #include "core/input_error.hpp"
+#include "core/output_target.hpp"
 #include "core/input_file.hpp"
 #include "core/state_io.hpp"
 #include "geometry/disc_union.hpp"
@@ -231,7 +232,7 @@ std::filesystem::path checked_save_target(const std::string& save, const std::fi
       if (same_file(in, o))
         throw InputError(scene_file, "assembly.save",
                          "'" + o.string() + "' is an input of this scene (" + in.string() + "): it would be overwritten");
-  if (std::filesystem::is_directory(out, ec)) throw InputError(scene_file, "assembly.save", "'" + out.string() + "' is a directory");
+  for (const std::filesystem::path& o : {out, types_file_for(out)}) check_output_target(o, scene_file, "assembly.save");
   return out;
 }
 

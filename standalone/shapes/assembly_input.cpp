@@ -18,16 +18,30 @@ std::string fmt(double v) {
   return s.str();
 }
 
+namespace {
+
+// Whether `p` names something; a path that cannot be resolved (a symbolic-link loop, a component
+// that is not a directory, no permission) is the key's error, with the reason, not a crash.
+bool path_exists(const Context& ctx, const std::string& key, const std::filesystem::path& p) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(p, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    throw ctx.error(key, "'" + p.string() + "' cannot be reached: " + ec.message());
+  return std::filesystem::exists(st);
+}
+
+}  // namespace
+
 std::filesystem::path resolve(const Context& ctx, const std::string& key, const std::string& text, bool must_exist) {
   std::filesystem::path p(text);
   if (p.is_absolute()) {
-    if (must_exist && !std::filesystem::exists(p)) throw ctx.error(key, "'" + text + "' does not exist");
+    if (must_exist && !path_exists(ctx, key, p)) throw ctx.error(key, "'" + text + "' does not exist");
     return p;
   }
   std::filesystem::path a = ctx.scene_dir / p;
-  if (!must_exist || std::filesystem::exists(a)) return a;
+  if (!must_exist || path_exists(ctx, key, a)) return a;
   std::filesystem::path b = data_path(p);
-  if (std::filesystem::exists(b)) return b;
+  if (path_exists(ctx, key, b)) return b;
   throw ctx.error(key, "'" + text + "' not found relative to the scene directory (" + ctx.scene_dir.string() +
                            ") nor to the data directory (" + data_dir_text() + ")");
 }

@@ -163,8 +163,21 @@ Mixture read_mixture(const Context& ctx, const toml::table& assembly, const Opti
                                              "), not 1 (within 1e-9)");
   }
   // Decomposed only once every entry is known to be valid: an input error costs no decomposition.
-  for (MixtureEntry& e : m.entries)
-    if (!e.base.disc) decompose_base(e.base, e.ring);
+  // A decomposition that cannot place a circle (a needle or sliver thinner than min_radius) is the
+  // entry's fault, so the error names it (exit 2), not an internal failure.
+  for (std::size_t k = 0; k < m.entries.size(); ++k) {
+    MixtureEntry& e = m.entries[k];
+    if (e.base.disc) continue;
+    try {
+      decompose_base(e.base, e.ring);
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& err) {
+      throw ctx.within("shape[" + std::to_string(k) + "].")
+          .error("outline", "'" + e.base.outline_file + "' cannot be decomposed: " + err.what() +
+                                " (the outline is thinner than its smallest circle: lower min_radius, or widen the outline)");
+    }
+  }
   return m;
 }
 

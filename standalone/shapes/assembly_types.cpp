@@ -21,12 +21,18 @@ BaseShape make_library_base(const Context& ctx, const Options& o, const std::str
   std::string file_series = series == "disc" ? "high" : series;
   std::string name = shape + "_" + file_series + ".csv";
   std::filesystem::path path = o.shapes_dir / name;
-  if (!std::filesystem::exists(path))
+  if (std::error_code ec; !std::filesystem::exists(path, ec))
     throw ctx.error("shapes", "outline '" + path.string() + "' for shape '" + shape + "' does not exist");
   check_input_file(path, "outline file", kMaxOutlineBytes, ctx.file, "assembly.shapes");
   Outline outline = read_outline(path);
   b.outline_file = series == "disc" ? "" : (std::filesystem::path(o.shapes_dir_text) / name).string();
-  decompose_base(b, outline.vertices);
+  try {
+    decompose_base(b, outline.vertices);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& err) {
+    throw ctx.error("shapes", "outline '" + path.string() + "' cannot be decomposed: " + err.what());
+  }
   return b;
 }
 

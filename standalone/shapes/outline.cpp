@@ -237,14 +237,7 @@ OutlineText read_outline_unscaled(const std::filesystem::path& file) {
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   OutlineText r;
   if (ext == ".svg") {
-    auto p = text.find("<path");
-    if (p == std::string::npos) throw InputError(file.string(), "", "SVG file has no <path> element");
-    auto dpos = text.find(" d=", p);
-    if (dpos == std::string::npos) throw InputError(file.string(), "", "SVG <path> has no d attribute");
-    char quote = text[dpos + 3];
-    auto end = text.find(quote, dpos + 4);
-    if (end == std::string::npos) throw InputError(file.string(), "", "SVG <path> d attribute is not terminated");
-    r.outline = parse_svg_path(text.substr(dpos + 4, end - dpos - 4), file.string());
+    r.outline = read_svg_outline(text, file.string());
     r.default_scale = 1e-3;
     // SVG's y axis points down: mirror so that the outline is seen as drawn.
     for (Point& q : r.outline.vertices) q.y = -q.y;

@@ -24,9 +24,10 @@ struct Outline {
 //  - .csv / .txt / .dat / .xy: one vertex per line, "x y" or "x,y"; '#' starts a comment; an
 //    optional header line "x_mm,y_mm" or "x_m,y_m" (or "x,y") gives the unit (default metres).
 //    The ring closes implicitly; a repeated first vertex at the end is dropped.
-//  - .svg: the first <path d="..."> (or a file holding only a path string with .path): M/L/H/V/Z
-//    commands, absolute or relative; the path must end with Z or at its start point. Curves are
-//    rejected (flatten them first). SVG user units are taken as millimetres.
+//  - .svg: an XML file (read_svg_outline) with exactly one <path d="...">, <polygon> or closed
+//    <polyline>, drawn through its transforms; or a file holding only a path string (.path).
+//    Path data: M/L/H/V/Z commands, absolute or relative; the path must end with Z or at its start
+//    point. Curves are rejected (flatten them first). SVG user units are taken as millimetres.
 // The result is in metres, counter-clockwise, validated (see validate_outline).
 // Throws InputError(file, "", reason).
 Outline read_outline(const std::filesystem::path& file);
@@ -48,6 +49,14 @@ OutlineText read_outline_unscaled(const std::filesystem::path& file);
 // unit the header names ("mm", "um", "m", or "" for none); the vertices are returned as written.
 Outline parse_vertex_list(const std::string& text, const std::string& file, double& unit_scale,
                           std::string* declared_units = nullptr);
+
+// The outline of an SVG document, in its user units (y down, as drawn): the one shape element
+// (<path d>, <polygon points>, or a <polyline> whose last point is its first), mapped through the
+// `transform` of the element and of each ancestor (translate, scale, rotate, skewX, skewY, matrix;
+// SVG's order: the element's own first). Comments are ignored. Refused (InputError naming file and
+// line): XML that is not well-formed, a root that is not <svg>, no shape or more than one, and
+// elements that draw something else (<rect>, <circle>, <use>, <text>, a nested <svg>, ...).
+Outline read_svg_outline(const std::string& text, const std::string& file);
 
 // Parses an SVG path "d" attribute of straight segments into a polygon (units as written).
 Outline parse_svg_path(const std::string& d, const std::string& file);

@@ -39,6 +39,9 @@ std::uintmax_t check_input_file(const std::filesystem::path& path, const std::st
   };
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);  // follows symbolic links
+  // A symbolic-link loop or a path through a file is not "missing": say what it is.
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    throw fail("cannot be reached (" + ec.message() + ")");
   if (ec || !std::filesystem::exists(st)) throw fail("does not exist");
   if (!std::filesystem::is_regular_file(st))
     throw fail(std::string("is ") + kind_of(st) + ", not a regular file: refused before reading");

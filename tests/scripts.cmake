@@ -228,6 +228,11 @@ if(TARGET clump2d_py)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_module_guards.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_module_guards)
   set_tests_properties(python_module_guards PROPERTIES LABELS stability PASS_REGULAR_EXPRESSION "python_module_guards: ok")
+  # Simulation.save_state(path) replaces only a regular file: device nodes, pipes and links made in
+  # a temporary directory are refused with InputError and left as they were.
+  add_test(NAME python_save_state_targets
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_save_state_targets.py $<TARGET_FILE_DIR:clump2d_py>)
+  set_tests_properties(python_save_state_targets PROPERTIES LABELS cli TIMEOUT 60 PASS_REGULAR_EXPRESSION "save_state_targets: ok")
   # The result schema the YADE and LIGGGHTS drivers take from the module (run/result_schema.cpp):
   # columns, units and shear metrics equal to the native runner's (tests/python/test_result_schema.py).
   add_test(NAME python_result_schema

@@ -19,6 +19,7 @@ import csv
 import json
 import math
 import os
+import stat
 import sys
 
 import matplotlib
@@ -114,10 +115,24 @@ def watermark(ax, text, colour):
             alpha=0.35, rotation=25, weight="bold", zorder=0)
 
 
+def refuse_non_regular(path):
+    """savefig opens the path and writes through it: a device, pipe or link named like a figure
+    would be written into (docs/exit-codes.md: an output replaces only a regular file)."""
+    try:
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        return
+    if not stat.S_ISREG(mode):
+        print(f"clump2d: error: {path}: key '--out': output is not a regular file (a device, pipe, socket, "
+              f"directory or symbolic link): an output replaces only a regular file", file=sys.stderr)
+        sys.exit(2)
+
+
 def save(fig, out, stem):
     paths = []
     for ext in ("png", "svg"):
         p = os.path.join(out, f"{stem}.{ext}")
+        refuse_non_regular(p)
         fig.savefig(p, dpi=DPI)
         paths.append(p)
     plt.close(fig)

@@ -70,6 +70,8 @@ with tempfile.TemporaryDirectory(prefix="clump2d_save_state_") as d:
         except clump2d.InputError as e:
             if e.key != "path" or reason not in str(e):
                 failures.append(f"{name}: wrong error: key {e.key!r}: {e}")
+        except Exception as e:  # noqa: BLE001 (any other error is a failure of this test, reported)
+            failures.append(f"{name}: {type(e).__name__} instead of InputError: {e}")
         if node_id(path) != before:
             failures.append(f"{name}: the node was replaced")
     with open(os.path.join(d, "users_file")) as f:

@@ -178,7 +178,9 @@ state: start from a native state file (mechanical state only). Raises NumericalE
 runner uses): sin_phi_max, phi_max_deg, eps_a_at_peak (the row of largest sin(phi)),
 dilation_at_18 (eps_v at eps_a = 18 %, linear between rows; None when not reached),
 phi_residual_deg (mean sin(phi) over the last 2 % of eps_a), phi_max_smoothed_deg (the peak of the
-mean sin(phi) over 0.5 % of eps_a), eps_a_final, eps_v_final. Rows of stage "shear" only are used;
+mean sin(phi) over 0.5 % of eps_a), phi_peak_trend_deg (when the peak lies within 0.25 % of an end of
+the shear rows: the line through the other rows of its window at its eps_a; None otherwise),
+eps_a_final, eps_v_final. Rows of stage "shear" only are used;
 None when there is none.)doc");
 
   m.def(
@@ -188,11 +190,15 @@ None when there is none.)doc");
         sm.phi_max_deg = metrics["phi_max_deg"].cast<double>();
         sm.eps_a_at_peak = metrics["eps_a_at_peak"].cast<double>();
         sm.phi_max_smoothed_deg = metrics["phi_max_smoothed_deg"].cast<double>();
+        // Absent or None: the peak's window is whole (or the metrics predate the key).
+        if (metrics.contains("phi_peak_trend_deg") && !metrics["phi_peak_trend_deg"].is_none())
+          sm.phi_peak_trend_deg = metrics["phi_peak_trend_deg"].cast<double>();
         return peak_spike_reason(sm);
       },
       py::arg("metrics"),
       R"doc(Why the peak of shear_metrics(...) is not a result (phi_max more than the native runner's
-tolerance above phi_max_smoothed_deg: one sample's spike), as the native summary.json's
+tolerance above phi_max_smoothed_deg and, when not None, above phi_peak_trend_deg: one sample's
+spike; a curve rising into its last row is not one), as the native summary.json's
 invalid_reasons says it; "" when it is a result.)doc");
 
   m.def("lateral_stress_reason", &lateral_stress_reason, py::arg("mean_rel_error"), py::arg("max_rel_error"),

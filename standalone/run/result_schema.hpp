@@ -33,10 +33,13 @@ struct SeriesRow {
 //               the shear did not reach it;
 //   residual    the mean sin(phi) of the rows within residual_window of the last eps_a, as an angle;
 //   smoothed peak  the largest mean sin(phi) over the rows within +-kPeakWindow/2 of a row's eps_a,
-//               as an angle: the peak of the curve, not of one sample's noise.
+//               as an angle: the peak of the curve, not of one sample's noise;
+//   peak trend  when the peak's window is cut by an end of the shear rows: the least-squares line
+//               through the window's other rows at the peak's eps_a, as an angle (none otherwise).
 struct ShearMetrics {
   double sin_phi_max = 0.0, phi_max_deg = 0.0, eps_a_at_peak = 0.0;
   double phi_max_smoothed_deg = 0.0;
+  std::optional<double> phi_peak_trend_deg;
   std::optional<double> dilation_at_18;
   double phi_residual_deg = 0.0, eps_a_final = 0.0, eps_v_final = 0.0;
 };
@@ -51,8 +54,9 @@ constexpr double kSpikeTolerance = 3.0;
 // None when there is no shear row.
 std::optional<ShearMetrics> shear_metrics(const std::vector<SeriesRow>& rows);
 
-// Why m's peak is not a result (phi_max more than kSpikeTolerance above the smoothed peak), one
-// sentence for summary.json's invalid_reasons; empty when it is one.
+// Why m's peak is not a result (phi_max more than kSpikeTolerance above the smoothed peak and, when
+// there is one, above the peak trend), one sentence for summary.json's invalid_reasons; empty when
+// it is one. A curve rising into its last row peaks on its trend: not a spike.
 std::string peak_spike_reason(const ShearMetrics& m);
 
 // The summary.json keys of m, in summary.json's order (dilation_at_18 null when unreached).

@@ -226,7 +226,13 @@ int run_compare(const CompareArgs& args) {
   Settings set;
   Tolerances tol;
   if (!args.tolerance.empty()) read_tolerance_file(args.tolerance, set, tol);
-  if (args.points > 0) set.points = args.points;
+  if (args.points_given) {
+    // Bounded like the tolerance file's key: the grid is allocated at this size (an unbounded
+    // --points 1000000000 allocated until the OOM killer stopped it).
+    if (args.points < kMinGridPoints || args.points > kMaxGridPoints)
+      throw InputError("", "--points", std::to_string(args.points) + ": must be an " + grid_points_bound());
+    set.points = static_cast<int>(args.points);
+  }
   if (args.max_strain > 0) set.max_strain = args.max_strain;
   if (args.runs.size() < 2) throw InputError("", "RUN_DIR", "compare needs at least two run directories");
 
@@ -297,7 +303,7 @@ void register_compare_command(CLI::App& app) {
   c->add_option("--out", args->out, "output directory (runs.csv, pairs.csv, curves.csv, compare.md, PNGs)");
   c->add_flag("--reference", args->reference, "compare the first run (or engine) against each other instead of every pair");
   c->add_option("--max-strain", args->max_strain, "compare up to this eps_a at most");
-  c->add_option("--points", args->points, "grid points on the common eps_a range (default 201)");
+  CLI::Option* points = c->add_option("--points", args->points, "grid points on the common eps_a range (default 201; at most 1000000)");
   c->add_flag("--ensembles", args->ensembles,
               "runs with the same engine label are seeds of one ensemble: compare mean curves against the band");
   c->add_flag("--no-plot", args->no_plot, "tables only, no PNGs");
@@ -305,7 +311,8 @@ void register_compare_command(CLI::App& app) {
               "compare runs whose summary.json says \"valid\": false (refused otherwise); they are marked INVALID");
   c->add_option("--python", args->python, "interpreter with matplotlib for the plots");
   c->add_option("--plot-script", args->plot_script, "plot script (default validation/plot_compare.py of the source tree)");
-  c->callback([args] {
+  c->callback([args, points] {
+    args->points_given = points->count() > 0;
     int rc = 0;
     guarded([&] { rc = run_compare(*args); }, 2);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -36,6 +36,10 @@ std::string valid_list(const std::vector<std::string>& v) {
   return out;
 }
 
+std::string grid_points_bound() {
+  return "integer in [" + std::to_string(kMinGridPoints) + ", " + std::to_string(kMaxGridPoints) + "]";
+}
+
 void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol) {
   toml::table t;
   try {
@@ -79,7 +83,8 @@ void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol
         throw InputError(path, full, "unknown key; valid: " + valid_list(cmp_names));
       const double x = number(node, full);
       if (key == "points") {
-        if (x < 3 || x > 1e6 || x != std::floor(x)) throw InputError(path, full, "integer in [3, 1000000]");
+        if (x < kMinGridPoints || x > kMaxGridPoints || x != std::floor(x))
+          throw InputError(path, full, grid_points_bound());
         set.points = static_cast<int>(x);
       } else if (key == "dilation_strain") {
         if (!(x > 0 && x <= 2)) throw InputError(path, full, "must be in (0, 2]");
@@ -124,6 +129,54 @@ std::string engine_label(const nlohmann::json& j) {
   return "native";
 }
 
+std::vector<std::array<double, 3>> read_shear_rows(const std::string& path) {
+  const std::string text = read_input_file(path, "series file", kMaxTextBytes);
+  // Every writer ends each row with a newline: a last row without one was cut (a killed run, a
+  // full disk, a copy that stopped), and its last number may be a prefix of the one written.
+  if (!text.empty() && text.back() != '\n')
+    throw InputError(path, "", "the last row has no end of line: the file was cut mid-row (truncated)");
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, "", "empty file");
+  const auto header = split_csv_line(line);
+  auto col = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(path, name, "column missing from the header");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t ci_stage = col("stage"), ci_x = col("eps_a"), ci_v = col("eps_v"), ci_s = col("sin_phi");
+  std::vector<std::array<double, 3>> pts;
+  for (long long row = 2; std::getline(in, line); ++row) {
+    if (line.empty() || line == "\r") continue;
+    const auto f = split_csv_line(line);
+    // A row with fewer or more fields than the header is cut or malformed: skipping it would drop
+    // a sample silently, reading it would take a number from another column.
+    if (f.size() != header.size())
+      throw InputError(path, "line " + std::to_string(row),
+                       "has " + std::to_string(f.size()) + " fields, the header " + std::to_string(header.size()) +
+                           " (a row cut or malformed)");
+    if (f[ci_stage] != "shear") continue;
+    double x, s, v;
+    const std::pair<const char*, double*> fields[] = {{"eps_a", &x}, {"sin_phi", &s}, {"eps_v", &v}};
+    const std::size_t index[] = {ci_x, ci_s, ci_v};
+    bool finite = true;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::string& text_value = f[index[k]];
+      if (parse_double(text_value, *fields[k].second)) continue;
+      // nan / inf are how the writers say "no value" (a LIGGGHTS row before the stress exists):
+      // skipped. Text that is no number at all is a broken file.
+      char* end = nullptr;
+      (void)std::strtod(text_value.c_str(), &end);
+      if (text_value.empty() || *end != '\0')
+        throw InputError(path, "line " + std::to_string(row),
+                         std::string(fields[k].first) + " '" + text_value + "' is not a number");
+      finite = false;
+    }
+    if (finite) pts.push_back({x, s, v});
+  }
+  return pts;
+}
+
 Run load_run(const std::string& spec) {
   Run r;
   std::string dir = spec, label;
@@ -139,9 +192,15 @@ Run load_run(const std::string& spec) {
   if (!fs::exists(series) && fs::exists(fs::path(dir) / "failure.json"))
     throw InputError((fs::path(dir) / "failure.json").string(), "",
                      "the run failed numerically and has no results (series.failed.csv holds its rows for diagnosis)");
-  nlohmann::json summary = nlohmann::json::object();
+  // Every engine's route writes summary.json last, once its series is complete: a directory
+  // without one is a run that did not finish (killed, a failed write), whose series may stop
+  // anywhere, or not a run at all.
+  nlohmann::json summary;
   const fs::path sp = fs::path(dir) / "summary.json";
-  if (fs::exists(sp)) {
+  if (std::error_code ec; !fs::exists(sp, ec))
+    throw InputError(sp.string(), "", "missing: the run did not finish (every engine writes summary.json last), "
+                                      "so its series is not a result");
+  {
     const std::string sj = read_input_file(sp, "summary file", kMaxTextBytes);
     try {
       summary = nlohmann::json::parse(sj);
@@ -149,31 +208,16 @@ Run load_run(const std::string& spec) {
       throw InputError(sp.string(), "", std::string("not valid JSON: ") + e.what());
     }
   }
+  if (!summary.is_object()) throw InputError(sp.string(), "", "not a JSON object");
+  // "valid" is JSON true or false; anything else ("false" as a string) would read as valid.
+  if (summary.contains("valid") && !summary["valid"].is_boolean())
+    throw InputError(sp.string(), "valid", "must be true or false (JSON boolean), not " + summary["valid"].dump());
   if (summary.contains("valid") && summary["valid"] == false && summary.contains("final_stage") &&
       summary["final_stage"] != "shear")
     throw InputError(sp.string(), "valid",
                      "the run is not valid and stopped in stage " + summary["final_stage"].get<std::string>() +
                          " (no shear to compare): " + summary["invalid_reasons"].dump());
-  std::istringstream in(read_input_file(series, "series file", kMaxTextBytes));
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(series.string(), "", "empty file");
-  const auto header = split_csv_line(line);
-  auto col = [&](const char* name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw InputError(series.string(), name, "column missing from the header");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t ci_stage = col("stage"), ci_x = col("eps_a"), ci_v = col("eps_v"), ci_s = col("sin_phi");
-  const std::size_t need = std::max({ci_stage, ci_x, ci_v, ci_s});
-  std::vector<std::array<double, 3>> pts;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto f = split_csv_line(line);
-    if (f.size() <= need || f[ci_stage] != "shear") continue;
-    double x, s, v;
-    if (!parse_double(f[ci_x], x) || !parse_double(f[ci_s], s) || !parse_double(f[ci_v], v)) continue;
-    pts.push_back({x, s, v});
-  }
+  std::vector<std::array<double, 3>> pts = read_shear_rows(series.string());
   if (pts.size() < 2)
     throw InputError(series.string(), "stage", "fewer than 2 rows with stage == \"shear\" and finite eps_a, sin_phi, eps_v");
   std::stable_sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });

@@ -3,6 +3,7 @@
 // residual), pair differences and their checks against a tolerance file.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -29,6 +30,11 @@ struct Run {
   double sigma0_pa = kNaN;      // summary.json "sigma0_Pa": the confining stress sigma3 (Pa); NaN = not recorded
   std::string boundary;         // summary.json "boundary": periodic, walls, circular; "" = not recorded
 };
+
+// The grid's size bound, for the tolerance file's compare.points and --points alike: the grid and
+// each ensemble's mean and sd curves are allocated at this size (8 bytes a value, a few vectors per
+// engine label), and 10^6 points already resolve any series' rows.
+constexpr long long kMinGridPoints = 3, kMaxGridPoints = 1000000;
 
 // Settings of the comparison ([compare] table of the tolerance file, some also on the command line).
 struct Settings {
@@ -105,9 +111,16 @@ struct Group {
   std::map<std::string, double> avg;     // mean of the member scalars
 };
 
+// "integer in [3, 1000000]": the reason of a refused grid size.
+std::string grid_points_bound();
 // Reads the [compare] and [tolerance] tables of a tolerance file into set and tol (InputError
 // naming the file and key on a bad one).
 void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol);
+// The (eps_a, sin_phi, eps_v) of a series file's rows with stage "shear" (rows with a nan or inf
+// there skipped), in file order. InputError naming the file (and line) when the file is cut
+// mid-row (no final end of line), a row has another field count than the header, or a value is
+// not a number.
+std::vector<std::array<double, 3>> read_shear_rows(const std::string& path);
 // One run directory (or DIR:LABEL): its shear-stage curve, name, engine label and scene.
 Run load_run(const std::string& spec);
 // One line per test condition in which the runs differ (sigma3, boundary), naming each run's value:

@@ -17,7 +17,8 @@ struct CompareArgs {
   std::string tolerance, out = "compare", python = "/usr/bin/python3.11", plot_script;
   bool reference = false, no_plot = false, ensembles = false, allow_invalid = false;
   double max_strain = 0.0;
-  int points = 0;
+  long long points = 0;  // --points; 0 = not given (the tolerance file's or the default)
+  bool points_given = false;
 };
 
 // The scalar keys of a run and of an ensemble's members, in table order.

@@ -17,19 +17,27 @@
 
 namespace clump2d {
 
-std::string format_series_row(const Scene& s, const Observation& o, double energy_error) {
+SeriesRowValues series_row_values(const Scene& s, const Observation& o, double energy_error) {
+  return {static_cast<long long>(s.step), s.time, std::string(current_stage(s).name), o, s.elastic_energy, s.energy,
+          energy_error, s.dt, s.max_overlap_ratio};
+}
+
+std::string format_series_row(const SeriesRowValues& v) {
   char buf[1024];
-  const EnergyLedger& e = s.energy;
-  const std::string stage(current_stage(s).name);
+  const Observation& o = v.o;
+  const EnergyLedger& e = v.energy;
   std::snprintf(buf, sizeof buf,
                 "%lld,%.10g,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.10g,%.8g,"
                 "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.6g\n",
-                static_cast<long long>(s.step), s.time, stage.c_str(), o.eps_xx, o.eps_yy, o.eps_a, o.eps_v, o.sxx,
-                o.syy, o.sxy, o.p, o.q, o.sin_phi, o.sxx_wall, o.syy_wall, o.coordination, o.unbalanced, o.kinetic,
-                o.solid_fraction, s.elastic_energy, e.boundary_work, e.gravity_work, e.friction_dissipation,
-                e.viscous_dissipation, e.local_damping_dissipation, e.dashpot_dissipation, energy_error, s.dt,
-                s.max_overlap_ratio);
+                v.step, v.time, v.stage.c_str(), o.eps_xx, o.eps_yy, o.eps_a, o.eps_v, o.sxx, o.syy, o.sxy, o.p, o.q,
+                o.sin_phi, o.sxx_wall, o.syy_wall, o.coordination, o.unbalanced, o.kinetic, o.solid_fraction, v.elastic,
+                e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation, e.local_damping_dissipation,
+                e.dashpot_dissipation, v.energy_error, v.dt, v.max_overlap_ratio);
   return buf;
+}
+
+std::string format_series_row(const Scene& s, const Observation& o, double energy_error) {
+  return format_series_row(series_row_values(s, o, energy_error));
 }
 
 std::string encode_run_section(long long run_start_step, const RunCost& spent, const std::vector<SeriesRow>& rows,

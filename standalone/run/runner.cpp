@@ -24,6 +24,7 @@
 #include "run/result_schema.hpp"
 #include "run/progress.hpp"
 #include "run/run_outputs.hpp"
+#include "run/series_recorder.hpp"
 #include "run/vtk_frames.hpp"
 #include "shapes/assembly.hpp"
 
@@ -316,15 +317,13 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     };
     const long long first_step = s.step;
     Progress progress(s, run.run_start, opt.progress, set.progress_interval, opt.quiet);
-    std::vector<long long> scratch;
     SeriesFile series;
     series.open(run.partial, std::string(kSeriesColumns) + "\n" + run.kept_series);
-    auto record = [&]() {
-      const Observation o = observe(s, scratch);
-      series.write(format_series_row(s, o, energy_error(s, o.kinetic)));
-      run.rows.push_back({static_cast<long long>(s.step), o.eps_a, o.eps_v, o.sin_phi, std::string(current_stage(s).name)});
-    };
-    if (!opt.resume) record();
+    SeriesRecorder recorder(series, run.rows);
+    auto record = [&]() { recorder.record(s); };
+    // A loaded state has no forces until a step computes them (series_recorder.hpp).
+    if (opt.from_state) recorder.hold_first_row(s);
+    else if (!opt.resume) record();
     // The VTK output's grain displacements (sampled on fixed steps, so a resumed run's match an
     // uninterrupted run's) and its time series.
     GrainDisplacement moved;
@@ -343,6 +342,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     std::vector<std::string> snapshotted;
     while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
       step_once(s);
+      recorder.complete_first_row(s);
       if (const std::string why = guard.check(s); !why.empty()) {
         blow_up = "numerical blow-up at step " + std::to_string(s.step) + ": " + why;
         record();
@@ -380,6 +380,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         return result;
       }
     }
+    recorder.release_first_row();  // no step was made
     progress.finish();
     series.close();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

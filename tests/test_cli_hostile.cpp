@@ -250,11 +250,12 @@ std::vector<Made> made_cases() {
                [=](const fs::path& d) { return "export " + scene_file(d, two_discs()) + " --from " + quoted(d); }, {2, "", "is a directory"}});
   auto run_dir = [](const fs::path& d, const std::string& name) {
     write_file(d / name / "series.csv", "step,stage,eps_a,eps_v,sin_phi\n0,shear,0,0,0\n1,shear,0.01,0,0.1\n");
+    write_file(d / name / "summary.json", "{\"valid\": true}\n");  // a finished run (compare refuses one without)
     return d / name;
   };
   c.push_back({"compare_series_fifo", "compare a run whose series.csv is a named pipe",
                [=](const fs::path& d) {
-                 fs::create_directories(d / "a");
+                 write_file(d / "a" / "summary.json", "{\"valid\": true}\n");
                  ::mkfifo((d / "a" / "series.csv").c_str(), 0600);
                  return "compare " + quoted(d / "a") + " " + quoted(run_dir(d, "b")) + " --out " + quoted(d / "cmp");
                },

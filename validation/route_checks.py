@@ -15,6 +15,9 @@ liggghts_route_checks; issue 16, part 6). On a small four-stage scene of each en
                        springs listed in mapping_notes) writes the native four stages and the
                        engine's shear;
   split_same_dt        the engine's shear ran with the native run's dt, bit for bit;
+  split_compare        the compare command the split printed runs as printed: (YADE) exit 0 against
+                       cross_engine.toml with no --allow-invalid (both runs valid: a shear still
+                       rising at its last row is no spike); (LIGGGHTS) a verdict, 0 or 1;
   split_agrees         (YADE) the two shear curves (0.3 % of axial strain, before any chaotic
                        separation) agree: max |d sin(phi)| <= 0.01 (measured 0.002). For LIGGGHTS
                        the same number is reported, not judged: --approximate zeroed the springs,
@@ -28,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -107,6 +111,18 @@ def main() -> int:
             results["split_runs"] = (ok, "mapping_notes: %s" % notes)
         results["split_same_dt"] = (s_other["dt_s"] == dt_native, "%s %r s, native %r s" % (eng, s_other["dt_s"],
                                                                                            dt_native))
+        # The compare command the split printed runs as printed on what it wrote. For YADE the pair is
+        # valid on both sides (a shear still rising at its last row is not a spike), so no
+        # --allow-invalid, and it passes cross_engine.toml; LIGGGHTS' --approximate pair must give a
+        # verdict (0 or 1), not a refusal.
+        lines = text.splitlines()
+        printed = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.rstrip().endswith("compare with")]
+        if printed:
+            code_c, text_c = run(shlex.split(printed[-1]), "split_compare.log")
+            want = code_c == 0 and "--allow-invalid" not in printed[-1] if eng == "yade" else code_c in (0, 1)
+            results["split_compare"] = (want, "exit %d of `%s`; see %s" % (code_c, printed[-1], w / "split_compare.log"))
+        else:
+            results["split_compare"] = (False, "no compare command printed; see %s" % (w / "split.log"))
         ea, sn = ensemble_check.shear_sin_phi(split / "native")
         eo, so = ensemble_check.shear_sin_phi(other)
         gaps = [abs(y - x) for e, y in zip(eo, so) if (x := ensemble_check.interp(ea, sn, e)) is not None]

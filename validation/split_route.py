@@ -10,12 +10,15 @@ refused with the reasons of the engine (STAGE_REASONS) and the one command that 
      continuation point: the native shear stage continues from it);
   2. the engine's shear of the same scene from that state: `ROUTE SCENE --stage shear --from STATE
      --out OUT/ENGINE` (--stage shear maps the scene's shear stage whatever its start_stage);
-  3. the comparison of the two shear curves: `clump2d compare OUT/native OUT/ENGINE`.
+  3. the comparison of the two shear curves: `clump2d compare OUT/native OUT/ENGINE --tolerance
+     validation/tolerances/cross_engine.toml --out OUT/compare`.
 
-`ROUTE SCENE --out OUT --split` does 1 and 2 and prints 3.
+`ROUTE SCENE --out OUT --split` does 1 and 2 and prints 3 as it runs on what 1 and 2 wrote: with
+--allow-invalid, and the reasons, when one of the two runs is marked invalid.
 """
 from __future__ import annotations
 
+import json
 import shlex
 import subprocess
 import tomllib
@@ -52,13 +55,30 @@ def start_stage(protocol: dict) -> str:
     return protocol.get("start_stage", "compact")
 
 
-def commands(engine: str, route: list[str], scene: Path, out: Path, clump2d: str = "clump2d") -> list[str]:
-    """The split as shell commands: native four stages, the engine's shear, the comparison."""
+# The cross-engine tolerances the README's route judges a pair with (validation/README_compare.md).
+TOLERANCE = Path(__file__).resolve().parent / "tolerances" / "cross_engine.toml"
+
+
+def commands(engine: str, route: list[str], scene: Path, out: Path, clump2d: str = "clump2d",
+             allow_invalid: bool = False) -> list[str]:
+    """The split as shell commands: native four stages, the engine's shear, the comparison (with
+    --allow-invalid when a run of the pair is marked invalid: compare refuses it otherwise)."""
     state = out / "native" / "state_2_consolidate.state"
     q = lambda parts: " ".join(shlex.quote(str(p)) for p in parts)
     return [q([clump2d, "run", scene, "--out", out / "native"]),
             q(route + [scene, "--stage", "shear", "--from", state, "--out", out / ENGINE_DIR[engine]]),
-            q([clump2d, "compare", out / "native", out / ENGINE_DIR[engine]])]
+            q([clump2d, "compare", out / "native", out / ENGINE_DIR[engine], "--tolerance", TOLERANCE]
+              + (["--allow-invalid"] if allow_invalid else []) + ["--out", out / "compare"])]
+
+
+def invalid_runs(dirs: list[Path]) -> list[str]:
+    """'DIR: reasons' for each run whose summary.json says "valid": false (as compare reads it)."""
+    found = []
+    for d in dirs:
+        s = json.loads((d / "summary.json").read_text())
+        if s.get("valid", True) is not True:
+            found.append("%s: %s" % (d, "; ".join(s.get("invalid_reasons") or ["invalid"])))
+    return found
 
 
 def refusal(engine: str, route: list[str], scene: Path, out: Path, stage: str, hint: str = "") -> str:
@@ -95,6 +115,14 @@ def run(engine: str, route: list[str], scene: Path, out: Path, clump2d: str) -> 
     if shear.returncode != 0:
         print("split: the %s shear (%s) exited %d" % (engine, c[1], shear.returncode))
         return shear.returncode
+    # The command printed is the one that runs on these two directories: compare refuses a run
+    # marked invalid unless told --allow-invalid, so the flag is there exactly when it is needed,
+    # with the reason.
+    invalid = invalid_runs([out / "native", out / ENGINE_DIR[engine]])
+    c = commands(engine, route, scene, out, clump2d, allow_invalid=bool(invalid))
     print("split: native four stages in %s, %s shear in %s; compare with\n  %s" % (
         out / "native", engine, out / ENGINE_DIR[engine], c[2]))
+    if invalid:
+        print("split: --allow-invalid because compare refuses a run marked invalid; the comparison marks it "
+              "INVALID and is no cross-check of it:\n  " + "\n  ".join(invalid))
     return 0

@@ -36,8 +36,10 @@ void run_python_script(const std::string& python, const std::string& script, con
     ::_exit(127);
   }
   int status = 0;
-  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw CLI::RuntimeError(1);
+  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) throw CLI::RuntimeError(1);
+  // A script that exits 2 refused its input (it named the file on stderr): bad input, as ours.
+  if (WEXITSTATUS(status) == 2) throw CLI::RuntimeError(2);
+  if (WEXITSTATUS(status) != 0) throw CLI::RuntimeError(1);
 }
 
 }  // namespace clump2d

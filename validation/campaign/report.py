@@ -47,6 +47,10 @@ def case_name(series: str, kind: str, value: str) -> str:
     return f"{series}_{kind}{value}"
 
 
+class ReportInputError(Exception):
+    """A results file that cannot be read as a result (exit 2, naming the file and the key)."""
+
+
 class Results:
     def __init__(self, root: Path, cases: Path | None = None):
         self.root = root
@@ -58,7 +62,12 @@ class Results:
             p = root / "runs" / c["name"] / "summary.json"
             if p.exists():
                 s = json.loads(p.read_text())
-                if s.get("valid", True):
+                # Only JSON true is a result: "false" (a string), a missing key or null would read as
+                # valid by truth value, and an invalid run would enter the tables.
+                if not isinstance(s.get("valid"), bool):
+                    raise ReportInputError(f"{p}: key 'valid' must be true or false (a JSON boolean), not "
+                                           f"{json.dumps(s['valid']) if 'valid' in s else 'missing'}")
+                if s["valid"]:
                     self.summary[c["name"]] = s
                 else:
                     # Never a result: not in the tables, figures or trend checks; listed with why.
@@ -283,8 +292,12 @@ def main(argv):
     ap.add_argument("--previous", type=Path, help="an earlier campaign's results (CSV) to show beside this one")
     a = ap.parse_args(argv[1:])
     out = a.out or a.results / "report"
+    try:
+        res = Results(a.results, a.cases)
+    except ReportInputError as e:
+        print(f"report.py: error: {e}", file=sys.stderr)
+        return 2  # nothing written
     out.mkdir(parents=True, exist_ok=True)
-    res = Results(a.results, a.cases)
     tiny = res.manifest.get("tiny", False)
     count = res.manifest.get("count", 40 if tiny else 1000)
     small = tiny or count != 1000 or res.manifest.get("shear_strain", 0.2) < 0.18

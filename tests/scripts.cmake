@@ -244,6 +244,14 @@ add_test(NAME cli_progress
                  ${CMAKE_BINARY_DIR}/cli_progress)
 set_tests_properties(cli_progress PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR_EXPRESSION "cli_progress: ok")
 
+# The compare command the cross-engine split prints runs as printed (validation/split_route.py,
+# issue 30): with --allow-invalid exactly when a run of the pair is marked invalid
+# (tests/python/test_split_route.py, synthetic runs, no engine needed).
+add_test(NAME split_route_command
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_split_route.py $<TARGET_FILE:clump2d>
+                 ${CMAKE_BINARY_DIR}/split_route_command)
+set_tests_properties(split_route_command PROPERTIES LABELS cli TIMEOUT 120 PASS_REGULAR_EXPRESSION "split_route_command: ok")
+
 # The VTK output (issue 18, part 1), read back with VTK's own reader (Debian python3-vtk9, which
 # scripts/setup.sh installs): collections, arrays, counts, contact geometry and forces, the force
 # balance of each grain, unwrapped displacements (tests/python/test_vtk_output.py).

@@ -95,5 +95,21 @@ check("driver helper marks the summary invalid", s.get("valid") is False and s["
 check("driver helper leaves a held or unknown servo alone",
       clump2d_module.mark_lateral_stress({}, 0.02, 0.3) == {} and clump2d_module.mark_lateral_stress({}, None, None) == {})
 
+# The spike check the drivers apply (clump2d_module.shear_results -> the module's peak_spike_reason):
+# the YADE shear of the split route (0.3 % of axial strain, still rising at its last row) is not a
+# spike; one sample 10 deg above a rising curve at its last row is.
+split_rows = [{"stage": "shear", "eps_a": e, "eps_v": 0.0, "sin_phi": s} for e, s in (
+    (0.0, 0.04606323531), (0.0006040381836, 0.06240065657), (0.001207866105, 0.08435337672),
+    (0.001811694026, 0.1151025621), (0.002415521947, 0.1450749864), (0.003001235031, 0.1736208317))]
+r = clump2d_module.shear_results(split_rows)
+check("rising into the last row: not a spike", r.get("valid", True) is True and r["phi_peak_trend_deg"] is not None, str(r))
+rise = [{"stage": "shear", "eps_a": 1e-4 * i, "eps_v": 0.0, "sin_phi": 0.05 + 20.0 * 1e-4 * i} for i in range(101)]
+rise[-1]["sin_phi"] = math.sin(math.radians(math.degrees(math.asin(rise[-1]["sin_phi"])) + 10.0))
+r = clump2d_module.shear_results(rise)
+check("one sample above the trend at the last row: a spike", r.get("valid") is False and
+      "the peak is a spike" in r["invalid_reasons"][0], str(r.get("invalid_reasons")))
+check("summary without the trend key: the smoothed rule", clump2d.peak_spike_reason(
+    {"phi_max_deg": 10.0, "eps_a_at_peak": 0.003, "phi_max_smoothed_deg": 6.0}) != "")
+
 print("python_result_schema: %s" % ("ok" if not failures else "FAILED: " + ", ".join(failures)))
 sys.exit(1 if failures else 0)

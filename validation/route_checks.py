@@ -46,6 +46,20 @@ ROUTES = {"yade": ["yade", "-n", "-j1", "-x", str(HERE / "yade" / "run_case.py")
 MAX_D_SIN_PHI = 0.01
 
 
+def split_compare(eng, text, run, w):
+    """The compare command the split printed, run as printed on what it wrote. For YADE the pair is
+    valid on both sides (a shear still rising at its last row is not a spike), so no
+    --allow-invalid, and it passes cross_engine.toml; LIGGGHTS' --approximate pair must give a
+    verdict (0 or 1), not a refusal."""
+    lines = text.splitlines()
+    printed = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.rstrip().endswith("compare with")]
+    if not printed:
+        return False, "no compare command printed; see %s" % (w / "split.log")
+    code, _ = run(shlex.split(printed[-1]) + ["--no-plot"], "split_compare.log")
+    ok = code == 0 and "--allow-invalid" not in printed[-1] if eng == "yade" else code in (0, 1)
+    return ok, "exit %d of `%s`; see %s" % (code, printed[-1], w / "split_compare.log")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--engine", choices=sorted(ROUTES), required=True)
@@ -111,18 +125,7 @@ def main() -> int:
             results["split_runs"] = (ok, "mapping_notes: %s" % notes)
         results["split_same_dt"] = (s_other["dt_s"] == dt_native, "%s %r s, native %r s" % (eng, s_other["dt_s"],
                                                                                            dt_native))
-        # The compare command the split printed runs as printed on what it wrote. For YADE the pair is
-        # valid on both sides (a shear still rising at its last row is not a spike), so no
-        # --allow-invalid, and it passes cross_engine.toml; LIGGGHTS' --approximate pair must give a
-        # verdict (0 or 1), not a refusal.
-        lines = text.splitlines()
-        printed = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.rstrip().endswith("compare with")]
-        if printed:
-            code_c, text_c = run(shlex.split(printed[-1]), "split_compare.log")
-            want = code_c == 0 and "--allow-invalid" not in printed[-1] if eng == "yade" else code_c in (0, 1)
-            results["split_compare"] = (want, "exit %d of `%s`; see %s" % (code_c, printed[-1], w / "split_compare.log"))
-        else:
-            results["split_compare"] = (False, "no compare command printed; see %s" % (w / "split.log"))
+        results["split_compare"] = split_compare(eng, text, run, w)
         ea, sn = ensemble_check.shear_sin_phi(split / "native")
         eo, so = ensemble_check.shear_sin_phi(other)
         gaps = [abs(y - x) for e, y in zip(eo, so) if (x := ensemble_check.interp(ea, sn, e)) is not None]

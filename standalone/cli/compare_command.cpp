@@ -139,6 +139,63 @@ void ensemble_statistics(std::vector<Group>& groups, const std::vector<Run>& run
 
 }
 
+// One ensemble pair: the mean curves' metrics, the members' mean scalars, the inside-band
+// fractions, judged with every limit widened by the band.
+Pair ensemble_pair(const Group& A, const Group& B, const Settings& set, const Tolerances& tol,
+                   const std::vector<double>& grid, double glo, double ghi) {
+  Pair p = compare_curves(A.mean, B.mean, set, glo, ghi);
+  p.kind = "ensemble";
+  // The scalars of an ensemble are its members' means, not its mean curve's: members that
+  // peak at different strains have a mean curve whose peak lies below their mean peak, so a
+  // single run would read high against it (validation/README_compare.md). The curve metrics
+  // (RMS, max, bands) stay on the mean curves.
+  static const std::map<std::string, std::pair<const char*, bool>> member_scalar = {
+      {"sin_phi_peak_a", {"sin_phi_max", false}}, {"sin_phi_peak_b", {"sin_phi_max", true}},
+      {"dilation_a", {"dilation", false}},        {"dilation_b", {"dilation", true}}};
+  static const std::map<std::string, const char*> member_difference = {
+      {"d_sin_phi_peak", "sin_phi_max"}, {"d_phi_max_deg", "phi_max_deg"}, {"d_eps_a_at_peak", "eps_a_at_peak"},
+      {"d_dilation", "dilation"},        {"d_phi_residual_deg", "phi_residual_deg"}};
+  for (auto& [name, value] : p.metrics) {
+    if (const auto it = member_scalar.find(name); it != member_scalar.end())
+      value = (it->second.second ? B : A).avg.at(it->second.first);
+    else if (const auto d = member_difference.find(name); d != member_difference.end())
+      value = B.avg.at(d->second) - A.avg.at(d->second);
+  }
+  p.a = A.label + " (n=" + std::to_string(A.members.size()) + ")";
+  p.b = B.label + " (n=" + std::to_string(B.members.size()) + ")";
+  // Inside-band fractions: |mean_B - mean_A| <= k sqrt(sd_A^2 + sd_B^2) per grid point.
+  const double k = set.band_sigma;
+  int in_s = 0, in_v = 0;
+  double band_s_sq = 0, band_v_sq = 0, band_s_max = 0, band_v_max = 0;
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    const double bs = k * std::hypot(A.sd_s[g], B.sd_s[g]), bv = k * std::hypot(A.sd_v[g], B.sd_v[g]);
+    // (1e-12: identical curves are inside a zero band despite round-off in the means.)
+    in_s += std::fabs(B.mean.s[g] - A.mean.s[g]) <= bs + 1e-12;
+    in_v += std::fabs(B.mean.v[g] - A.mean.v[g]) <= bv + 1e-12;
+    band_s_sq += bs * bs;
+    band_v_sq += bv * bv;
+    band_s_max = std::max(band_s_max, bs);
+    band_v_max = std::max(band_v_max, bv);
+  }
+  const double ng = static_cast<double>(grid.size());
+  p.metrics.emplace_back("inside_band_sin_phi", in_s / ng);
+  p.metrics.emplace_back("inside_band_eps_v", in_v / ng);
+  // Scalar tolerances widen by the band of the member scalars; curve tolerances by the band
+  // of the curves (its RMS for RMS metrics, its max for max metrics).
+  auto comb = [&](const char* key) { return k * std::hypot(A.sd.at(key), B.sd.at(key)); };
+  const std::map<std::string, double> widen = {
+      {"d_sin_phi_peak", comb("sin_phi_max")},     {"d_phi_max_deg", comb("phi_max_deg")},
+      {"d_eps_a_at_peak", comb("eps_a_at_peak")},  {"d_dilation", comb("dilation")},
+      {"d_phi_residual_deg", comb("phi_residual_deg")}, {"rms_d_sin_phi", std::sqrt(band_s_sq / ng)},
+      {"max_abs_d_sin_phi", band_s_max},           {"rms_d_eps_v", std::sqrt(band_v_sq / ng)},
+      {"max_abs_d_eps_v", band_v_max}};
+  p.metrics.emplace_back("band_d_sin_phi_peak", widen.at("d_sin_phi_peak"));
+  p.metrics.emplace_back("band_d_dilation", widen.at("d_dilation"));
+  p.judged = tol.given;
+  if (p.judged) judge(p, tol, widen);
+  return p;
+}
+
 // The run pairs and, with ensembles, the ensemble pairs, each judged where it carries the verdict.
 std::vector<Pair> compare_pairs(const CompareArgs& args, const Settings& set, const Tolerances& tol,
                                 const std::vector<Run>& runs, const std::vector<Group>& groups, bool ensembles,
@@ -165,58 +222,7 @@ std::vector<Pair> compare_pairs(const CompareArgs& args, const Settings& set, co
     for (std::size_t i = 0; i < groups.size(); ++i)
       for (std::size_t j = i + 1; j < groups.size(); ++j) {
         if (args.reference && i != 0) continue;
-        const Group &A = groups[i], &B = groups[j];
-        Pair p = compare_curves(A.mean, B.mean, set, glo, ghi);
-        p.kind = "ensemble";
-        // The scalars of an ensemble are its members' means, not its mean curve's: members that
-        // peak at different strains have a mean curve whose peak lies below their mean peak, so a
-        // single run would read high against it (validation/README_compare.md). The curve metrics
-        // (RMS, max, bands) stay on the mean curves.
-        static const std::map<std::string, std::pair<const char*, bool>> member_scalar = {
-            {"sin_phi_peak_a", {"sin_phi_max", false}}, {"sin_phi_peak_b", {"sin_phi_max", true}},
-            {"dilation_a", {"dilation", false}},        {"dilation_b", {"dilation", true}}};
-        static const std::map<std::string, const char*> member_difference = {
-            {"d_sin_phi_peak", "sin_phi_max"}, {"d_phi_max_deg", "phi_max_deg"}, {"d_eps_a_at_peak", "eps_a_at_peak"},
-            {"d_dilation", "dilation"},        {"d_phi_residual_deg", "phi_residual_deg"}};
-        for (auto& [name, value] : p.metrics) {
-          if (const auto it = member_scalar.find(name); it != member_scalar.end())
-            value = (it->second.second ? B : A).avg.at(it->second.first);
-          else if (const auto d = member_difference.find(name); d != member_difference.end())
-            value = B.avg.at(d->second) - A.avg.at(d->second);
-        }
-        p.a = A.label + " (n=" + std::to_string(A.members.size()) + ")";
-        p.b = B.label + " (n=" + std::to_string(B.members.size()) + ")";
-        // Inside-band fractions: |mean_B - mean_A| <= k sqrt(sd_A^2 + sd_B^2) per grid point.
-        const double k = set.band_sigma;
-        int in_s = 0, in_v = 0;
-        double band_s_sq = 0, band_v_sq = 0, band_s_max = 0, band_v_max = 0;
-        for (std::size_t g = 0; g < grid.size(); ++g) {
-          const double bs = k * std::hypot(A.sd_s[g], B.sd_s[g]), bv = k * std::hypot(A.sd_v[g], B.sd_v[g]);
-          // (1e-12: identical curves are inside a zero band despite round-off in the means.)
-          in_s += std::fabs(B.mean.s[g] - A.mean.s[g]) <= bs + 1e-12;
-          in_v += std::fabs(B.mean.v[g] - A.mean.v[g]) <= bv + 1e-12;
-          band_s_sq += bs * bs;
-          band_v_sq += bv * bv;
-          band_s_max = std::max(band_s_max, bs);
-          band_v_max = std::max(band_v_max, bv);
-        }
-        const double ng = static_cast<double>(grid.size());
-        p.metrics.emplace_back("inside_band_sin_phi", in_s / ng);
-        p.metrics.emplace_back("inside_band_eps_v", in_v / ng);
-        // Scalar tolerances widen by the band of the member scalars; curve tolerances by the band
-        // of the curves (its RMS for RMS metrics, its max for max metrics).
-        auto comb = [&](const char* key) { return k * std::hypot(A.sd.at(key), B.sd.at(key)); };
-        const std::map<std::string, double> widen = {
-            {"d_sin_phi_peak", comb("sin_phi_max")},     {"d_phi_max_deg", comb("phi_max_deg")},
-            {"d_eps_a_at_peak", comb("eps_a_at_peak")},  {"d_dilation", comb("dilation")},
-            {"d_phi_residual_deg", comb("phi_residual_deg")}, {"rms_d_sin_phi", std::sqrt(band_s_sq / ng)},
-            {"max_abs_d_sin_phi", band_s_max},           {"rms_d_eps_v", std::sqrt(band_v_sq / ng)},
-            {"max_abs_d_eps_v", band_v_max}};
-        p.metrics.emplace_back("band_d_sin_phi_peak", widen.at("d_sin_phi_peak"));
-        p.metrics.emplace_back("band_d_dilation", widen.at("d_dilation"));
-        p.judged = tol.given;
-        if (p.judged) judge(p, tol, widen);
-        pairs.push_back(std::move(p));
+        pairs.push_back(ensemble_pair(groups[i], groups[j], set, tol, grid, glo, ghi));
       }
   }
   return pairs;

@@ -156,7 +156,7 @@ std::vector<std::array<double, 3>> read_shear_rows(const std::string& path) {
                        "has " + std::to_string(f.size()) + " fields, the header " + std::to_string(header.size()) +
                            " (a row cut or malformed)");
     if (f[ci_stage] != "shear") continue;
-    double x, s, v;
+    double x = 0.0, s = 0.0, v = 0.0;
     const std::pair<const char*, double*> fields[] = {{"eps_a", &x}, {"sin_phi", &s}, {"eps_v", &v}};
     const std::size_t index[] = {ci_x, ci_s, ci_v};
     bool finite = true;

@@ -4,15 +4,16 @@
 // on max_sin_phi: 0.0988, YADE's sin(phi) at eps_a = 0, against 0 (validation/README.md).
 //
 // On the 40-clump four-stage scene of the YADE route (validation/yade/cases/route_four_stage.toml,
-// a row every step), continued in the shear from its consolidated state:
-//  - row 0's stress columns (sxx, syy, sxy, p, q, sin_phi) are the prepared run's at the state's
-//    step, to within one step of loading (the prepared run's row holds the forces of the step that
-//    led to the state, row 0 those at the state's configuration: 4e-6 of p apart here);
-//  - they are the forces of the first step, at the loaded configuration: row 1 prints the same;
-//  - row 0 keeps the state's clock, strain and kinematics (eps_a 0, the state's step).
-// The row is composed from a step the run makes anyway, so the steps from the state are the ones
-// they were: this run's series diffed against the build before the change differs in row 0's
-// force columns only (docs/output-format.md, "The first row of a --from run").
+// a row every step):
+//  - continued in the shear from its consolidated state: row 0's stress columns (sxx, syy, sxy, p,
+//    q, sin_phi) are the prepared run's at the state's step, to within one step of loading (that
+//    row holds the forces of the step that led to the state, row 0 those at the state's
+//    configuration: 4e-6 of p apart here), and row 1 prints the same forces (one step's);
+//  - continued from the end of compaction with start_stage = "equilibrate", which continues bit
+//    for bit: every later row equals the prepared run's row of the same step (all columns but
+//    the strains and the energy ledger, which count from the new run's start), so the first row is
+//    composed without changing a step, and row 0's force columns are exactly those the prepared
+//    run printed one step after the state (the forces computed at the state's configuration).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -122,5 +123,32 @@ TEST(CliFromFirstRow, CarriesTheStatesStress) {
   for (const char* c : {"sxx", "syy", "sxy", "p", "q", "sin_phi", "unbalanced"})
     EXPECT_EQ(row0[from.col.at(c)], row1[from.col.at(c)]) << c;
   EXPECT_GT(from.num(row0, "unbalanced"), 0.0);
+  // Bit for bit from the end of compaction (a loaded state: p = 0.1 MPa).
+  std::ofstream(d / "equilibrate.toml") << replaced(replaced(four, "steps = 400000", "steps = 60"),
+                                                    "type = \"biaxial_protocol\"",
+                                                    "type = \"biaxial_protocol\"\nstart_stage = \"equilibrate\"");
+  ASSERT_EQ(sh("'" + kBinary + "' run '" + (d / "equilibrate.toml").string() + "' --from '" +
+               (d / "prep" / "state_0_compact.state").string() + "' --out '" + (d / "cons").string() + "' --quiet"),
+            4);
+  const Series cons = read_series(d / "cons" / "series.csv");
+  ASSERT_EQ(cons.rows.size(), 61u);
+  std::size_t compared = 0;
+  for (std::size_t i = 1; i < cons.rows.size(); ++i) {
+    const auto* ref = prep.at_step(std::stoll(cons.rows[i][cons.col.at("step")]));
+    ASSERT_NE(ref, nullptr);
+    for (const auto& [name, c] : cons.col) {
+      if (name.rfind("eps_", 0) == 0 || name.find("work") != std::string::npos || name.find("dissipation") != std::string::npos ||
+          name == "energy_error")
+        continue;
+      EXPECT_EQ(cons.rows[i][c], (*ref)[c]) << "row " << i << " column " << name;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 60u * 15u);
+  const auto* one_after = prep.at_step(std::stoll(cons.rows[0][cons.col.at("step")]) + 1);
+  ASSERT_NE(one_after, nullptr);
+  for (const char* c : {"sxx", "syy", "sxy", "p", "q", "sin_phi", "unbalanced", "max_overlap_ratio"})
+    EXPECT_EQ(cons.rows[0][cons.col.at(c)], (*one_after)[cons.col.at(c)]) << c;
+  EXPECT_GT(cons.num(cons.rows[0], "p"), 1e4);
   fs::remove_all(d);
 }

@@ -84,10 +84,10 @@ std::vector<Row> rows() {
     return "report " + quoted(d / "results") + " --out " + quoted(d / "out");
   };
   c.push_back({"report_valid_string_false", "report a campaign whose run says \"valid\": \"false\" (counted as valid)",
-               [=](const fs::path& d) { return campaign(d, "{\"valid\": \"false\", \"phi_max_deg\": 30.0}\n"); },
+               [=](const fs::path& d) { return campaign(d, "{\"valid\": \"false\", \"phi_max_deg\": 30.0, \"grains\": 1000, \"elements\": 25624}\n"); },
                {2, "", "high_p1/summary.json: key 'valid' must be true or false (a JSON boolean), not \"false\""}});
   c.push_back({"report_valid_missing", "report a campaign whose run's summary has no \"valid\"",
-               [=](const fs::path& d) { return campaign(d, "{\"phi_max_deg\": 30.0}\n"); },
+               [=](const fs::path& d) { return campaign(d, "{\"phi_max_deg\": 30.0, \"grains\": 1000, \"elements\": 25624}\n"); },
                {2, "", "key 'valid' must be true or false (a JSON boolean), not missing"}});
   return c;
 }

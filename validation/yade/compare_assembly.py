@@ -49,8 +49,9 @@ def shear_curve(d):
 
 
 def without_step0(src, dst):
-    # YADE's row 0 has the forces of its dt = 0 set-up step, the native row 0 none yet: the
-    # comparison skips step 0 (validation/README.md, Known remaining differences).
+    # YADE's row 0 has the forces of its dt = 0 set-up step, the native row 0 (a --from run) those
+    # of its first step's contact pass: one shear increment apart. The comparison skips YADE's
+    # step 0, as the ensemble tolerances were set (validation/README.md, Known remaining differences).
     os.makedirs(dst, exist_ok=True)
     with open(os.path.join(src, "series.csv")) as f:
         lines = f.readlines()

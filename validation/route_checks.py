@@ -15,6 +15,9 @@ liggghts_route_checks; issue 16, part 6). On a small four-stage scene of each en
                        springs listed in mapping_notes) writes the native four stages and the
                        engine's shear;
   split_same_dt        the engine's shear ran with the native run's dt, bit for bit;
+  split_compare        the compare command the split printed runs as printed: (YADE) exit 0 against
+                       cross_engine.toml with no --allow-invalid (both runs valid: a shear still
+                       rising at its last row is no spike); (LIGGGHTS) a verdict, 0 or 1;
   split_agrees         (YADE) the two shear curves (0.3 % of axial strain, before any chaotic
                        separation) agree: max |d sin(phi)| <= 0.01 (measured 0.002). For LIGGGHTS
                        the same number is reported, not judged: --approximate zeroed the springs,
@@ -28,6 +31,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -40,6 +44,20 @@ import ensemble_check  # noqa: E402  (shear_sin_phi, interp)
 ROUTES = {"yade": ["yade", "-n", "-j1", "-x", str(HERE / "yade" / "run_case.py")],
           "liggghts": [str(HERE / "liggghts" / "run_case")]}
 MAX_D_SIN_PHI = 0.01
+
+
+def split_compare(eng, text, run, w):
+    """The compare command the split printed, run as printed on what it wrote. For YADE the pair is
+    valid on both sides (a shear still rising at its last row is not a spike), so no
+    --allow-invalid, and it passes cross_engine.toml; LIGGGHTS' --approximate pair must give a
+    verdict (0 or 1), not a refusal."""
+    lines = text.splitlines()
+    printed = [lines[i + 1].strip() for i, ln in enumerate(lines[:-1]) if ln.rstrip().endswith("compare with")]
+    if not printed:
+        return False, "no compare command printed; see %s" % (w / "split.log")
+    code, _ = run(shlex.split(printed[-1]) + ["--no-plot"], "split_compare.log")
+    ok = code == 0 and "--allow-invalid" not in printed[-1] if eng == "yade" else code in (0, 1)
+    return ok, "exit %d of `%s`; see %s" % (code, printed[-1], w / "split_compare.log")
 
 
 def main() -> int:
@@ -107,6 +125,7 @@ def main() -> int:
             results["split_runs"] = (ok, "mapping_notes: %s" % notes)
         results["split_same_dt"] = (s_other["dt_s"] == dt_native, "%s %r s, native %r s" % (eng, s_other["dt_s"],
                                                                                            dt_native))
+        results["split_compare"] = split_compare(eng, text, run, w)
         ea, sn = ensemble_check.shear_sin_phi(split / "native")
         eo, so = ensemble_check.shear_sin_phi(other)
         gaps = [abs(y - x) for e, y in zip(eo, so) if (x := ensemble_check.interp(ea, sn, e)) is not None]

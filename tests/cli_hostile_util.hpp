@@ -5,16 +5,21 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,7 +35,7 @@ inline fs::path binary() {
   return e && *e ? fs::path(e) : fs::path(CLUMP2D_BINARY_DIR) / "bin" / "clump2d";
 }
 
-// A case that hangs (a pipe read, /dev/zero) is killed after this long and fails.
+// A case that hangs (a pipe read, a zero device) is killed after this long and fails.
 constexpr int kTimeLimitS = 30;
 // An input error must be found before any real work: every exit-2 case finishes within this (s).
 constexpr double kInputErrorS = 2.0;
@@ -134,6 +139,26 @@ inline void check(const std::string& name, const Result& r, const Expect& e) {
       EXPECT_FALSE(fs::exists(e.out)) << "an input error must not create " << e.out;
     }
   }
+}
+
+// mknod was refused (not root: EPERM): the case is skipped with this reason, never run against the
+// machine's own device instead.
+struct NodeRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// A zero device of the case's own at `at` (char 1,5: endless NUL bytes when read), made inside the
+// case's temporary directory. Never the machine's own device: sessions and CI run as root, and a
+// test must not depend on, or be able to damage, the host's device files.
+inline fs::path zero_device(const fs::path& at) {
+  if (::mknod(at.c_str(), S_IFCHR | 0666, makedev(1, 5)) != 0) {
+    throw NodeRefused("mknod " + at.string() + " c 1 5: " + std::strerror(errno));
+  }
+  struct stat st {};
+  if (::stat(at.c_str(), &st) != 0 || !S_ISCHR(st.st_mode) || major(st.st_rdev) != 1 || minor(st.st_rdev) != 5) {
+    throw std::runtime_error(at.string() + " is not the character device 1,5 just made");
+  }
+  return at;
 }
 
 // A scratch directory per test binary run.

@@ -3,8 +3,10 @@
 // of its message. Exit-2 cases must also be fast (< 2 s) and create no output directory.
 //  - StaticCorpus: every cases/tests/hostile/*.toml; its header says what to expect
 //    ("# exit:", "# key:", "# reason:", "# command:", see cases/tests/hostile/README.md).
-//  - Files made here, in a temporary directory: devices, directories, pipes, oversized and
+//  - MadeCases, files made here in a temporary directory: directories, pipes, oversized and
 //    malformed files, assemblies whose `save` must not be written, other subcommands.
+//  - MadeDeviceCases: input paths given a zero device made in the case's own temporary
+//    directory (mknod c 1 5), never the host's device; skipped where mknod is refused.
 // Part 2 (tests/test_cli_hostile_state.cpp) patches state files and misuses --from / --resume.
 #include "cli_hostile_util.hpp"
 
@@ -103,12 +105,21 @@ const std::string kAssemblyEngines =
     "[cell]\nperiodic = true\n[[engine]]\ntype = \"verlet_collider\"\n[[engine]]\ntype = \"linear_spring\"\nkn = 1e7\n"
     "ks = 1e7\nmu = 0.5\n[[engine]]\ntype = \"leapfrog\"\n[[engine]]\ntype = \"critical_timestep\"\n";
 
-std::vector<Made> made_cases() {
-  auto run = [](const std::string& scene_args) { return "run " + scene_args; };
-  std::vector<Made> c;
-  // --- the scene path
-  c.push_back({"scene_dev_zero", "scene = /dev/zero (read for 20-40 s and 2 GB before)",
-               [=](const fs::path& d) { return run("/dev/zero --out " + quoted(d / "out")); }, {2, "", "a character device"}});
+std::string run(const std::string& scene_args) { return "run " + scene_args; }
+
+std::string asm_scene(const fs::path& d, const std::string& body) {
+  return scene_file(d, "[scene]\nsteps = 10\n[assembly]\n" + body + kAssemblyEngines);
+}
+
+// A finished run directory holding a two-row series (compare refuses a run without summary.json).
+fs::path finished_run(const fs::path& d, const std::string& name) {
+  write_file(d / name / "series.csv", "step,stage,eps_a,eps_v,sin_phi\n0,shear,0,0,0\n1,shear,0.01,0,0.1\n");
+  write_file(d / name / "summary.json", "{\"valid\": true}\n");
+  return d / name;
+}
+
+// The scene path.
+void add_scene_cases(std::vector<Made>& c) {
   c.push_back({"scene_directory", "scene = a directory", [=](const fs::path& d) { return run(quoted(d) + " --out " + quoted(d / "out")); },
                {2, "", "is a directory, not a regular file"}});
   c.push_back({"scene_fifo", "scene = a named pipe (opening it blocked forever)",
@@ -117,12 +128,6 @@ std::vector<Made> made_cases() {
                  return run(quoted(d / "scene.toml") + " --out " + quoted(d / "out"));
                },
                {2, "", "a named pipe"}});
-  c.push_back({"scene_symlink_to_dev_zero", "scene = a symbolic link to /dev/zero",
-               [=](const fs::path& d) {
-                 fs::create_symlink("/dev/zero", d / "scene.toml");
-                 return run(quoted(d / "scene.toml") + " --dry-run");
-               },
-               {2, "", "a character device"}});
   c.push_back({"scene_17MiB", "a 17 MiB scene file (sparse: NUL bytes)",
                [=](const fs::path& d) {
                  std::ofstream(d / "scene.toml") << "";
@@ -164,9 +169,10 @@ std::vector<Made> made_cases() {
                [](const fs::path& d) { EXPECT_EQ(slurp(d / "out"), "not a directory\n") << "--out file touched"; }});
   c.push_back({"run_without_scene", "`clump2d run` with no scene (CLI11's 106 before)", [=](const fs::path&) { return std::string("run"); },
                {2, "", "scene is required"}});
-  // --- outlines
-  c.push_back({"outline_dev_zero", "shapes measure --outline /dev/zero", [=](const fs::path&) { return std::string("shapes measure --outline /dev/zero"); },
-               {2, "", "a character device"}});
+}
+
+// Outlines and assembly files.
+void add_input_file_cases(std::vector<Made>& c) {
   c.push_back({"outline_directory", "shapes decompose --outline DIR",
                [=](const fs::path& d) { return "shapes decompose --outline " + quoted(d); }, {2, "", "is a directory"}});
   c.push_back({"outline_100001_vertices", "an outline of 100001 vertices (a circle)",
@@ -184,8 +190,6 @@ std::vector<Made> made_cases() {
                  return "shapes measure --outline " + quoted(d / "o.csv");
                },
                {2, "", "above its limit of 4 MiB"}});
-  // --- assembly files
-  auto asm_scene = [](const fs::path& d, const std::string& body) { return scene_file(d, "[scene]\nsteps = 10\n[assembly]\n" + body + kAssemblyEngines); };
   c.push_back({"assembly_types_directory", "[assembly] file whose .types.csv is a directory",
                [=](const fs::path& d) {
                  write_file(d / "a.csv", kGrainsHeader);
@@ -215,11 +219,10 @@ std::vector<Made> made_cases() {
                  return run(asm_scene(d, "file = \"a.csv\"\n") + " --out " + quoted(d / "out"));
                },
                {2, "assembly", "above the limit of 20000000"}});
-  c.push_back({"shapes_assembly_dev_zero", "shapes assembly /dev/zero", [=](const fs::path&) { return std::string("shapes assembly /dev/zero"); },
-               {2, "", "a character device"}});
-  c.push_back({"shapes_picture_dev_zero", "shapes picture /dev/zero --svg x.svg",
-               [=](const fs::path& d) { return "shapes picture /dev/zero --svg " + quoted(d / "x.svg"); }, {2, "", "a character device"}});
-  // --- [assembly] save: written by a real run only, after validation and engine setup
+}
+
+// [assembly] save: written by a real run only, after validation and engine setup.
+void add_save_cases(std::vector<Made>& c) {
   const std::string save_body = "series = \"disc\"\ncount = 16\nsolid_fraction = 0.2\nsave = \"saved.csv\"\n";
   auto not_saved = [](const fs::path& d) {
     EXPECT_FALSE(fs::exists(d / "saved.csv")) << "[assembly] save written";
@@ -244,43 +247,81 @@ std::vector<Made> made_cases() {
                [=](const fs::path& d) { return run(asm_scene(d, save_body) + " --out " + quoted(d / "out") + " --quiet"); },
                {0, "", "outputs in"},
                [](const fs::path& d) { EXPECT_TRUE(fs::exists(d / "saved.csv") && fs::exists(d / "saved.types.csv")); }});
-  // --- other subcommands
-  c.push_back({"export_dev_zero", "export /dev/zero", [=](const fs::path&) { return std::string("export /dev/zero"); }, {2, "", "a character device"}});
+}
+
+// Other subcommands.
+void add_subcommand_cases(std::vector<Made>& c) {
   c.push_back({"export_from_directory", "export SCENE --from DIR",
                [=](const fs::path& d) { return "export " + scene_file(d, two_discs()) + " --from " + quoted(d); }, {2, "", "is a directory"}});
-  auto run_dir = [](const fs::path& d, const std::string& name) {
-    write_file(d / name / "series.csv", "step,stage,eps_a,eps_v,sin_phi\n0,shear,0,0,0\n1,shear,0.01,0,0.1\n");
-    write_file(d / name / "summary.json", "{\"valid\": true}\n");  // a finished run (compare refuses one without)
-    return d / name;
-  };
   c.push_back({"compare_series_fifo", "compare a run whose series.csv is a named pipe",
                [=](const fs::path& d) {
                  write_file(d / "a" / "summary.json", "{\"valid\": true}\n");
                  ::mkfifo((d / "a" / "series.csv").c_str(), 0600);
-                 return "compare " + quoted(d / "a") + " " + quoted(run_dir(d, "b")) + " --out " + quoted(d / "cmp");
+                 return "compare " + quoted(d / "a") + " " + quoted(finished_run(d, "b")) + " --out " + quoted(d / "cmp");
                },
                {2, "", "a named pipe"}});
-  c.push_back({"compare_tolerance_dev_zero", "compare --tolerance /dev/zero",
-               [=](const fs::path& d) {
-                 return "compare " + quoted(run_dir(d, "a")) + " " + quoted(run_dir(d, "b")) + " --tolerance /dev/zero --out " + quoted(d / "cmp");
-               },
-               {2, "", "a character device"}});
-  c.push_back({"compare_not_a_directory", "compare /dev/zero as a run directory",
-               [=](const fs::path& d) { return "compare /dev/zero " + quoted(run_dir(d, "b")) + " --out " + quoted(d / "cmp"); },
-               {2, "", "is not a run directory"}});
-  return c;
 }
 
-TEST(CliHostile, MadeCases) {
-  ASSERT_TRUE(fs::exists(binary())) << "build the clump2d target first: " << binary();
-  const fs::path work = scratch("made");
-  fs::remove_all(work);
-  Log log;
-  const std::vector<Made> cases = made_cases();
+// Inputs that are character devices. Each case is given a zero device of its own, made in its
+// temporary directory by zero_device (mknod c 1 5), never the host's device. Before the
+// guards these were read forever (or for 20-40 s and 2 GB, the scene); now the file type refuses
+// them before they are opened.
+void add_device_cases(std::vector<Made>& c) {
+  auto zero = [](const fs::path& d) { return quoted(zero_device(d / "zero")); };
+  c.push_back({"scene_dev_zero", "scene = a zero device (c 1 5; read for 20-40 s and 2 GB before)",
+               [=](const fs::path& d) { return run(zero(d) + " --out " + quoted(d / "out")); }, {2, "", "a character device"}});
+  c.push_back({"scene_symlink_to_dev_zero", "scene = a symbolic link to a zero device",
+               [=](const fs::path& d) {
+                 fs::create_symlink(zero_device(d / "zero"), d / "scene.toml");
+                 return run(quoted(d / "scene.toml") + " --dry-run");
+               },
+               {2, "", "a character device"}});
+  c.push_back({"outline_dev_zero", "shapes measure --outline ZERO", [=](const fs::path& d) { return "shapes measure --outline " + zero(d); },
+               {2, "", "a character device"}});
+  c.push_back({"assembly_file_dev_zero", "[assembly] file = ZERO (read forever before)",
+               [=](const fs::path& d) {
+                 const std::string node = zero_device(d / "zero").string();
+                 return run(asm_scene(d, "file = \"" + node + "\"\n") + " --out " + quoted(d / "out"));
+               },
+               {2, "assembly.file", "character device"}});
+  c.push_back({"assembly_from_dev_zero", "[assembly] from = ZERO",
+               [=](const fs::path& d) {
+                 const std::string node = zero_device(d / "zero").string();
+                 return run(asm_scene(d, "from = \"" + node + "\"\nseries = \"round\"\n") + " --out " + quoted(d / "out"));
+               },
+               {2, "assembly.from", "character device"}});
+  c.push_back({"shapes_assembly_dev_zero", "shapes assembly ZERO", [=](const fs::path& d) { return "shapes assembly " + zero(d); },
+               {2, "", "a character device"}});
+  c.push_back({"shapes_picture_dev_zero", "shapes picture ZERO --svg x.svg",
+               [=](const fs::path& d) { return "shapes picture " + zero(d) + " --svg " + quoted(d / "x.svg"); }, {2, "", "a character device"}});
+  c.push_back({"export_dev_zero", "export ZERO", [=](const fs::path& d) { return "export " + zero(d); }, {2, "", "a character device"}});
+  c.push_back({"compare_tolerance_dev_zero", "compare --tolerance ZERO",
+               [=](const fs::path& d) {
+                 return "compare " + quoted(finished_run(d, "a")) + " " + quoted(finished_run(d, "b")) + " --tolerance " + zero(d) + " --out " +
+                        quoted(d / "cmp");
+               },
+               {2, "", "a character device"}});
+  c.push_back({"compare_not_a_directory", "compare ZERO as a run directory",
+               [=](const fs::path& d) { return "compare " + zero(d) + " " + quoted(finished_run(d, "b")) + " --out " + quoted(d / "cmp"); },
+               {2, "", "is not a run directory"}});
+}
+
+// Runs each case in its own directory under `work`. A case whose device node cannot be made (not
+// root) is left out and named in the result with the reason: it is never run against the
+// machine's own device instead.
+std::vector<std::string> run_made(const std::vector<Made>& cases, const fs::path& work, Log& log) {
+  std::vector<std::string> skipped;
   for (const Made& m : cases) {
     const fs::path dir = work / m.name;
     fs::create_directories(dir);
-    const std::string args = m.make(dir);
+    std::string args;
+    try {
+      args = m.make(dir);
+    } catch (const NodeRefused& refused) {
+      std::printf("%-34s skipped: %s\n", m.name.c_str(), refused.what());
+      skipped.push_back(m.name + ": " + refused.what());
+      continue;
+    }
     Expect e = m.expect;
     if (e.code == 2 && !fs::exists(dir / "out")) e.out = dir / "out";
     const Result r = run_clump2d(args, dir);
@@ -288,8 +329,40 @@ TEST(CliHostile, MadeCases) {
     check(m.name, r, e);
     if (m.after) m.after(dir);
   }
+  return skipped;
+}
+
+TEST(CliHostile, MadeCases) {
+  ASSERT_TRUE(fs::exists(binary())) << "build the clump2d target first: " << binary();
+  const fs::path work = scratch("made");
+  fs::remove_all(work);
+  std::vector<Made> cases;
+  add_scene_cases(cases);
+  add_input_file_cases(cases);
+  add_save_cases(cases);
+  add_subcommand_cases(cases);
+  Log log;
+  const std::vector<std::string> skipped = run_made(cases, work, log);
+  EXPECT_TRUE(skipped.empty()) << "these cases make no device nodes";
   log.summary("made cases");
   fs::remove_all(work);
+}
+
+TEST(CliHostile, MadeDeviceCases) {
+  ASSERT_TRUE(fs::exists(binary())) << "build the clump2d target first: " << binary();
+  const fs::path work = scratch("devices");
+  fs::remove_all(work);
+  std::vector<Made> cases;
+  add_device_cases(cases);
+  Log log;
+  const std::vector<std::string> skipped = run_made(cases, work, log);
+  log.summary("device cases");
+  fs::remove_all(work);
+  if (!skipped.empty()) {
+    std::string why;
+    for (const std::string& s : skipped) why += "\n  " + s;
+    GTEST_SKIP() << skipped.size() << " of " << cases.size() << " device cases skipped, mknod refused:" << why;
+  }
 }
 
 }  // namespace

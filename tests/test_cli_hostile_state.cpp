@@ -265,7 +265,6 @@ TEST_F(CliHostileState, BrokenOrMisplacedStates) {
        "checksum mismatch"},
       {"state_empty", "an empty file", [&](const fs::path& d) { write_file(d / "s.state", ""); return d / "s.state"; }, "not a clump2d state file"},
       {"state_is_a_scene", "the scene file as --from", [&](const fs::path&) { return work_ / "scene.toml"; }, "not a clump2d state file"},
-      {"state_dev_zero", "--from /dev/zero", [&](const fs::path&) { return fs::path("/dev/zero"); }, "a character device"},
       {"state_directory", "--from a directory", [&](const fs::path& d) { return d; }, "is a directory"},
       {"state_fifo", "--from a named pipe",
        [&](const fs::path& d) {
@@ -298,6 +297,21 @@ TEST_F(CliHostileState, BrokenOrMisplacedStates) {
     log_.add(c.name, c.how, r);
     check(c.name, r, {2, "", c.reason, dir / "out"});
   }
+}
+
+// --from a zero device made in the case's own directory (mknod c 1 5), never the host's device.
+TEST_F(CliHostileState, FromZeroDevice) {
+  const fs::path dir = work_ / "state_dev_zero";
+  fs::create_directories(dir);
+  fs::path from;
+  try {
+    from = zero_device(dir / "zero");
+  } catch (const NodeRefused& refused) {
+    GTEST_SKIP() << "state_dev_zero skipped, " << refused.what();
+  }
+  const Result r = run_clump2d("run " + quoted(work_ / "scene.toml") + " --from " + quoted(from) + " --out " + quoted(dir / "out"), dir);
+  log_.add("state_dev_zero", "--from a zero device (c 1 5)", r);
+  check("state_dev_zero", r, {2, "", "a character device", dir / "out"});
 }
 
 TEST_F(CliHostileState, FromAndResumeMisuse) {

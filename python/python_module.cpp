@@ -14,6 +14,7 @@
 #include <pybind11/stl.h>
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -100,7 +101,7 @@ mechanical state and the clock; engines with the same type and parameters restor
 
   m.def(
       "run",
-      [](py::object source, long long steps, long long interval, bool trajectory, const std::string& state,
+      [](py::object source, py::object steps, py::object interval, bool trajectory, const std::string& state,
          const std::string& base_dir) {
         Simulation sim(load_scene_source(source, base_dir), state, false);
         return sim.run(steps, interval, trajectory);
@@ -204,7 +205,7 @@ invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is o
                          "A native scene kept in memory: step it with callbacks, look at it through numpy views, save it "
                          "(docs/python.md).")
       .def(py::init([](py::object source, const std::string& state, bool state_with_engines, const std::string& base_dir) {
-             return Simulation(load_scene_source(source, base_dir), state, state_with_engines);
+             return std::make_unique<Simulation>(load_scene_source(source, base_dir), state, state_with_engines);
            }),
            py::arg("source"), py::arg("state") = "", py::arg("state_with_engines") = false, py::arg("base_dir") = "",
            (std::string("state: a native state file loaded first (state_with_engines: with the engines' own state, as a "
@@ -212,9 +213,12 @@ invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is o
       .def("setup", &Simulation::setup, "Sets the engines up (done by the first step or run otherwise).")
       .def("step", &Simulation::step, py::arg("n") = 1,
            "Runs n steps, or fewer when a protocol stops the run (see stopped), with the runner's numerical guards "
-           "after every step and the callbacks on their steps. Raises NumericalError on a blow-up.")
+           "after every step and the callbacks on their steps. Raises NumericalError on a blow-up, and on every call "
+           "after one (a failed Simulation is not stepped); ValueError for n < 0 or a count past the 64-bit step "
+           "counter. Releases the GIL while the engines run; another thread's calls on this Simulation wait.")
       .def("run", &Simulation::run, py::arg("steps") = -1, py::arg("interval") = 0, py::arg("trajectory") = false,
-           "Runs steps and returns the series rows recorded meanwhile (see clump2d.run).")
+           "Runs steps and returns the series rows recorded meanwhile (see clump2d.run; steps=-1: up to the scene's "
+           "step limit). Refuses a failed Simulation and counts as step() does.")
       .def("add_callback", &Simulation::add_callback, py::arg("fn"), py::arg("every"),
            "Calls fn(simulation) after every step whose number is a multiple of `every` (YADE's PyRunner with "
            "iterPeriod), during step() and run(). Returns an id for remove_callback. An exception in fn stops the "
@@ -224,8 +228,9 @@ invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is o
           "grains", [](py::object self) { return self.cast<Simulation&>().grains(self); },
           "numpy views (no copy) of the per-grain arrays: x, y (m), theta (rad), vx, vy (m/s; the fluctuation part in "
           "a periodic cell), omega (rad/s), fx, fy (N/m), torque (N m/m): the last step's, mass (kg/m), inertia "
-          "(kg m), area (m^2), blocked, first_element, element_count, type. vx, vy and omega are writeable; the "
-          "others are read-only.")
+          "(kg m), area (m^2), blocked, first_element, element_count, type. vx, vy and omega are writeable (the "
+          "energy ledger books a write as user_work before the next step); the others are read-only. Read or write "
+          "them only while no other thread steps this Simulation (docs/python.md, Threads).")
       .def_property_readonly(
           "elements", [](py::object self) { return self.cast<Simulation&>().elements(self); },
           "numpy views (read-only) of the per-element arrays: x, y (world centre, m), r (m), grain, ox, oy (body "
@@ -238,9 +243,12 @@ invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is o
       .def("observe", &Simulation::observe, "The series row of the state now, as a dict (series.csv's columns).")
       .def("summary", &Simulation::summary,
            "A dict: scene, case_sha256, steps, time_s, dt_s, grains, elements, stage, stopped, stop_reason, valid, "
-           "invalid_reasons, and the engines' summaries (a protocol's stages) as summary.json carries them.")
+           "invalid_reasons, failure (the numerical failure, \"\" when none), energy (the ledger, user_work "
+           "included, and energy_error), and the engines' summaries (a protocol's stages) as summary.json carries "
+           "them. After a failure valid is False with the failure as the first invalid reason.")
       .def("state", &Simulation::state, "The current scene as read_scene returns it (copies).")
-      .def("save_state", &Simulation::save_state, py::arg("path"), "Writes a native state file (full, with engines).")
+      .def("save_state", &Simulation::save_state, py::arg("path"),
+           "Writes a native state file (full, with engines). Refuses a failed Simulation (NumericalError).")
       .def_property_readonly("steps_done", &Simulation::steps_done, "The step count (the scene's clock).")
       .def_property_readonly("time", &Simulation::time, "Simulated time, s.")
       .def_property_readonly("dt", &Simulation::dt, "The timestep, s (after setup).")

@@ -10,9 +10,11 @@
 #include "core/observables.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"
-#include "run/contact_network.hpp"
+#include "run/run_guards.hpp"
 #include "run/runner.hpp"
 #include "scene_dict.hpp"
+#include "scene_lock.hpp"
+#include "step_count.hpp"
 
 namespace clump2d::py_module {
 
@@ -22,7 +24,8 @@ namespace {
 
 using Columns = std::map<std::string, std::vector<double>>;
 
-// The series columns (series.csv's, but energy_error) of the state now.
+// The series columns of the state now (series.csv's), and user_work, the ledger's term for the
+// velocities written from Python (zero in a CLI run, so series.csv has no such column).
 void add_row(Columns& col, const Scene& s, const Observation& o) {
   const EnergyLedger& e = s.energy;
   const std::pair<const char*, double> values[] = {
@@ -47,10 +50,12 @@ void add_row(Columns& col, const Scene& s, const Observation& o) {
       {"elastic", s.elastic_energy},
       {"boundary_work", e.boundary_work},
       {"gravity_work", e.gravity_work},
+      {"user_work", e.user_work},
       {"friction_dissipation", e.friction_dissipation},
       {"viscous_dissipation", e.viscous_dissipation},
       {"local_damping_dissipation", e.local_damping_dissipation},
       {"dashpot_dissipation", e.dashpot_dissipation},
+      {"energy_error", energy_error(s, o.kinetic)},
       {"dt", s.dt},
       {"max_overlap_ratio", s.max_overlap_ratio},
   };
@@ -60,13 +65,43 @@ void add_row(Columns& col, const Scene& s, const Observation& o) {
 }  // namespace
 
 Simulation::Simulation(LoadedScene loaded, const std::string& state, bool state_with_engines)
-    : loaded_(std::move(loaded)) {
+    : loaded_(std::move(loaded)), resumed_(!state.empty() && state_with_engines) {
   if (!state.empty()) load_state_file(loaded_.scene, state, state_with_engines);
+  // A resumed ledger runs on from the file's: a velocity written before the first step is work.
+  if (resumed_) remember_kinetic();
+}
+
+void Simulation::remember_kinetic() { kinetic_left_ = loaded_.scene.kinetic_energy(); }
+
+void Simulation::book_user_work() {
+  // Before setup (a fresh ledger) the initial energy takes the state as it is; after a failure the
+  // state is not a result and its ledger is left as the failure left it.
+  if ((!set_up_ && !resumed_) || !failure_.empty()) return;
+  Scene& s = loaded_.scene;
+  const double now = s.kinetic_energy();
+  if (now == kinetic_left_) return;
+  const double work = now - kinetic_left_;
+  s.energy.user_work += work;
+  // The ledger's kinetic term (the integrator's centred value) moves by the same amount until the
+  // next step computes it again, so the balance between steps holds as well.
+  s.kinetic_centred += work;
+  kinetic_left_ = now;
+}
+
+void Simulation::refuse_if_failed(const char* what) const {
+  if (!failure_.empty())
+    throw NumericalError(std::string("Simulation.") + what + ": this Simulation failed earlier (" + failure_ +
+                         "); its state is not a result, so it is not stepped or saved. Build a new Simulation");
 }
 
 void Simulation::setup() {
-  if (!set_up_) setup_engines(loaded_.scene);
+  const SceneLock hold(lock_);
+  if (set_up_) return;
+  book_user_work();
+  // A checkpoint's ledger continues (as `clump2d run --resume`); otherwise it starts here.
+  setup_engines(loaded_.scene, !resumed_);
   set_up_ = true;
+  remember_kinetic();
 }
 
 template <class OnRow>
@@ -82,15 +117,24 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
   while (s.step < end && !s.stop_requested) {
     // The next step something happens at: a row, a callback, the end.
     long long next = end;
-    if (interval > 0) next = std::min(next, (s.step / interval + 1) * interval);
-    for (const Callback& c : callbacks_) next = std::min(next, (s.step / c.every + 1) * c.every);
+    if (interval > 0) next = next_multiple(s.step, interval, next);
+    for (const Callback& c : callbacks_) next = next_multiple(s.step, c.every, next);
+    book_user_work();  // what a callback or the caller wrote into the views since the last chunk
     std::string failure;
-    {
-      py::gil_scoped_release release;  // C++ only until the chunk is done
+    try {
+      py::gil_scoped_release release;  // C++ only until the chunk is done; the lock stays held
       failure = advance_checked(s, next - s.step);
+    } catch (const std::exception& e) {
+      // An error inside a step leaves it half done: not a state to go on from.
+      failure_ = "an error inside step " + std::to_string(s.step + 1) + ": " + e.what();
+      throw;
     }
     // As `clump2d run` exits 3: nothing after a failure comes back as if it were a result.
-    if (!failure.empty()) throw NumericalError(failure);
+    if (!failure.empty()) {
+      failure_ = failure;
+      throw NumericalError(failure);
+    }
+    remember_kinetic();
     if (interval > 0 && (s.step % interval == 0 || s.step == end || s.stop_requested)) on_row();
     const std::vector<Callback> due = callbacks_;  // a callback may add or remove callbacks
     py::object self = py::cast(this, py::return_value_policy::reference);
@@ -99,28 +143,41 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
   }
 }
 
-void Simulation::step(long long n) {
-  if (n < 0) throw py::value_error("Simulation.step: n must be >= 0");
-  advance_to(loaded_.scene.step + n, 0, [] {});
+void Simulation::step(py::handle n) {
+  const long long count = step_count(n, "Simulation.step: n");
+  const SceneLock hold(lock_);
+  refuse_if_failed("step");
+  advance_to(step_end(loaded_.scene.step, count, "Simulation.step: n"), 0, [] {});
 }
 
-int Simulation::add_callback(py::function fn, long long every) {
-  if (every < 1) throw py::value_error("Simulation.add_callback: every must be >= 1 step");
-  callbacks_.push_back({next_id_, std::move(fn), every});
+int Simulation::add_callback(py::function fn, py::handle every) {
+  const long long period = step_count(every, "Simulation.add_callback: every");
+  if (period < 1) throw py::value_error("Simulation.add_callback: every must be >= 1 step");
+  const SceneLock hold(lock_);
+  callbacks_.push_back({next_id_, std::move(fn), period});
   return next_id_++;
 }
 
 void Simulation::remove_callback(int id) {
+  const SceneLock hold(lock_);
   const auto it = std::find_if(callbacks_.begin(), callbacks_.end(), [id](const Callback& c) { return c.id == id; });
   if (it == callbacks_.end()) throw py::key_error("Simulation.remove_callback: no callback " + std::to_string(id));
   callbacks_.erase(it);
 }
 
-py::dict Simulation::run(long long steps, long long interval, bool trajectory) {
+py::dict Simulation::run(py::handle steps_arg, py::handle interval_arg, bool trajectory) {
+  long long steps = step_count(steps_arg, "Simulation.run: steps");
+  long long interval = step_count(interval_arg, "Simulation.run: interval");
+  if (steps < -1) throw py::value_error("Simulation.run: steps = " + std::to_string(steps) + ": give a count >= 0, or -1 for the scene's step limit");
+  if (interval < 0) throw py::value_error("Simulation.run: interval = " + std::to_string(interval) + ": give a count >= 1, or 0 for the scene's output_interval");
+  const SceneLock hold(lock_);
+  refuse_if_failed("run");
   setup();
+  book_user_work();
   Scene& s = loaded_.scene;
-  if (steps < 0) steps = s.max_steps - s.step;
-  if (interval <= 0) interval = loaded_.settings.output_interval;
+  if (steps == -1) steps = std::max<long long>(0, s.max_steps - s.step);
+  const long long end = step_end(s.step, steps, "Simulation.run: steps");
+  if (interval == 0) interval = loaded_.settings.output_interval;
   Columns col;
   std::vector<std::string> stage;
   std::vector<std::vector<double>> tx, ty, tth, tvx, tvy, tom;
@@ -139,7 +196,7 @@ py::dict Simulation::run(long long steps, long long interval, bool trajectory) {
   // The first row is the initial state, with zero forces, as run_scene's (forces are defined by
   // a step); the observation of a step uses that step's forces: rows come after their step.
   if (s.step == 0) record();
-  advance_to(s.step + steps, interval, record);
+  advance_to(end, interval, record);
   py::dict out;
   for (auto& [k, v] : col) out[py::str(k)] = to_array(v);
   out["stage"] = stage;
@@ -166,76 +223,10 @@ py::dict Simulation::run(long long steps, long long interval, bool trajectory) {
   return out;
 }
 
-py::dict Simulation::grains(py::handle self) {
-  auto& g = loaded_.scene.grains;
-  py::dict d;
-  d["x"] = view(g.x, self, false);
-  d["y"] = view(g.y, self, false);
-  d["theta"] = view(g.theta, self, false);
-  // Velocities may be set (as YADE's state.vel): the integrator reads them at the next step. In a
-  // periodic cell they are the fluctuation part; the energy ledger does not see such a change.
-  d["vx"] = view(g.vx, self, true);
-  d["vy"] = view(g.vy, self, true);
-  d["omega"] = view(g.omega, self, true);
-  d["fx"] = view(g.fx, self, false);
-  d["fy"] = view(g.fy, self, false);
-  d["torque"] = view(g.torque, self, false);
-  d["mass"] = view(g.mass, self, false);
-  d["inertia"] = view(g.inertia, self, false);
-  d["area"] = view(g.area, self, false);
-  d["blocked"] = view(g.blocked, self, false);
-  d["first_element"] = view(g.first_element, self, false);
-  d["element_count"] = view(g.element_count, self, false);
-  d["type"] = view(g.type, self, false);
-  return d;
-}
-
-py::dict Simulation::elements(py::handle self) {
-  auto& e = loaded_.scene.elements;
-  py::dict d;
-  d["x"] = view(e.wx, self, false);
-  d["y"] = view(e.wy, self, false);
-  d["r"] = view(e.radius, self, false);
-  d["grain"] = view(e.grain, self, false);
-  d["ox"] = view(e.ox, self, false);
-  d["oy"] = view(e.oy, self, false);
-  return d;
-}
-
-py::dict Simulation::contacts() const {
-  const ContactNetwork c = contact_network(loaded_.scene);
-  py::dict d;
-  d["from"] = to_array(c.from);
-  d["to"] = to_array(c.to);
-  d["normal"] = to_array(c.normal);
-  d["fn"] = to_array(c.fn);
-  d["fs"] = to_array(c.fs);
-  d["overlap"] = to_array(c.overlap);
-  d["friction_limit"] = to_array(c.friction_limit);
-  d["sliding"] = to_array(c.sliding);
-  d["element_a"] = to_array(c.element_a);
-  d["element_b"] = to_array(c.element_b);
-  d["grain_a"] = to_array(c.grain_a);
-  d["grain_b"] = to_array(c.grain_b);
-  d["wall"] = to_array(c.wall);
-  return d;
-}
-
-py::dict Simulation::walls() const {
-  py::dict d;
-  for (const Wall& w : loaded_.scene.walls) {
-    py::dict one;
-    one["point"] = py::make_tuple(w.point.x, w.point.y);
-    one["normal"] = py::make_tuple(w.normal.x, w.normal.y);
-    one["velocity"] = py::make_tuple(w.velocity.x, w.velocity.y);
-    one["force"] = py::make_tuple(w.force.x, w.force.y);
-    d[py::str(w.name)] = one;
-  }
-  return d;
-}
-
 py::dict Simulation::observe() {
+  const SceneLock hold(lock_);
   setup();
+  book_user_work();
   const Scene& s = loaded_.scene;
   Columns col;
   add_row(col, s, clump2d::observe(s, scratch_));
@@ -245,7 +236,9 @@ py::dict Simulation::observe() {
   return d;
 }
 
-py::dict Simulation::summary() const {
+py::dict Simulation::summary() {
+  const SceneLock hold(lock_);
+  book_user_work();
   const Scene& s = loaded_.scene;
   py::dict d;
   d["scene"] = loaded_.settings.name;
@@ -257,17 +250,79 @@ py::dict Simulation::summary() const {
   d["elements"] = s.elements.size();
   d["stage"] = std::string(current_stage(s).name);
   d["stopped"] = s.stop_requested;
-  d["stop_reason"] = s.stop_reason;
+  // As summary.json of a run that exited 3: the failure is the stop reason and makes it invalid.
+  d["stop_reason"] = failure_.empty() ? s.stop_reason : std::string("numerical failure");
   py::list invalid;
+  if (!failure_.empty()) invalid.append(failure_);
   for (const auto& e : s.engines)
     for (const std::string& r : e->invalid_reasons()) invalid.append(r);
   d["valid"] = invalid.empty();
   d["invalid_reasons"] = invalid;
+  d["failure"] = failure_;
+  const EnergyLedger& e = s.energy;
+  py::dict energy;
+  energy["boundary_work"] = e.boundary_work;
+  energy["gravity_work"] = e.gravity_work;
+  energy["user_work"] = e.user_work;
+  energy["elastic"] = s.elastic_energy;
+  energy["kinetic"] = s.kinetic_energy();
+  energy["friction_dissipation"] = e.friction_dissipation;
+  energy["viscous_dissipation"] = e.viscous_dissipation;
+  energy["local_damping_dissipation"] = e.local_damping_dissipation;
+  energy["dashpot_dissipation"] = e.dashpot_dissipation;
+  energy["energy_error"] = energy_error(s, s.kinetic_energy());
+  d["energy"] = energy;
   for (auto item : engine_summaries(s)) d[item.first] = item.second;
   return d;
 }
 
-py::dict Simulation::state() const { return scene_dict(loaded_); }
-void Simulation::save_state(const std::string& path) const { save_state_file(loaded_.scene, path); }
+py::dict Simulation::state() {
+  const SceneLock hold(lock_);
+  return scene_dict(loaded_);
+}
+
+void Simulation::save_state(const std::string& path) {
+  const SceneLock hold(lock_);
+  refuse_if_failed("save_state");
+  book_user_work();
+  // The state file's ledger has no user-work term: it is saved inside the initial energy (the
+  // energy the ledger started from), so a Simulation resumed from the file still balances.
+  Scene& s = loaded_.scene;
+  const EnergyLedger kept = s.energy;
+  s.energy.initial += s.energy.user_work;
+  s.energy.user_work = 0.0;
+  try {
+    save_state_file(s, path);
+  } catch (...) {
+    s.energy = kept;
+    throw;
+  }
+  s.energy = kept;
+}
+
+long long Simulation::steps_done() {
+  const SceneLock hold(lock_);
+  return loaded_.scene.step;
+}
+double Simulation::time() {
+  const SceneLock hold(lock_);
+  return loaded_.scene.time;
+}
+bool Simulation::stopped() {
+  const SceneLock hold(lock_);
+  return loaded_.scene.stop_requested;
+}
+std::string Simulation::stop_reason() {
+  const SceneLock hold(lock_);
+  return loaded_.scene.stop_reason;
+}
+std::string Simulation::stage() {
+  const SceneLock hold(lock_);
+  return std::string(current_stage(loaded_.scene).name);
+}
+double Simulation::dt() {
+  const SceneLock hold(lock_);
+  return loaded_.scene.dt;
+}
 
 }  // namespace clump2d::py_module

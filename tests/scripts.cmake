@@ -228,6 +228,14 @@ if(TARGET clump2d_py)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_module_guards.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_module_guards)
   set_tests_properties(python_module_guards PROPERTIES LABELS stability PASS_REGULAR_EXPRESSION "python_module_guards: ok")
+  # The module's hostile corpus (issue 30; tests/python/test_python_hostile.py, one interpreter per
+  # row so that a crash is that row's failure): cyclic and 1e5-deep dicts and lists, integers past
+  # int64, a second thread calling in while step() runs, a failed Simulation, velocity writes
+  # booked as user work, step counts past the 64-bit counter. ~5 s.
+  add_test(NAME python_hostile
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_hostile.py
+                   $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_hostile)
+  set_tests_properties(python_hostile PROPERTIES LABELS stability TIMEOUT 300 PASS_REGULAR_EXPRESSION "python_hostile: ok")
   # The result schema the YADE and LIGGGHTS drivers take from the module (run/result_schema.cpp):
   # columns, units and shear metrics equal to the native runner's (tests/python/test_result_schema.py).
   add_test(NAME python_result_schema

@@ -187,7 +187,7 @@ struct Cell {
 };
 
 // Energy bookkeeping, J/m (per unit thickness), cumulative since the start of the run. Each engine
-// adds what it does; the balance boundary_work + gravity_work = elastic + kinetic + dissipations
+// adds what it does; the balance boundary_work + gravity_work + user_work = elastic + kinetic + dissipations
 // holds to the integrator's accuracy and is checked by tests.
 struct EnergyLedger {
   double boundary_work = 0.0;        // work of walls and of the cell deformation on the grains
@@ -196,6 +196,11 @@ struct EnergyLedger {
   double viscous_dissipation = 0.0;  // global mass-proportional damping
   double local_damping_dissipation = 0.0;
   double dashpot_dissipation = 0.0;
+  // Work done on the grains from outside the engines: velocities written between steps (the Python
+  // module's writeable views, a callback), booked as the change of kinetic energy they make. The
+  // CLI never edits the state, so it stays 0 there; the state file's ledger section does not carry
+  // it (the Python module keeps it in the runner's section).
+  double user_work = 0.0;
   double initial = 0.0;  // kinetic + elastic energy at the start of the run (a closed system keeps it)
 };
 

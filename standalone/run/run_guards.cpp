@@ -66,7 +66,7 @@ std::string overlap_reason(const Scene& s) {
 
 double energy_error(const Scene& s, double kinetic) {
   const EnergyLedger& e = s.energy;
-  const double in = e.initial + e.boundary_work + e.gravity_work;
+  const double in = e.initial + e.boundary_work + e.gravity_work + e.user_work;
   // After a step, the integrator's time-centred kinetic energy (at the time of elastic_energy).
   if (s.step > 0) kinetic = s.kinetic_centred;
   const double out = s.elastic_energy + kinetic + e.friction_dissipation + e.viscous_dissipation +
@@ -88,15 +88,15 @@ std::string StepGuard::check(const Scene& s) const {
   if (s.max_overlap_ratio > 1.0) return overlap_reason(s);
   // Growth an unstable integration shows long before anything turns non-finite: the energy stored
   // in the grains (kinetic + elastic) can never exceed what was put in (initial + boundary work +
-  // gravity work, as magnitudes so that a wall moving out cannot hide growth); a factor 10 above it
-  // plus the floor (so that a scene at rest with nothing put in is not flagged by round-off) is
-  // growth no dissipation-free error makes.
+  // gravity work + the user's work through the Python views, as magnitudes so that a wall moving
+  // out cannot hide growth); a factor 10 above it plus the floor (so that a scene at rest with
+  // nothing put in is not flagged by round-off) is growth no dissipation-free error makes.
   const EnergyLedger& e = s.energy;
-  const double in = std::fabs(e.initial) + std::fabs(e.boundary_work) + std::fabs(e.gravity_work);
+  const double in = std::fabs(e.initial) + std::fabs(e.boundary_work) + std::fabs(e.gravity_work) + std::fabs(e.user_work);
   const double stored = kinetic + s.elastic_energy;
   if (stored > 10.0 * in + energy_floor_)
     return "kinetic + elastic energy " + g4(stored) + " J/m exceeds 10 x the energy put in (initial + boundary work + "
-           "gravity work = " + g4(in) + " J/m): the timestep is too large for the stiffness and masses (dt = " + g4(s.dt) + " s)";
+           "gravity work" + (e.user_work != 0.0 ? " + user work" : "") + " = " + g4(in) + " J/m): the timestep is too large for the stiffness and masses (dt = " + g4(s.dt) + " s)";
   // An element that steps more than half the smallest radius in one step can step over a contact
   // (or deep into one) before any force acts: at that speed the timestep resolves nothing.
   if (s.max_step_displacement > 0.5 * r_min_)

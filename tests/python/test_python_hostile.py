@@ -1,0 +1,293 @@
+#!/usr/bin/python3.11
+"""The hostile corpus of the Python module (ctest python_hostile, label stability; issue 30 items
+2 and 4; docs/python.md, Limits, Threads and Failures). Each row runs in its own interpreter, so a
+row that crashes it (a segfault, as a cyclic dict did) is reported as that row's failure and the
+others still run:
+  - dict_cycle, list_cycle: a dict or list that holds itself raises InputError naming the key;
+  - dict_deep, list_deep: a dict or list nested 1e5 deep raises InputError (nesting limit 64);
+  - int_beyond_int64: 2**64 and -2**63 - 1 as scene values raise InputError with the key;
+  - threads_hammer: a second thread calls state(), summary(), observe(), contacts(), walls(), the
+    properties and reads the views while step() runs, and a third thread steps too: no crash, every
+    state() is a state between two step() calls, and the step counts add up;
+  - failed_simulation: after a NumericalError, summary() says invalid with the failure, and step(),
+    run() and save_state() raise NumericalError naming it (no file written);
+  - view_write_work: 0.1 m/s written into a scene at rest raises nothing and books 0.5 m v^2 of
+    user work, exactly; writes into a loaded, moving scene (in a callback) keep the ledger balanced;
+    a state saved after such writes resumes balanced;
+  - step_counts: step(2**63 - 1) after 10 steps, run(steps=2**63 - 1), step(-1), step(2**64) raise
+    ValueError with nothing done; a large count that fits is accepted and steps.
+
+    test_python_hostile.py MODULE_DIR SCRATCH_DIR [ROW]
+"""
+import os
+import pathlib
+import subprocess
+import sys
+import threading
+
+MODULE_DIR, SCRATCH = sys.argv[1], pathlib.Path(sys.argv[2])
+
+# A disc at rest far from the one wall: nothing acts on it.
+REST = {
+    "scene": {"name": "rest", "density": 1000.0, "dt": 1e-5, "steps": 20000, "output_interval": 1000},
+    "wall": [{"name": "bottom", "point": [0.0, 0.0], "normal": [0.0, 1.0]}],
+    "grain": [{"elements": [[0.05, 0.2, 0.02]]}],
+    "engine": [{"type": "verlet_collider"}, {"type": "linear_spring", "kn": 1e6, "ks": 1e6, "mu": 0.3},
+               {"type": "leapfrog"}],
+}
+# Two clumps and a disc that fall into a wall corner and bounce (tests/python/test_python_api.py).
+BOX = {
+    "scene": {"name": "box", "density": 1000.0, "dt": 1e-5, "steps": 20000, "output_interval": 1000},
+    "wall": [{"name": "bottom", "point": [0.0, 0.0], "normal": [0.0, 1.0]},
+             {"name": "left", "point": [0.0, 0.0], "normal": [1.0, 0.0]}],
+    "grain": [{"elements": [[0.02, 0.03, 0.015], [0.038, 0.03, 0.015]], "velocity": [0.2, 0.0]},
+              {"elements": [[0.08, 0.02, 0.015], [0.095, 0.02, 0.015], [0.0875, 0.033, 0.015]]},
+              {"elements": [[0.05, 0.08, 0.02]], "spin": 3.0}],
+    "engine": [{"type": "verlet_collider"}, {"type": "linear_spring", "kn": 1e6, "ks": 1e6, "mu": 0.3},
+               {"type": "gravity", "acceleration": [0.0, -9.81]}, {"type": "leapfrog"}],
+}
+
+
+def blow_up_scene():
+    """The row of tests/python/test_module_guards.py: ten pre-compressed discs between walls at
+    1.5 x the critical timestep; it blows up within 20000 steps."""
+    import math
+    r, n = 0.01, 10
+    ov = 1e-3 * r
+    pitch, right = 2 * r - ov, 2 * r * n - ov * (n + 1)
+    grains = [{"elements": [[r - ov + i * pitch, 0.0, r]]} for i in range(n)]
+    grains[n // 2]["velocity"] = [0.002, 0.0]
+    safety = 1.5 / math.sqrt(2 * (1 + math.cos(math.pi / (n + 1))) / 4)
+    return {"scene": {"name": "row", "density": 1000.0, "steps": 20000, "output_interval": 1000000,
+                      "allow_initial_overlap": True, "allow_unstable_dt": True, "snapshots": False},
+            "wall": [{"name": "left", "point": [0.0, 0.0], "normal": [1.0, 0.0]},
+                     {"name": "right", "point": [right, 0.0], "normal": [-1.0, 0.0]}],
+            "grain": grains,
+            "engine": [{"type": "verlet_collider"}, {"type": "linear_spring", "kn": 1e6, "ks": 1e5, "mu": 0.0},
+                       {"type": "leapfrog"}, {"type": "critical_timestep", "safety": safety, "interval": 1}]}
+
+
+def expect_raise(fn, kind, *words):
+    """fn() must raise `kind` with every word in its message; returns the exception."""
+    try:
+        fn()
+    except kind as e:
+        missing = [w for w in words if w not in str(e)]
+        assert not missing, "%s raised without %s: %s" % (kind.__name__, missing, e)
+        return e
+    except Exception as e:  # noqa: BLE001 -- the wrong kind is the failure being reported
+        raise AssertionError("raised %s instead of %s: %s" % (type(e).__name__, kind.__name__, e))
+    raise AssertionError("did not raise %s" % kind.__name__)
+
+
+def row_dict_cycle(clump2d):
+    d = {k: dict(v) if isinstance(v, dict) else v for k, v in REST.items()}
+    d["scene"]["me"] = d
+    e = expect_raise(lambda: clump2d.read_scene(d), clump2d.InputError, "cycle")
+    assert e.key == "scene.me", e.key
+    expect_raise(lambda: clump2d.Simulation(d), clump2d.InputError, "cycle")
+    return e
+
+
+def row_list_cycle(clump2d):
+    elements = [[0.05, 0.2, 0.02]]
+    elements.append(elements)
+    d = dict(REST, grain=[{"elements": elements}])
+    e = expect_raise(lambda: clump2d.scene_toml(d), clump2d.InputError, "cycle")
+    assert e.key == "grain[0].elements[1]", e.key
+    return e
+
+
+def nested(kind, depth):
+    v = 1.0
+    for _ in range(depth):
+        v = {"a": v} if kind is dict else [v]
+    return v
+
+
+def row_dict_deep(clump2d):
+    d = dict(REST, scene=dict(REST["scene"], deep=nested(dict, 100000)))
+    e = expect_raise(lambda: clump2d.read_scene(d), clump2d.InputError, "nested deeper than 64")
+    assert e.key.startswith("scene.deep.a.a"), e.key[:40]
+    # Within the limit the value reaches the reader, which names the key it does not know.
+    ok = dict(REST, scene=dict(REST["scene"], deep=nested(dict, 50)))
+    expect_raise(lambda: clump2d.read_scene(ok), clump2d.InputError, "deep")
+    return e
+
+
+def row_list_deep(clump2d):
+    d = dict(REST, grain=[{"elements": nested(list, 100000)}])
+    return expect_raise(lambda: clump2d.read_scene(d), clump2d.InputError, "nested deeper than 64")
+
+
+def row_int_beyond_int64(clump2d):
+    for value in (2**64, -2**63 - 1):
+        d = dict(REST, scene=dict(REST["scene"], steps=value))
+        e = expect_raise(lambda: clump2d.read_scene(d), clump2d.InputError, str(value), "64-bit")
+        assert e.key == "scene.steps", e.key
+    # The largest integer a scene holds still reaches the reader, which judges it by the key's bounds.
+    d = dict(REST, scene=dict(REST["scene"], steps=2**63 - 1))
+    inside = expect_raise(lambda: clump2d.read_scene(d), clump2d.InputError, "out of bounds")
+    assert "64-bit" not in str(inside), inside
+    return e
+
+
+def row_threads_hammer(clump2d):
+    sim = clump2d.Simulation(BOX)
+    views = sim.grains
+    chunk, calls, main_calls = 50, 300, 0
+    done = threading.Event()
+    seen, errors = [], []
+
+    def hammer():
+        try:
+            while not done.is_set():
+                st = sim.state()
+                seen.append(st["step"])
+                s = sim.summary()
+                assert s["valid"] and s["steps"] % chunk == 0, s["steps"]
+                sim.observe()
+                sim.contacts()
+                sim.walls()
+                assert sim.steps_done % chunk == 0 and sim.stage == "run" and sim.stop_reason == ""
+                float(views["x"].sum() + views["vy"].sum())  # a view read mid-step: any value, no crash
+        except Exception as e:  # noqa: BLE001 -- reported by the main thread
+            errors.append(repr(e))
+
+    def stepper():
+        try:
+            for _ in range(calls // 3):
+                sim.step(chunk)
+        except Exception as e:  # noqa: BLE001
+            errors.append(repr(e))
+
+    threads = [threading.Thread(target=hammer), threading.Thread(target=stepper)]
+    for t in threads:
+        t.start()
+    for _ in range(calls):
+        sim.step(chunk)
+        main_calls += 1
+    threads[1].join()
+    done.set()
+    threads[0].join()
+    assert not errors, errors
+    torn = [s for s in seen if s % chunk]
+    assert not torn, "state() saw the scene mid-step at steps %s" % torn[:5]
+    expected = (main_calls + calls // 3) * chunk
+    assert sim.steps_done == expected, (sim.steps_done, expected)
+    assert len(seen) >= 10, "the second thread got in %d times only" % len(seen)
+    return "%d step() calls in two threads, %d state() calls in a third, all between steps" % (
+        main_calls + calls // 3, len(seen))
+
+
+def row_failed_simulation(clump2d):
+    sim = clump2d.Simulation(blow_up_scene())
+    failure = expect_raise(lambda: sim.step(20000), clump2d.NumericalError, "numerical blow-up")
+    s = sim.summary()
+    assert s["valid"] is False and s["invalid_reasons"][0] == str(failure), s["invalid_reasons"]
+    assert s["stop_reason"] == "numerical failure" and s["failure"] == str(failure), s["stop_reason"]
+    steps = sim.steps_done
+    expect_raise(lambda: sim.step(1), clump2d.NumericalError, "failed earlier", "numerical blow-up at step %d" % steps)
+    expect_raise(lambda: sim.run(steps=10), clump2d.NumericalError, "failed earlier")
+    target = SCRATCH / "failed.state"
+    target.unlink(missing_ok=True)
+    expect_raise(lambda: sim.save_state(str(target)), clump2d.NumericalError, "failed earlier")
+    assert not target.exists(), "save_state wrote the failed state"
+    assert sim.steps_done == steps
+    return "summary invalid (%s); step, run, save_state refused" % s["invalid_reasons"][0][:60]
+
+
+def row_view_write_work(clump2d):
+    sim = clump2d.Simulation(REST)
+    sim.step(10)
+    g = sim.grains
+    g["vx"][0] = 0.1  # m/s into a scene at rest
+    sim.step(10)     # raised "numerical blow-up ... the timestep is too large" before the work was booked
+    e = sim.summary()["energy"]
+    work = 0.5 * g["mass"][0] * 0.1**2
+    assert abs(e["user_work"] - work) <= 1e-15 * work, (e["user_work"], work)
+    assert abs(e["energy_error"]) < 1e-12, e["energy_error"]
+    row = sim.observe()
+    assert row["user_work"] == e["user_work"] and abs(row["energy_error"]) < 1e-12, row["energy_error"]
+
+    # A loaded, moving scene: a callback slows and spins the grains every 500 steps while they
+    # bounce in the corner; the ledger must balance as tightly as it does without the writes.
+    def run_box(write):
+        sim = clump2d.Simulation(BOX)
+        if write:
+            def edit(s):
+                v = s.grains
+                v["vx"][:] *= 0.5
+                v["omega"][2] += 1.0
+            sim.add_callback(edit, every=500)
+        r = sim.run(steps=15000, interval=100)
+        return sim, max(abs(x) for x in r["energy_error"]), r
+    _, plain, _ = run_box(False)
+    sim, edited, r = run_box(True)
+    assert r["user_work"][-1] != 0.0
+    assert edited < max(10 * plain, 1e-4), (edited, plain)
+    # Saved and resumed with the engines: the work is in the file's initial energy, still balanced.
+    path = SCRATCH / "edited.state"
+    sim.save_state(str(path))
+    resumed = clump2d.Simulation(BOX, state=str(path), state_with_engines=True)
+    resumed.step(1000)
+    after = resumed.summary()["energy"]["energy_error"]
+    assert abs(after) < max(10 * plain, 1e-4), after
+    return "0.1 m/s books %.6g J/m (0.5 m v^2 %.6g); box with edits: |energy_error| <= %.2g (without: %.2g), " \
+           "resumed %.2g" % (e["user_work"], work, edited, plain, abs(after))
+
+
+def row_step_counts(clump2d):
+    sim = clump2d.Simulation(REST)
+    sim.step(10)
+    expect_raise(lambda: sim.step(2**63 - 1), ValueError, "64-bit step counter", "9223372036854775797")
+    expect_raise(lambda: sim.run(steps=2**63 - 1), ValueError, "64-bit step counter")
+    expect_raise(lambda: sim.step(-1), ValueError, ">= 0")
+    expect_raise(lambda: sim.run(steps=-2), ValueError, "-1 for the scene's step limit")
+    expect_raise(lambda: sim.step(2**64), ValueError, "does not fit")
+    expect_raise(lambda: sim.run(steps=10, interval=-5), ValueError, "interval")
+    assert sim.steps_done == 10, sim.steps_done
+
+    class Enough(Exception):
+        pass
+
+    def stop(s):
+        if s.steps_done >= 30:
+            raise Enough()
+    sim.add_callback(stop, every=10)
+    expect_raise(lambda: sim.step(2**63 - 1 - 10), Enough)  # fits exactly: accepted, and it steps
+    assert sim.steps_done == 30, sim.steps_done
+    huge = sim.add_callback(lambda s: None, every=2**62)  # a period that large does not overflow
+    sim.remove_callback(huge)
+    return "refused with nothing done; 2**63 - 11 steps accepted"
+
+
+ROWS = {name[4:]: fn for name, fn in sorted(globals().items()) if name.startswith("row_")}
+
+
+def main():
+    if len(sys.argv) > 3:  # one row, in this interpreter
+        sys.path.insert(0, MODULE_DIR)
+        import clump2d
+        detail = ROWS[sys.argv[3]](clump2d)
+        print("row ok:", str(detail)[:300])
+        return 0
+    SCRATCH.mkdir(parents=True, exist_ok=True)
+    failures = []
+    for name in ROWS:
+        p = subprocess.run([sys.executable, __file__, MODULE_DIR, str(SCRATCH), name], capture_output=True,
+                           text=True, timeout=120, env=dict(os.environ, PYTHONFAULTHANDLER="1"))
+        ok = p.returncode == 0
+        lines = (p.stdout + p.stderr).strip().splitlines()
+        why = lines[-1] if lines else ""
+        if p.returncode < 0:
+            why = "crashed the interpreter (signal %d): %s" % (-p.returncode, why)
+        print("%-20s %s %s" % (name, "ok" if ok else "FAILED", why[:400]))
+        if not ok:
+            failures.append(name)
+    print("python_hostile: %s" % ("FAILED: " + ", ".join(failures) if failures else "ok"))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -135,7 +135,7 @@ def row_int_beyond_int64(clump2d):
 def row_threads_hammer(clump2d):
     sim = clump2d.Simulation(BOX)
     views = sim.grains
-    chunk, calls, main_calls = 50, 300, 0
+    chunk, calls, main_calls = 1000, 240, 0  # chunks long enough for the other threads to call in mid-step
     done = threading.Event()
     seen, errors = [], []
 
@@ -164,15 +164,18 @@ def row_threads_hammer(clump2d):
     threads = [threading.Thread(target=hammer), threading.Thread(target=stepper)]
     for t in threads:
         t.start()
-    for _ in range(calls):
-        sim.step(chunk)
-        main_calls += 1
+    try:
+        for _ in range(calls):
+            sim.step(chunk)
+            main_calls += 1
+    except Exception as e:  # noqa: BLE001
+        errors.append(repr(e))
     threads[1].join()
     done.set()
     threads[0].join()
-    assert not errors, errors
     torn = [s for s in seen if s % chunk]
-    assert not torn, "state() saw the scene mid-step at steps %s" % torn[:5]
+    assert not errors and not torn, "errors in the threads: %s; state() saw the scene mid-step at steps %s" % (
+        errors[:3], torn[:5])
     expected = (main_calls + calls // 3) * chunk
     assert sim.steps_done == expected, (sim.steps_done, expected)
     assert len(seen) >= 10, "the second thread got in %d times only" % len(seen)
@@ -184,7 +187,8 @@ def row_failed_simulation(clump2d):
     sim = clump2d.Simulation(blow_up_scene())
     failure = expect_raise(lambda: sim.step(20000), clump2d.NumericalError, "numerical blow-up")
     s = sim.summary()
-    assert s["valid"] is False and s["invalid_reasons"][0] == str(failure), s["invalid_reasons"]
+    assert s["valid"] is False and s["invalid_reasons"][:1] == [str(failure)], \
+        "summary() after a NumericalError: valid %s, invalid_reasons %s" % (s["valid"], s["invalid_reasons"])
     assert s["stop_reason"] == "numerical failure" and s["failure"] == str(failure), s["stop_reason"]
     steps = sim.steps_done
     expect_raise(lambda: sim.step(1), clump2d.NumericalError, "failed earlier", "numerical blow-up at step %d" % steps)
@@ -225,14 +229,14 @@ def row_view_write_work(clump2d):
     _, plain, _ = run_box(False)
     sim, edited, r = run_box(True)
     assert r["user_work"][-1] != 0.0
-    assert edited < max(10 * plain, 1e-4), (edited, plain)
+    assert edited < max(10 * plain, 1e-4), "|energy_error| %.3g with the edits, %.3g without" % (edited, plain)
     # Saved and resumed with the engines: the work is in the file's initial energy, still balanced.
     path = SCRATCH / "edited.state"
     sim.save_state(str(path))
     resumed = clump2d.Simulation(BOX, state=str(path), state_with_engines=True)
     resumed.step(1000)
     after = resumed.summary()["energy"]["energy_error"]
-    assert abs(after) < max(10 * plain, 1e-4), after
+    assert abs(after) < max(10 * plain, 1e-4), "energy_error %.3g after resuming the saved state" % after
     return "0.1 m/s books %.6g J/m (0.5 m v^2 %.6g); box with edits: |energy_error| <= %.2g (without: %.2g), " \
            "resumed %.2g" % (e["user_work"], work, edited, plain, abs(after))
 

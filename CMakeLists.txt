@@ -149,6 +149,18 @@ if(CLUMP2D_BUILD_TESTS)
   # One executable per tests/test_<thing>.cpp. The label comes from the file name prefix so that
   # cross-engine and stability suites can be run alone: `ctest -L yade`, `-L liggghts`, `-L stability`.
   file(GLOB CLUMP2D_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+  # Every test that imports the Python module (the cross-engine drivers through
+  # validation/clump2d_module.py, the Python tests) is told where this build put it, so that any
+  # build directory works (one outside the source tree, or beside another build*/ whose module the
+  # drivers' fallback search would pick). Script tests add ${CLUMP2D_PYTHON_ENV} to ENVIRONMENT;
+  # the gtest executables get it as an ENVIRONMENT_MODIFICATION (gtest_discover_tests' PROPERTIES
+  # is one flat list of names and values, so ENVIRONMENT cannot take a second entry there).
+  set(CLUMP2D_PYTHON_ENV "")
+  set(CLUMP2D_GTEST_PYTHON_ENV "")
+  if(TARGET clump2d_py)
+    set(CLUMP2D_PYTHON_ENV "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+    set(CLUMP2D_GTEST_PYTHON_ENV ENVIRONMENT_MODIFICATION "CLUMP2D_PYTHON=set:${CMAKE_BINARY_DIR}/python")
+  endif()
   foreach(src ${CLUMP2D_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     set(label unit)
@@ -163,7 +175,8 @@ if(CLUMP2D_BUILD_TESTS)
                                                CLUMP2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     # Passive OpenMP waiting: ctest runs tests side by side, and spinning threads of a threaded test
     # would starve the others (results do not depend on it, only the time).
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE ${CLUMP2D_GTEST_PYTHON_ENV}
+                         DISCOVERY_TIMEOUT 60)
   endforeach()
   # Script-driven tests (CLI end to end, cross-engine drivers) register themselves here.
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/scripts.cmake)

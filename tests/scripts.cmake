@@ -23,7 +23,7 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
              COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_particles.py --tol 1e-4
                      --out ${CMAKE_BINARY_DIR}/yade_particles ${CMAKE_SOURCE_DIR}/validation/yade/cases/${case}.toml)
     set_tests_properties(yade_particle_${case} PROPERTIES LABELS yade TIMEOUT 300
-                         ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+                         ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
   endforeach()
 endif()
 
@@ -38,11 +38,12 @@ endif()
 # stress: native sd of the peak 0.0007 (replicas separate from 3.4 %, the peak is at 4.0 %),
 # LIGGGHTS - mean -0.0004 (limit 0.021), servo error mean 0.5 %, window 10 %; mu = 0.3 - mean
 # -0.116; numbers in validation/README.md (LIGGGHTS, assembly level). ~4-5 min on 2 loaded cores.
-if(EXISTS /usr/bin/liggghts)
+if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_assembly_biaxial
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/assembly_check.py
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly --jobs 2)
-  set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 900 PROCESSORS 2)
+  set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 900 PROCESSORS 2
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
 endif()
 
 # Biaxial protocol: the default case parses and lists the protocol; its help prints the keys.
@@ -73,7 +74,7 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_assembly.py
                    --clump2d $<TARGET_FILE:clump2d> --out ${CMAKE_BINARY_DIR}/yade_assembly)
   set_tests_properties(yade_assembly_shear PROPERTIES LABELS yade TIMEOUT 400
-                       ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
 endif()
 
 # What the cross-engine routes refuse and the split they offer (validation/route_checks.py, issue
@@ -87,13 +88,13 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/route_checks.py --engine yade
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/yade_route_checks)
   set_tests_properties(yade_route_checks PROPERTIES LABELS yade TIMEOUT 300
-                       ENVIRONMENT "CLUMP2D_PYTHON=$<TARGET_FILE_DIR:clump2d_py>")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
 endif()
-if(EXISTS /usr/bin/liggghts)
+if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_route_checks
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/route_checks.py --engine liggghts
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_route_checks)
-  set_tests_properties(liggghts_route_checks PROPERTIES LABELS liggghts TIMEOUT 300)
+  set_tests_properties(liggghts_route_checks PROPERTIES LABELS liggghts TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
 endif()
 
 # The paper campaign (validation/campaign) end to end in its tiny configuration: 40 grains, 2 %
@@ -111,11 +112,12 @@ endif()
 # LIGGGHTS cross-check, setup (b) (validation/liggghts/wallbox_check.py): 60 clumps in a wall box,
 # native walls boundary vs LIGGGHTS quasi-2-D fix multisphere with mesh walls from the same state;
 # asserts that it runs and holds the wall stress, records the differences. About 2 min.
-if(EXISTS /usr/bin/liggghts)
+if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_wallbox_multisphere
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/wallbox_check.py
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_wallbox)
-  set_tests_properties(liggghts_wallbox_multisphere PROPERTIES LABELS liggghts TIMEOUT 400)
+  set_tests_properties(liggghts_wallbox_multisphere PROPERTIES LABELS liggghts TIMEOUT 400
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
 endif()
 
 # Fuzz smoke test (fuzz/fuzz_scene_reader.cpp), only in a clang build configured with
@@ -204,11 +206,11 @@ if(TARGET clump2d_py)
   add_test(NAME python_api
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_api.py
                    $<TARGET_FILE_DIR:clump2d_py> $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/python_api)
-  set_tests_properties(python_api PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}"
+  set_tests_properties(python_api PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
                        PASS_REGULAR_EXPRESSION "python_api: ok")
   add_test(NAME python_docs_example
            COMMAND bash -c "cd ${CMAKE_BINARY_DIR} && rm -rf python_example && mkdir python_example && cd python_example && PYTHONPATH=$<TARGET_FILE_DIR:clump2d_py> /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/docs/examples/python_biaxial.py && test -s biaxial_python.png && echo python_docs_example: ok")
-  set_tests_properties(python_docs_example PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}"
+  set_tests_properties(python_docs_example PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
                        PASS_REGULAR_EXPRESSION "python_docs_example: ok")
 endif()
 
@@ -227,7 +229,8 @@ if(TARGET clump2d_py)
   add_test(NAME python_module_guards
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_module_guards.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_module_guards)
-  set_tests_properties(python_module_guards PROPERTIES LABELS stability PASS_REGULAR_EXPRESSION "python_module_guards: ok")
+  set_tests_properties(python_module_guards PROPERTIES LABELS stability ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_module_guards: ok")
   # The module's hostile corpus (issue 30; tests/python/test_python_hostile.py, one interpreter per
   # row so that a crash is that row's failure): cyclic and 1e5-deep dicts and lists, integers past
   # int64, a second thread calling in while step() runs, a failed Simulation, velocity writes
@@ -235,14 +238,16 @@ if(TARGET clump2d_py)
   add_test(NAME python_hostile
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_hostile.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_hostile)
-  set_tests_properties(python_hostile PROPERTIES LABELS stability TIMEOUT 300 PASS_REGULAR_EXPRESSION "python_hostile: ok")
+  set_tests_properties(python_hostile PROPERTIES LABELS stability TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_hostile: ok")
   # The result schema the YADE and LIGGGHTS drivers take from the module (run/result_schema.cpp):
   # columns, units and shear metrics equal to the native runner's (tests/python/test_result_schema.py).
   add_test(NAME python_result_schema
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_result_schema.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_result_schema)
   set_tests_properties(python_result_schema PROPERTIES LABELS cli TIMEOUT 300
-                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR}" PASS_REGULAR_EXPRESSION "python_result_schema: ok")
+                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_result_schema: ok")
 endif()
 
 # The progress display (issue 18, part 4): stage changes with their reasons, and the stage's

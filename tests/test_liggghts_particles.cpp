@@ -66,8 +66,10 @@ Trajectory read_grains_csv(const fs::path& path) {
 
 Trajectory run_liggghts(const std::string& case_name) {
   const fs::path scene = kSource / "validation/liggghts/cases" / (case_name + ".toml");
-  const fs::path out = fs::temp_directory_path() / ("clump2d_test_liggghts_" + case_name);
+  // In this build's directory: two builds running the suite at once do not share a scratch path.
+  const fs::path out = fs::path(CLUMP2D_BINARY_DIR) / "liggghts_particles" / case_name;
   fs::remove_all(out);
+  fs::create_directories(out.parent_path());
   const std::string cmd = "/usr/bin/python3.11 " + (kSource / "validation/liggghts/run_case.py").string() + " " +
                           scene.string() + " --out " + out.string() + " --clump2d " + kBinary.string() + " > " +
                           (out.string() + ".log") + " 2>&1";

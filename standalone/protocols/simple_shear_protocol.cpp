@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -10,6 +11,7 @@
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
 #include "protocols/biaxial_measure.hpp"
+#include "protocols/biaxial_protocol.hpp"
 
 namespace clump2d {
 
@@ -18,6 +20,7 @@ SimpleShearProtocol::SimpleShearProtocol(ParamValues p)
       sigma_n_(params_.number("sigma_n")),
       gamma_dot_(params_.number("shear_rate")),
       gamma_end_(params_.number("shear_strain")),
+      tolerance_(params_.number("normal_stress_tolerance")),
       record_interval_(params_.integer("record_interval")),
       flip_(params_.boolean("flip")) {
   ServoSettings s;
@@ -33,6 +36,9 @@ std::vector<ParamSpec> SimpleShearProtocol::param_specs() {
       positive("servo_max_rate", "1/s", 1.0, "largest normal strain rate the servo may impose"),
       integer("record_interval", 1000, 1, 1e12, "steps between rows of the protocol's own curve (summary.json)"),
       boolean("flip", true, "replace h2 by h2 - h1 when the cell leans by more than half its width (long strains)"),
+      number("normal_stress_tolerance", "-", kLateralStressTolerance, 0.0, 10.0,
+             "largest mean |sigma_yy/sigma_n - 1| over the run's steps of a valid result (the biaxial lateral "
+             "stress's criterion); above it the run is invalid (exit 4): sigma_n was not held"),
   };
 }
 
@@ -74,6 +80,14 @@ void SimpleShearProtocol::step(Scene& scene) {
   // Compression positive: the Love sigma_xy of a cell sheared at gamma_dot > 0 is negative; the
   // mobilised ratio is -sigma_xy / sigma_yy.
   last_ratio_ = s.yy != 0.0 ? -s.xy / s.yy : 0.0;
+  // The servo's error on the stress it holds, from the state each step's forces leave (the first
+  // step's stress is the starting state's, not the servo's doing).
+  if (steps_ > 0) {
+    const double err = std::fabs(s.yy / sigma_n_ - 1.0);
+    err_max_ = std::max(err_max_, err);
+    err_sum_ += err;
+    ++err_n_;
+  }
   if (steps_ % record_interval_ == 0) {
     curve_gamma_.push_back(gamma_);
     curve_ratio_.push_back(last_ratio_);
@@ -104,6 +118,9 @@ void SimpleShearProtocol::save_state(StateWriter& w) const {
   w.f64s(curve_gamma_);
   w.f64s(curve_ratio_);
   w.f64s(curve_eps_v_);
+  w.f64(err_max_);
+  w.f64(err_sum_);
+  w.i64(err_n_);
 }
 
 void SimpleShearProtocol::load_state(StateReader& r) {
@@ -115,12 +132,32 @@ void SimpleShearProtocol::load_state(StateReader& r) {
   curve_gamma_ = r.f64s();
   curve_ratio_ = r.f64s();
   curve_eps_v_ = r.f64s();
+  // They decide validity: a NaN sum would pass the tolerance test.
+  err_max_ = r.finite_f64("simple_shear_protocol.normal_stress_error_max");
+  err_sum_ = r.finite_f64("simple_shear_protocol.normal_stress_error_sum");
+  err_n_ = r.i64_in(0, std::numeric_limits<std::int64_t>::max(), "simple_shear_protocol.normal_stress_error_count");
+}
+
+double SimpleShearProtocol::normal_stress_error_mean() const {
+  return err_n_ > 0 ? err_sum_ / static_cast<double>(err_n_) : 0.0;
 }
 
 std::vector<std::string> SimpleShearProtocol::invalid_reasons() const {
-  if (gamma_ >= gamma_end_) return {};
-  return {"simple_shear_protocol: the run ended at gamma = " + std::to_string(gamma_) + " before shear_strain = " +
-          std::to_string(gamma_end_)};
+  std::vector<std::string> out;
+  if (gamma_ < gamma_end_)
+    out.push_back("simple_shear_protocol: the run ended at gamma = " + std::to_string(gamma_) + " before shear_strain = " +
+                  std::to_string(gamma_end_));
+  const double mean = normal_stress_error_mean();
+  if (err_n_ > 0 && !(mean <= tolerance_)) {
+    char buf[360];
+    std::snprintf(buf, sizeof buf,
+                  "simple_shear_protocol did not hold the normal stress: mean |sigma_yy/sigma_n - 1| = %.1f %% (max %.0f %%, "
+                  "sigma_yy at the end %.4g Pa against sigma_n = %.4g Pa) above normal_stress_tolerance = %.1f %%: "
+                  "not a constant-sigma_n test (raise servo_max_rate, or lower shear_rate)",
+                  100.0 * mean, 100.0 * err_max_, last_sigma_yy_, sigma_n_, 100.0 * tolerance_);
+    out.push_back(buf);
+  }
+  return out;
 }
 
 std::string SimpleShearProtocol::summary_json() const {
@@ -136,6 +173,9 @@ std::string SimpleShearProtocol::summary_json() const {
     c["eps_v_final"] = curve_eps_v_.back();
   }
   c["sigma_yy_final_Pa"] = last_sigma_yy_;
+  c["normal_stress_mean_rel_error"] = normal_stress_error_mean();
+  c["normal_stress_max_rel_error"] = err_max_;
+  c["normal_stress_tolerance"] = tolerance_;
   c["gamma"] = curve_gamma_;
   c["tau_over_sigma_n"] = curve_ratio_;
   c["eps_v"] = curve_eps_v_;

@@ -11,7 +11,10 @@
 // (the mobilised stress ratio; compression positive, so positive for gamma_dot > 0) and eps_v = (A - A_0)/A_0 (dilation
 // positive) is kept, and summary.json gets them as "simple_shear": {gamma, tau_over_sigma_n,
 // eps_v} arrays, with the peak and the final values and the number of flips. The run stops at
-// gamma = shear_strain. YADE: PeriTriaxController has no shear; Peri3dController(goal on xy);
+// gamma = shear_strain. A simple shear is a constant-sigma_n test only while sigma_n is held: the
+// criterion is the biaxial lateral stress's (biaxial_protocol.hpp), the mean over the run's steps of
+// |sigma_yy/sigma_n - 1| against `normal_stress_tolerance` (default kLateralStressTolerance); above
+// it the run is invalid (a servo too slow for the dilation lets sigma_yy run away). YADE: PeriTriaxController has no shear; Peri3dController(goal on xy);
 // LIGGGHTS: fix deform xy erate with remap v, and its box flip.
 #pragma once
 
@@ -38,12 +41,13 @@ class SimpleShearProtocol final : public Engine {
 
   double gamma() const { return gamma_; }
   int flips() const { return flips_; }
+  double normal_stress_error_mean() const;  // mean |sigma_yy/sigma_n - 1| so far, -
 
  private:
   // Replaces h2 by h2 - h1 while h2 leans by more than half of h1 (either way); true if it did.
   bool flip_cell(Scene& scene);
 
-  double sigma_n_, gamma_dot_, gamma_end_;
+  double sigma_n_, gamma_dot_, gamma_end_, tolerance_;
   long long record_interval_;
   bool flip_;
   StressServo servo_;
@@ -51,6 +55,9 @@ class SimpleShearProtocol final : public Engine {
   int flips_ = 0;
   long long steps_ = 0;
   double last_ratio_ = 0.0, last_sigma_yy_ = 0.0;
+  // |sigma_yy/sigma_n - 1| over the steps (-): the largest, the sum and the count of the mean.
+  double err_max_ = 0.0, err_sum_ = 0.0;
+  long long err_n_ = 0;
   std::vector<double> curve_gamma_, curve_ratio_, curve_eps_v_;
 };
 

@@ -226,7 +226,7 @@ void check_engine_list(const Scene& s, const std::string& file, bool dt_given) {
   }
   auto key = [](const Listed& e) { return "engine[" + std::to_string(e.index) + "].type"; };
   auto at = [](const Listed& e) { return e.type + " (engine[" + std::to_string(e.index) + "])"; };
-  const Listed *collider = nullptr, *law = nullptr, *integrator = nullptr, *timestepper = nullptr;
+  const Listed *collider = nullptr, *law = nullptr, *integrator = nullptr, *timestepper = nullptr, *protocol = nullptr;
   int integrators = 0;
   for (const Listed& e : list) {
     for (const Listed& f : list)
@@ -247,6 +247,19 @@ void check_engine_list(const Scene& s, const std::string& file, bool dt_given) {
       throw InputError(file, key(e), "contact_dashpot damps the contacts of a law listed before it; none is");
     if (e.category == "moment" && !law)
       throw InputError(file, key(e), at(e) + " adds moments at the contacts of a law listed before it; none is");
+    if (e.category == "moment" && timestepper)
+      throw InputError(file, key(e), at(e) + " is listed after " + at(*timestepper) + ", which sets dt at its setup before "
+                                         "the moment spring is known (its stiffness can set the stability limit); list it "
+                                         "before the timestep engine");
+    // Each protocol drives the cell (or the walls) and stops the run on its own strain: two would
+    // both set the velocity gradient, the last one listed winning, and each judge a test it did not run.
+    if (e.category == "controller") {
+      if (protocol)
+        throw InputError(file, key(e), "two protocols, " + at(*protocol) + " and " + at(e) + ", would both drive the "
+                                           "boundary (the one listed last overrides the other's strain rates every step) "
+                                           "and each judge the run by its own test; list one protocol per scene");
+      protocol = &e;
+    }
     if (e.category == "collider") collider = &e;
     if (e.category == "timestep") timestepper = &e;
     if (e.category == "integrator") {

@@ -52,6 +52,16 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
       if (gb >= 0) row[3 * gb + q] += k * jb[q] * l1;
     }
   };
+  // rolling_resistance's moment spring kr acts on the relative spin only: J = [-1 on theta_a, +1 on
+  // theta_b], scaled by 1/sqrt(I) of each clump, so the rotation rows get kr |J_q| (|J_a| + |J_b|)
+  // (omega^2 = 2 kr / I for two equal grains). Listed only with a moment spring (kr_factor > 0).
+  const double kr_factor = scene.stiffness.kr_factor;
+  auto add_moment_spring = [&](int ga, int gb, double kr) {
+    const double ja = scale(ga, 2), jb = scale(gb, 2);
+    row[3 * ga + 2] += kr * ja * (ja + jb);
+    if (gb >= 0) row[3 * gb + 2] += kr * jb * (ja + jb);
+  };
+  const auto& el = scene.elements;
   for (const ElementPair& p : scene.pairs) {
     if (!p.touching) continue;
     Vec2 image;
@@ -59,6 +69,10 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
     const PairFrame f = pair_frame(scene, p, sep, image, norm(sep));
     add(f.grain_a, f.grain_b, f.arm_a, f.arm_b, f.n, kn);
     add(f.grain_a, f.grain_b, f.arm_a, f.arm_b, f.t, ks);
+    if (kr_factor > 0.0) {
+      const double reff = el.radius[p.a] * el.radius[p.b] / (el.radius[p.a] + el.radius[p.b]);
+      add_moment_spring(f.grain_a, f.grain_b, kr_factor * ks * reff * reff);
+    }
     ++count[f.grain_a];
     ++count[f.grain_b];
   }
@@ -67,12 +81,15 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
     const WallFrame f = wall_frame(scene, p, wall_gap(scene, p));
     add(f.grain, -1, f.arm, {}, f.n, kn);
     add(f.grain, -1, f.arm, {}, f.t, ks);
+    if (kr_factor > 0.0) {
+      const double r = el.radius[p.element];
+      add_moment_spring(f.grain, -1, kr_factor * ks * r * r);
+    }
     ++count[f.grain];
   }
   // Grains without contacts: each element gets `assume_contacts` normal and tangential contacts
   // with an identical grain, with every |J| entry at its bound (|d_x|, |d_y| <= 1,
   // |arm x d| <= |offset| + r) at once: a bound, not a configuration.
-  const auto& el = scene.elements;
   for (std::size_t i = 0; i < n && assume_contacts > 0.0; ++i) {
     if (count[i] > 0) continue;
     const int gi = static_cast<int>(i);
@@ -82,6 +99,12 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
       const double ja[3] = {scale(gi, 0), scale(gi, 1), arm * scale(gi, 2)};
       const double l1 = 2.0 * (ja[0] + ja[1] + ja[2]);
       for (int q = 0; q < 3; ++q) row[3 * i + q] += assume_contacts * (kn + ks) * ja[q] * l1;
+      // The moment spring with an identical element (R = r / 2) of an identical grain.
+      if (kr_factor > 0.0) {
+        const double kr = kr_factor * ks * 0.25 * el.radius[e] * el.radius[e];
+        const double s2 = scale(gi, 2);
+        row[3 * i + 2] += assume_contacts * kr * s2 * (2.0 * s2);
+      }
     }
   }
   double omega2 = 0.0;

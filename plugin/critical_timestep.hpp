@@ -9,8 +9,11 @@
 // lever arms of elements far from the centroid enter through |arm x d|, which is what makes
 // elongated clumps rotation-limited. Exact for one disc on a wall (kn/m) and two equal discs (2kn/m). Central differences are stable for
 // dt < 2 / omega_max, so dt_crit = 2 / sqrt(max row sum).
+// rolling_resistance's moment spring (kr = kr_factor ks R^2 on the relative spin, J = [-1 | +1] on
+// the two thetas) adds kr / sqrt(I_i) (1/sqrt(I_a) + 1/sqrt(I_b)) to each rotation row; at large
+// kr_factor it, not the contact springs, sets dt. Without a moment spring the rows are unchanged.
 // Before contacts exist, each element is assumed to carry `contacts_per_element` contacts in the
-// worst direction for every DOF.
+// worst direction for every DOF (with an identical element of an identical grain: R = r / 2).
 // YADE: GlobalStiffnessTimeStepper (which ignores clump lever arms); LIGGGHTS: none (fix check/timestep/gran warns only).
 #pragma once
 

@@ -1,5 +1,6 @@
 #include "plugin/rolling_resistance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -22,6 +23,8 @@ void RollingResistance::setup(Scene& scene) {
   ks_ = scene.stiffness.ks;
   if (!(ks_ > 0.0))
     throw std::invalid_argument("rolling_resistance needs a contact law listed before it (its tangential stiffness sets kr)");
+  // critical_timestep (listed after it: the reader checks) counts the moment spring on the rotation.
+  scene.stiffness.kr_factor = std::max(scene.stiffness.kr_factor, kr_factor_);
 }
 
 void RollingResistance::step(Scene& scene) {

@@ -203,6 +203,9 @@ struct EnergyLedger {
 struct StiffnessHint {
   double kn = 0.0;
   double ks = 0.0;
+  // rolling_resistance's moment spring, kr = kr_factor * ks * R^2 per contact (N m/m per rad),
+  // R = r_a r_b / (r_a + r_b) (a wall: R = r); 0 when no moment spring is listed.
+  double kr_factor = 0.0;
 };
 
 struct Scene {

@@ -20,6 +20,7 @@
 #include "core/parallel.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
+#include "run/energy_ledger_check.hpp"
 #include "run/run_guards.hpp"
 #include "run/result_schema.hpp"
 #include "run/progress.hpp"
@@ -339,6 +340,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     else if (frames.enabled()) frames.write(s, moved.displacements(s));
 
     const StepGuard guard(s);
+    EnergyLedgerCheck ledger(s);
     std::string blow_up;
     std::vector<std::string> snapshotted;
     while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
@@ -348,6 +350,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         record();
         break;
       }
+      ledger.observe(s);
       if (moved.due(s)) moved.sample(s);
       for (const auto& e : s.engines)
         if (const std::string tag = e->stage_end_tag(); !tag.empty()) {
@@ -389,6 +392,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
+    for (const std::string& r : ledger.invalid_reasons()) invalid.push_back(r);
     // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
     // test's, computed when its protocol asks for them, from the full-precision rows so that the
     // summary agrees with the series beside it. A run that failed numerically has none.

@@ -78,7 +78,12 @@ void run_decompose(const ShapesArgs& a, bool decompose) {
     metrics_columns(table, mo);
     ShapePanel panel{o.vertices, {}, f.stem().string()};
     if (decompose) {
-      Decomposition d = decompose_outline(o.vertices, a.decomposition);
+      Decomposition d;
+      try {
+        d = decompose_outline(o.vertices, a.decomposition);
+      } catch (const DecompositionCostError& e) {
+        throw InputError(f.string(), "--fidelity", e.what());
+      }
       const DecompositionReport& r = d.report;
       ShapeMetrics mc = measure_shape(clump_boundary_ring(d.circles, mo.equivalent_diameter));
       table << "," << a.decomposition.method << "," << a.decomposition.tolerance << "," << a.decomposition.min_radius

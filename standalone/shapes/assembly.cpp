@@ -38,7 +38,7 @@ class LibraryBases {
   LibraryBases(const Context& ctx, const Options& o) : ctx_(ctx), o_(o) {}
   const BaseShape& get(const std::string& shape) {
     auto it = bases_.find(shape);
-    if (it == bases_.end()) it = bases_.emplace(shape, make_library_base(ctx_, o_, shape, o_.series)).first;
+    if (it == bases_.end()) it = bases_.emplace(shape, make_library_base(ctx_, o_, shape, o_.series, budget_left_)).first;
     return it->second;
   }
 
@@ -46,6 +46,7 @@ class LibraryBases {
   const Context& ctx_;
   const Options& o_;
   std::map<std::string, BaseShape> bases_;
+  double budget_left_ = kAssemblyDecompositionWorkBudget;  // evaluations (decompose_cost.hpp)
 };
 
 std::vector<Placed> placed_of(const Assembly& a) {

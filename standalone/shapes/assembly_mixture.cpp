@@ -162,9 +162,23 @@ Mixture read_mixture(const Context& ctx, const toml::table& assembly, const Opti
     throw ctx.error("shape[*].fraction", "the fractions (by " + m.basis + ") sum to " + s.str() + " (" + terms +
                                              "), not 1 (within 1e-9)");
   }
-  // Decomposed only once every entry is known to be valid: an input error costs no decomposition.
-  for (MixtureEntry& e : m.entries)
-    if (!e.base.disc) decompose_base(e.base, e.ring);
+  // Decomposed only once every entry is known to be valid: an input error costs no decomposition,
+  // and a set of entries the assembly's budget cannot pay (decompose_cost.hpp) none either.
+  double estimate = 0.0;
+  for (const MixtureEntry& e : m.entries)
+    if (!e.base.disc) estimate += decomposition_estimate(e.ring, e.base.decomposition);
+  if (estimate > kAssemblyDecompositionWorkBudget)
+    throw ctx.error("shape", "decomposing the " + std::to_string(m.entries.size()) + " outlines needs an estimated " +
+                                 fmt(estimate) + " evaluations up front, above the assembly's budget of " +
+                                 fmt(kAssemblyDecompositionWorkBudget) + " (about 1.7 ns each; "
+                                 "standalone/shapes/decompose_cost.hpp): fewer entries, or a larger fidelity or min_radius");
+  double budget_left = kAssemblyDecompositionWorkBudget;
+  for (std::size_t k = 0; k < m.entries.size(); ++k) {
+    MixtureEntry& e = m.entries[k];
+    if (e.base.disc) continue;
+    const Context sub = ctx.within("shape[" + std::to_string(k) + "].");
+    decompose_base(e.base, e.ring, budget_left, sub, "fidelity", e.base.outline_file);
+  }
   return m;
 }
 

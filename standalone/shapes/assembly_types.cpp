@@ -10,7 +10,8 @@
 
 namespace clump2d {
 
-BaseShape make_library_base(const Context& ctx, const Options& o, const std::string& shape, const std::string& series) {
+BaseShape make_library_base(const Context& ctx, const Options& o, const std::string& shape, const std::string& series,
+                            double& budget_left) {
   BaseShape b;
   b.key = shape;
   b.type_prefix = shape + "_" + series;
@@ -26,7 +27,7 @@ BaseShape make_library_base(const Context& ctx, const Options& o, const std::str
   check_input_file(path, "outline file", kMaxOutlineBytes, ctx.file, "assembly.shapes");
   Outline outline = read_outline(path);
   b.outline_file = series == "disc" ? "" : (std::filesystem::path(o.shapes_dir_text) / name).string();
-  decompose_base(b, outline.vertices);
+  decompose_base(b, outline.vertices, budget_left, ctx, "fidelity", path.string());
   return b;
 }
 
@@ -44,7 +45,8 @@ void make_disc_base(BaseShape& b) {
   b.unit_area = disc_union_properties(b.circles).area;
 }
 
-void decompose_base(BaseShape& b, const std::vector<Point>& vertices_m) {
+void decompose_base(BaseShape& b, const std::vector<Point>& vertices_m, double& budget_left, const Context& ctx,
+                    const std::string& key, const std::string& file) {
   double area = signed_area(vertices_m);
   b.deq = equivalent_diameter(area);
   Point c = centroid(vertices_m);
@@ -53,7 +55,21 @@ void decompose_base(BaseShape& b, const std::vector<Point>& vertices_m) {
     make_disc_base(b);
     return;
   }
-  Decomposition d = decompose_outline(unit, b.decomposition);
+  DecompositionOptions opt = b.decomposition;
+  const bool assembly_limit = budget_left < opt.work_budget;
+  opt.work_budget = std::max(0.0, std::min(opt.work_budget, budget_left));
+  Decomposition d;
+  try {
+    d = decompose_outline(unit, opt);
+  } catch (const DecompositionCostError& e) {
+    std::ostringstream why;
+    why << "'" << file << "': " << e.what();
+    if (assembly_limit)
+      why << " (what is left of the assembly's budget of " << kAssemblyDecompositionWorkBudget
+          << " evaluations for all its outlines; fewer or cheaper entries)";
+    throw ctx.error(key, why.str());
+  }
+  budget_left -= d.report.work;
   UnionProperties props = disc_union_properties(d.circles);
   for (Circle& ci : d.circles) {
     ci.x -= props.centroid_x;

@@ -31,11 +31,16 @@ struct BaseShape {
 };
 
 // The library shape's outline <shapes_dir>/<shape>_<series>.csv (the "high" file for series disc).
-BaseShape make_library_base(const Context& ctx, const Options& o, const std::string& shape, const std::string& series);
+// budget_left (evaluations, decompose_cost.hpp): what the assembly's decompositions may still spend.
+BaseShape make_library_base(const Context& ctx, const Options& o, const std::string& shape, const std::string& series,
+                            double& budget_left);
 
 // Fills b from an outline in metres: deq, the normalised outline, and b.circles (one circle of
-// diameter 1 when b.disc, else decompose_outline with b.decomposition).
-void decompose_base(BaseShape& b, const std::vector<Point>& vertices_m);
+// diameter 1 when b.disc, else decompose_outline with b.decomposition, within the smaller of its
+// work budget and budget_left, which it then lowers by the work spent). A decomposition beyond its
+// budget is the InputError of ctx's key `key` (the entry's fidelity), naming `file`.
+void decompose_base(BaseShape& b, const std::vector<Point>& vertices_m, double& budget_left, const Context& ctx,
+                    const std::string& key, const std::string& file);
 
 // A disc without an outline (a [[assembly.shape]] disc = true): no native size.
 void make_disc_base(BaseShape& b);

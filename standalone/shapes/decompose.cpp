@@ -12,71 +12,11 @@
 
 namespace clump2d {
 
-std::vector<Point> sample_union_boundary(const std::vector<Circle>& circles, double spacing) {
-  std::vector<Point> out;
-  for (std::size_t i = 0; i < circles.size(); ++i) {
-    const Circle& c = circles[i];
-    int m = std::max(16, static_cast<int>(std::ceil(2 * std::numbers::pi * c.r / spacing)));
-    for (int k = 0; k < m; ++k) {
-      double a = 2 * std::numbers::pi * k / m;
-      Point p{c.x + c.r * std::cos(a), c.y + c.r * std::sin(a)};
-      bool inside = false;
-      for (std::size_t j = 0; j < circles.size() && !inside; ++j) {
-        if (j == i) continue;
-        double d = std::hypot(p.x - circles[j].x, p.y - circles[j].y);
-        inside = d < circles[j].r * (1 - 1e-12);
-      }
-      if (!inside) out.push_back(p);
-    }
-  }
-  return out;
-}
-
-double clump_hausdorff(const std::vector<Point>& ring, const std::vector<Circle>& circles, double spacing,
-                       double* protrusion) {
-  std::vector<Point> a = sample_ring(ring, spacing);
-  std::vector<Point> b = sample_union_boundary(circles, spacing * 0.5);
-  double h = 0.0, out = 0.0;
-  // Outline -> clump boundary: nearest sampled boundary point (error <= spacing^2 / (8 r)).
-  for (const Point& p : a) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Point& q : b) best = std::min(best, (p.x - q.x) * (p.x - q.x) + (p.y - q.y) * (p.y - q.y));
-    h = std::max(h, std::sqrt(best));
-  }
-  // Clump boundary -> outline: exact distance to the polyline.
-  for (const Point& q : b) {
-    double d = distance_to_ring(ring, q);
-    h = std::max(h, d);
-    if (!point_in_ring(ring, q)) out = std::max(out, d);
-  }
-  if (protrusion) *protrusion = out;
-  return h;
-}
-
-std::vector<Point> clump_boundary_ring(const std::vector<Circle>& circles, double deq) {
-  auto rings = disc_union_outline(circles, 1e-3 * deq);
-  std::vector<Point> best;
-  double best_area = 0;
-  for (const auto& r : rings) {
-    std::vector<Point> ring;
-    for (const auto& [x, y] : r) ring.push_back({x, y});
-    double ar = signed_area(ring);
-    if (ar > best_area) {
-      best_area = ar;
-      best = ring;
-    }
-  }
-  return best;
-}
-
-ShapeDescriptors descriptors_of(const ShapeMetrics& m) { return {m.roundness, m.angularity, m.convexity}; }
-
-double descriptor_error(const ShapeDescriptors& o, const ShapeDescriptors& c) {
-  auto rel = [](double a, double b) { return std::abs(b - a) / std::max(std::abs(a), 1e-12); };
-  return std::max({rel(o.roundness, c.roundness), rel(o.angularity, c.angularity), rel(o.convexity, c.convexity)});
-}
-
 namespace {
+
+struct Box {
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+};
 
 struct Candidate {
   Point c;
@@ -88,8 +28,11 @@ struct Candidate {
 // One greedy cover of the normalised outline (d_eq = 1) with coverage tolerance tc.
 // The first `forced` candidates are taken before the greedy choice and never pruned.
 std::vector<Circle> greedy_cover(const std::vector<Candidate>& cands, const std::vector<Point>& targets, int max_circles,
-                                 int forced = 0) {
+                                 WorkMeter& meter, int forced = 0) {
   const int nt = static_cast<int>(targets.size());
+  double listed = 0.0;
+  for (const Candidate& c : cands) listed += static_cast<double>(c.covers.size());
+  meter.charge(3.0 * listed, "the greedy cover");
   std::vector<char> covered(nt, 0);
   std::vector<char> coverable(nt, 0);
   for (const Candidate& c : cands)
@@ -146,14 +89,43 @@ std::vector<Circle> greedy_cover(const std::vector<Candidate>& cands, const std:
   return out;
 }
 
-// Computes which targets each candidate covers (boundary targets within tc of the disc).
-void compute_covers(std::vector<Candidate>& cands, const std::vector<Point>& targets, int nb, double tc) {
+// Computes which targets each candidate covers (boundary targets within tc of the disc). The
+// targets are binned in square cells, so that a candidate looks only at the cells its disc (plus
+// tc) reaches, not at every target. A list's order is the bins' (the cover uses it as a set).
+void compute_covers(std::vector<Candidate>& cands, const std::vector<Point>& targets, int nb, double tc, WorkMeter& meter) {
+  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
+  for (const Point& p : targets) {
+    xmin = std::min(xmin, p.x);
+    ymin = std::min(ymin, p.y);
+    xmax = std::max(xmax, p.x);
+    ymax = std::max(ymax, p.y);
+  }
+  const double cell = 0.05;  // unit d_eq: a few interior targets (0.04 apart) per cell
+  const int nx = std::max(1, static_cast<int>((xmax - xmin) / cell) + 1), ny = std::max(1, static_cast<int>((ymax - ymin) / cell) + 1);
+  std::vector<std::vector<int>> bins(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  auto bin_of = [&](double v, double lo, int n) { return std::clamp(static_cast<int>((v - lo) / cell), 0, n - 1); };
+  for (int t = 0; t < static_cast<int>(targets.size()); ++t)
+    bins[static_cast<std::size_t>(bin_of(targets[t].y, ymin, ny)) * static_cast<std::size_t>(nx) +
+         static_cast<std::size_t>(bin_of(targets[t].x, xmin, nx))].push_back(t);
   for (Candidate& cd : cands) {
     cd.covers.clear();
-    for (int t = 0; t < static_cast<int>(targets.size()); ++t) {
-      double d = std::hypot(targets[t].x - cd.c.x, targets[t].y - cd.c.y);
-      if (d <= cd.r + (t < nb ? tc : 0.0)) cd.covers.push_back(t);
-    }
+    const double reach = cd.r + tc;
+    const int i0 = bin_of(cd.c.x - reach, xmin, nx), i1 = bin_of(cd.c.x + reach, xmin, nx);
+    const int j0 = bin_of(cd.c.y - reach, ymin, ny), j1 = bin_of(cd.c.y + reach, ymin, ny);
+    double looked = 1.0;
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const std::vector<int>& bin = bins[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i)];
+        looked += static_cast<double>(bin.size());
+        for (int t : bin) {
+          // hypot decides (as it always did); the squared distance only skips the clear cases.
+          const double dx = targets[t].x - cd.c.x, dy = targets[t].y - cd.c.y, d2 = dx * dx + dy * dy;
+          const double limit = cd.r + (t < nb ? tc : 0.0);
+          if (d2 > limit * limit * (1.0 + 1e-9)) continue;
+          if (d2 < limit * limit * (1.0 - 1e-9) || std::hypot(dx, dy) <= limit) cd.covers.push_back(t);
+        }
+      }
+    meter.charge(looked, "the coverage of the targets");
   }
 }
 
@@ -201,13 +173,13 @@ bool corner_circle(const std::vector<Point>& ring, const Corner& c, double r, Ci
   return true;
 }
 
-// The corners method (decompose.hpp): corner circles first, then the greedy fill, tightened until
-// the descriptors and the Hausdorff bound hold or the budget is spent.
-Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& mo, std::vector<Candidate> cands,
-                           const std::vector<Point>& targets, int nb, const DecompositionOptions& opt) {
-  const double tol = opt.tolerance, rmin = opt.min_radius;
+// The corners method's circles at the outline's corners, each of the corner's radius of curvature.
+std::vector<Candidate> corner_candidates(const std::vector<Point>& ring, const ShapeMetrics& mo, double rmin,
+                                         WorkMeter& meter) {
   std::vector<Candidate> forced;
   for (const Corner& c : find_corners(ring)) {
+    // Up to 41 inside tests for the radius and 140 clearances for the circle, each 2 per edge.
+    meter.charge(2.0 * 181.0 * static_cast<double>(ring.size()), "the corner circles");
     double rho = corner_radius_of_curvature(ring, c, mo.inscribed_radius);
     double r = std::clamp(rho, rmin, mo.inscribed_radius);
     Circle circle;
@@ -219,6 +191,46 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
     if (!placed) continue;
     forced.push_back({{circle.x, circle.y}, circle.r, {}, circle.r});
   }
+  return forced;
+}
+
+// A clump of the corners method, judged against the outline's descriptors and the Hausdorff bound.
+struct Trial {
+  double h = 0.0, out = 0.0, err = 0.0;
+  ShapeDescriptors clump;
+  bool met = false;
+};
+
+// Drops every fill circle (index >= nf) whose removal keeps trial.met, smallest first: the cover
+// overshoots (its tolerance steps by 20 %). Corner circles stay.
+template <class Evaluate>
+void prune_fill_circles(std::vector<Circle>& circles, int nf, Trial& best_trial, Evaluate&& evaluate) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < circles.size(); ++i)
+    if (i >= static_cast<std::size_t>(nf)) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return circles[a].r < circles[b].r; });
+  std::vector<char> keep(circles.size(), 1);
+  for (std::size_t i : order) {
+    keep[i] = 0;
+    std::vector<Circle> trial;
+    for (std::size_t j = 0; j < circles.size(); ++j)
+      if (keep[j]) trial.push_back(circles[j]);
+    Trial t = evaluate(trial);
+    if (t.met) best_trial = t;
+    else keep[i] = 1;
+  }
+  std::vector<Circle> kept;
+  for (std::size_t j = 0; j < circles.size(); ++j)
+    if (keep[j]) kept.push_back(circles[j]);
+  circles = kept;
+}
+
+// The corners method (decompose.hpp): corner circles first, then the greedy fill, tightened until
+// the descriptors and the Hausdorff bound hold or the budget is spent.
+Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& mo, std::vector<Candidate> cands,
+                           const std::vector<Point>& targets, int nb, const DecompositionOptions& opt, WorkMeter& meter) {
+  const double tol = opt.tolerance, rmin = opt.min_radius;
+  const std::vector<Candidate> forced = corner_candidates(ring, mo, rmin, meter);
   if (opt.max_circles > 0 && opt.max_circles <= static_cast<int>(forced.size()))
     throw std::invalid_argument("decompose_outline: a circle budget of " + std::to_string(opt.max_circles) +
                                 " does not exceed the outline's " + std::to_string(forced.size()) + " corners");
@@ -226,14 +238,10 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
   cands.insert(cands.begin(), forced.begin(), forced.end());
 
   const ShapeDescriptors outline = descriptors_of(mo);
-  struct Trial {
-    double h = 0.0, out = 0.0, err = 0.0;
-    ShapeDescriptors clump;
-    bool met = false;
-  };
   auto evaluate = [&](const std::vector<Circle>& circles) {
     Trial t;
-    t.h = clump_hausdorff(ring, circles, tol / 10, &t.out);
+    t.h = clump_hausdorff(ring, circles, tol / 10, &t.out, &meter);
+    meter.charge(static_cast<double>(circles.size() * circles.size()), "the clump's descriptors");
     t.clump = descriptors_of(measure_shape(clump_boundary_ring(circles, 1.0)));
     t.err = descriptor_error(outline, t.clump);
     t.met = t.err <= opt.descriptor_tolerance && t.h <= tol;
@@ -250,10 +258,10 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
     const double protrude = 0.5 * tc;
     for (std::size_t i = static_cast<std::size_t>(nf); i < cands.size(); ++i)
       cands[i].r = cands[i].clearance + protrude;
-    compute_covers(cands, targets, nb, tc);
+    compute_covers(cands, targets, nb, tc, meter);
     for (Candidate& cd : cands)
       if (cd.r < rmin) cd.covers.clear();  // below the minimum radius: never chosen
-    std::vector<Circle> circles = greedy_cover(cands, targets, opt.max_circles, nf);
+    std::vector<Circle> circles = greedy_cover(cands, targets, opt.max_circles, meter, nf);
     const Trial t = evaluate(circles);
     if (std::getenv("CLUMP2D_DEBUG_DECOMPOSE"))
       std::fprintf(stderr, "round %d tc %.5f circles %zu H %.4f R %.3f/%.3f A %.2f/%.2f C %.3f/%.3f\n", round, tc,
@@ -271,29 +279,7 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
     if (t.met || (opt.max_circles > 0 && static_cast<int>(circles.size()) >= opt.max_circles)) break;
     tc *= 0.8;
   }
-  // Prune: the cover overshoots (its tolerance steps by 20 %), so drop every fill circle whose
-  // removal keeps the descriptors and the Hausdorff bound, smallest first. Corner circles stay.
-  if (best_trial.met) {
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < best.circles.size(); ++i)
-      if (i >= static_cast<std::size_t>(nf)) order.push_back(i);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return best.circles[a].r < best.circles[b].r; });
-    std::vector<char> keep(best.circles.size(), 1);
-    for (std::size_t i : order) {
-      keep[i] = 0;
-      std::vector<Circle> trial;
-      for (std::size_t j = 0; j < best.circles.size(); ++j)
-        if (keep[j]) trial.push_back(best.circles[j]);
-      Trial t = evaluate(trial);
-      if (t.met) best_trial = t;
-      else keep[i] = 1;
-    }
-    std::vector<Circle> kept;
-    for (std::size_t j = 0; j < best.circles.size(); ++j)
-      if (keep[j]) kept.push_back(best.circles[j]);
-    best.circles = kept;
-  }
+  if (best_trial.met) prune_fill_circles(best.circles, nf, best_trial, evaluate);
   best.report.hausdorff = best_trial.h;
   best.report.protrusion = best_trial.out;
   best.report.outline = outline;
@@ -302,41 +288,23 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
   return best;
 }
 
-}  // namespace
-
-Decomposition decompose_outline(const std::vector<Point>& ring_in, const DecompositionOptions& opt) {
-  if (!(opt.tolerance > 0) || !(opt.min_radius > 0)) throw std::invalid_argument("decompose_outline: tolerance and min_radius must be > 0");
-  if (opt.method != "greedy" && opt.method != "corners")
-    throw std::invalid_argument("decompose_outline: method must be greedy or corners, not '" + opt.method + "'");
-  std::vector<Point> ring = ring_in;
-  if (signed_area(ring) < 0) std::reverse(ring.begin(), ring.end());
-  const double area = signed_area(ring);
-  const double deq = equivalent_diameter(area);
-  const Point c0 = centroid(ring);
-  // Work at unit equivalent diameter about the centroid: the result scales exactly.
-  ring = transformed(ring, 1.0 / deq, 0.0, {-c0.x / deq, -c0.y / deq});
-  const double tol = opt.tolerance, rmin = opt.min_radius;
+// Candidate centres on the normalised ring: a grid, plus points on convex corners' bisectors (where
+// the grid is coarse compared with the small circles a corner needs).
+std::vector<Candidate> candidate_circles(const std::vector<Point>& ring, const Box& box, double tol, double rmin,
+                                         WorkMeter& meter) {
   const double protrude = 0.5 * tol;
-
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const Point& p : ring) {
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-  }
-  // Candidate centres: a grid, plus points on convex corners' bisectors (where the grid is coarse
-  // compared with the small circles a corner needs).
+  const double per_point = 2.0 * static_cast<double>(ring.size());  // inside test + distance
   std::vector<Candidate> cands;
   auto add_candidate = [&](Point p) {
+    meter.charge(per_point, "the candidate circles");
     if (!point_in_ring(ring, p)) return;
     double d = distance_to_ring(ring, p);
     if (d + protrude < rmin) return;
     cands.push_back({p, d + protrude, {}, d});
   };
   const double hc = std::min(0.5 * tol, 0.02);
-  for (double x = xmin + 0.5 * hc; x < xmax; x += hc)
-    for (double y = ymin + 0.5 * hc; y < ymax; y += hc) add_candidate({x, y});
+  for (double x = box.xmin + 0.5 * hc; x < box.xmax; x += hc)
+    for (double y = box.ymin + 0.5 * hc; y < box.ymax; y += hc) add_candidate({x, y});
   for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
     const Point& a = ring[(i + n - 1) % n];
     const Point& b = ring[i];
@@ -355,49 +323,138 @@ Decomposition decompose_outline(const std::vector<Point>& ring_in, const Decompo
       add_candidate({b.x + s * bx / bl, b.y + s * by / bl});
     }
   }
+  return cands;
+}
+
+// The greedy method: the cover at a coverage tolerance tightened until the Hausdorff bound holds.
+Decomposition greedy_method(const std::vector<Point>& ring, std::vector<Candidate>& cands, const std::vector<Point>& targets,
+                            int nb, double tol, const DecompositionOptions& opt, WorkMeter& meter) {
+  Decomposition best;
+  double best_h = std::numeric_limits<double>::infinity();
+  double tc = 0.8 * tol;
+  for (int round = 0; round < 5; ++round) {
+    compute_covers(cands, targets, nb, tc, meter);
+    std::vector<Circle> circles = greedy_cover(cands, targets, opt.max_circles, meter);
+    double out = 0.0;
+    double h = clump_hausdorff(ring, circles, tol / 10, &out, &meter);
+    bool better = h < best_h - 1e-9 || (std::abs(h - best_h) <= 1e-9 && circles.size() < best.circles.size());
+    if (best.circles.empty() || better) {
+      best_h = h;
+      best.circles = circles;
+      best.report.hausdorff = h;
+      best.report.protrusion = out;
+    }
+    if (best_h <= tol || opt.max_circles > 0) break;
+    tc *= 0.7;
+  }
+  return best;
+}
+
+// The decomposition of the normalised ring (unit d_eq about its centroid) at tolerance tol.
+Decomposition decompose_unit(const std::vector<Point>& ring, double tol, const DecompositionOptions& opt, WorkMeter& meter) {
+  const double rmin = opt.min_radius;
+  Box box;
+  for (const Point& p : ring) {
+    box.xmin = std::min(box.xmin, p.x);
+    box.xmax = std::max(box.xmax, p.x);
+    box.ymin = std::min(box.ymin, p.y);
+    box.ymax = std::max(box.ymax, p.y);
+  }
+  std::vector<Candidate> cands = candidate_circles(ring, box, tol, rmin, meter);
   if (cands.empty()) throw std::runtime_error("decompose_outline: no circle of the minimum radius fits inside the outline");
 
   std::vector<Point> boundary = sample_ring(ring, tol / 3);
   std::vector<Point> interior;
   const double hi = 0.04;
-  for (double x = xmin + 0.5 * hi; x < xmax; x += hi)
-    for (double y = ymin + 0.5 * hi; y < ymax; y += hi)
+  for (double x = box.xmin + 0.5 * hi; x < box.xmax; x += hi)
+    for (double y = box.ymin + 0.5 * hi; y < box.ymax; y += hi) {
+      meter.charge(2.0 * static_cast<double>(ring.size()), "the interior targets");
       if (point_in_ring(ring, {x, y}) && distance_to_ring(ring, {x, y}) > tol) interior.push_back({x, y});
+    }
   std::vector<Point> targets = boundary;
   targets.insert(targets.end(), interior.begin(), interior.end());
   const int nb = static_cast<int>(boundary.size());
 
   const ShapeMetrics outline_metrics = measure_shape(ring);
-  Decomposition best;
   if (opt.method == "corners") {
-    best = corner_cover(ring, outline_metrics, cands, targets, nb, opt);
-  } else {
-    double best_h = std::numeric_limits<double>::infinity();
-    double tc = 0.8 * tol;
-    for (int round = 0; round < 5; ++round) {
-      compute_covers(cands, targets, nb, tc);
-      std::vector<Circle> circles = greedy_cover(cands, targets, opt.max_circles);
-      double out = 0.0;
-      double h = clump_hausdorff(ring, circles, tol / 10, &out);
-      bool better = h < best_h - 1e-9 || (std::abs(h - best_h) <= 1e-9 && circles.size() < best.circles.size());
-      if (best.circles.empty() || better) {
-        best_h = h;
-        best.circles = circles;
-        best.report.hausdorff = h;
-        best.report.protrusion = out;
-      }
-      if (best_h <= tol || opt.max_circles > 0) break;
-      tc *= 0.7;
-    }
-    best.report.outline = descriptors_of(outline_metrics);
-    best.report.clump = descriptors_of(measure_shape(clump_boundary_ring(best.circles, 1.0)));
+    DecompositionOptions at = opt;
+    at.tolerance = tol;
+    return corner_cover(ring, outline_metrics, cands, targets, nb, at, meter);
+  }
+  Decomposition best = greedy_method(ring, cands, targets, nb, tol, opt, meter);
+  best.report.outline = descriptors_of(outline_metrics);
+  best.report.clump = descriptors_of(measure_shape(clump_boundary_ring(best.circles, 1.0)));
+  return best;
+}
+
+}  // namespace
+
+namespace {
+
+// The ring decompose_outline works on: counter-clockwise, at unit equivalent diameter about its
+// centroid (the result scales exactly), simplified when densely sampled (decompose_cost.hpp), with
+// the tolerance left for the decomposition and the simplification's deviation.
+struct UnitRing {
+  std::vector<Point> ring;
+  double deq = 0.0, tolerance = 0.0, simplified_by = 0.0;
+  Point centroid;
+};
+
+UnitRing unit_ring(const std::vector<Point>& ring_in, const DecompositionOptions& opt) {
+  if (!(opt.tolerance > 0) || !(opt.min_radius > 0)) throw std::invalid_argument("decompose_outline: tolerance and min_radius must be > 0");
+  if (opt.method != "greedy" && opt.method != "corners")
+    throw std::invalid_argument("decompose_outline: method must be greedy or corners, not '" + opt.method + "'");
+  UnitRing u;
+  std::vector<Point> ring = ring_in;
+  if (signed_area(ring) < 0) std::reverse(ring.begin(), ring.end());
+  u.deq = equivalent_diameter(signed_area(ring));
+  u.centroid = centroid(ring);
+  u.ring = transformed(ring, 1.0 / u.deq, 0.0, {-u.centroid.x / u.deq, -u.centroid.y / u.deq});
+  u.tolerance = opt.tolerance;
+  if (u.ring.size() > kSimplifyAboveVertices) {
+    u.ring = simplify_ring(u.ring, kSimplifyFractionOfFidelity * opt.tolerance, &u.simplified_by);
+    u.tolerance -= kSimplifyFractionOfFidelity * opt.tolerance;
+  }
+  return u;
+}
+
+}  // namespace
+
+double decomposition_estimate(const std::vector<Point>& ring, const DecompositionOptions& opt) {
+  const UnitRing u = unit_ring(ring, opt);
+  return decomposition_work_estimate(u.ring, u.tolerance, opt.min_radius);
+}
+
+Decomposition decompose_outline(const std::vector<Point>& ring_in, const DecompositionOptions& opt) {
+  const UnitRing u = unit_ring(ring_in, opt);
+  const std::vector<Point>& ring = u.ring;
+  const double tol = u.tolerance, deq = u.deq, simplified_by = u.simplified_by;
+  const Point c0 = u.centroid;
+  const std::size_t given_vertices = ring_in.size();
+  const double estimate = decomposition_work_estimate(ring, tol, opt.min_radius);
+  if (estimate > opt.work_budget)
+    throw DecompositionCostError(
+        decomposition_cost_reason(estimate, opt.work_budget, "", opt.tolerance, opt.min_radius, given_vertices));
+  WorkMeter meter(opt.work_budget);
+  Decomposition best;
+  try {
+    best = decompose_unit(ring, tol, opt, meter);
+  } catch (const DecompositionCostError& e) {
+    throw DecompositionCostError(
+        decomposition_cost_reason(0.0, opt.work_budget, e.what(), opt.tolerance, opt.min_radius, given_vertices));
   }
   best.report.descriptor_error = descriptor_error(best.report.outline, best.report.clump);
   best.report.descriptors_met = best.report.descriptor_error <= opt.descriptor_tolerance;
 
   DecompositionReport& rep = best.report;
   rep.circles = static_cast<int>(best.circles.size());
-  rep.tolerance_met = rep.hausdorff <= tol;
+  rep.hausdorff += simplified_by;  // a bound: H(clump, simplified) + H(simplified, outline)
+  rep.tolerance_met = rep.hausdorff <= opt.tolerance;
+  rep.work = meter.used();
+  if (std::getenv("CLUMP2D_DEBUG_DECOMPOSE"))
+    std::fprintf(stderr, "vertices %zu -> %zu, work estimated %.3g, spent %.3g\n", given_vertices, ring.size(), estimate,
+                 rep.work);
+  rep.simplified_vertices = given_vertices > ring.size() ? static_cast<int>(ring.size()) : 0;
   rep.min_radius = 1e300;
   rep.max_radius = 0.0;
   for (const Circle& c : best.circles) {

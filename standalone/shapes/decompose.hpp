@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "geometry/disc_union.hpp"
+#include "shapes/decompose_cost.hpp"
 #include "shapes/outline.hpp"
 #include "shapes/shape_metrics.hpp"
 
@@ -36,6 +37,7 @@ struct DecompositionOptions {
   double min_radius = 0.03;  // smallest allowed circle radius, fraction of d_eq
   int max_circles = 0;       // circle budget; 0 = as many as the tolerance needs
   double descriptor_tolerance = 0.10;  // corners: relative error allowed on roundness, angularity, convexity
+  double work_budget = kDecompositionWorkBudget;  // evaluations (decompose_cost.hpp); beyond: DecompositionCostError
 };
 
 // The descriptors that define a series, of one boundary.
@@ -59,6 +61,8 @@ struct DecompositionReport {
   double descriptor_error = 0.0;  // largest relative error of the three
   bool descriptors_met = false;
   int corner_circles = 0;         // corners: circles placed at the outline's corners
+  double work = 0.0;              // evaluations spent (decompose_cost.hpp)
+  int simplified_vertices = 0;    // vertices decomposed, when the outline was simplified first (else 0)
 };
 
 struct Decomposition {
@@ -66,7 +70,12 @@ struct Decomposition {
   DecompositionReport report;
 };
 
+// Throws DecompositionCostError (decompose_cost.hpp) when the work would exceed options.work_budget:
+// up front when decomposition_estimate does, else when the meter of its loops runs out.
 Decomposition decompose_outline(const std::vector<Point>& ring, const DecompositionOptions& options);
+
+// The work (evaluations) decompose_outline estimates up front for this outline and options.
+double decomposition_estimate(const std::vector<Point>& ring, const DecompositionOptions& options);
 
 // The outer boundary of a union of circles as one counter-clockwise ring (chord error 1e-3 deq):
 // the ring shape descriptors are measured on.
@@ -78,12 +87,12 @@ double descriptor_error(const ShapeDescriptors& outline, const ShapeDescriptors&
 
 // Boundary points of the union of circles (arcs sampled every <= spacing, points inside another
 // circle dropped). Unordered; for distances only.
-std::vector<Point> sample_union_boundary(const std::vector<Circle>& circles, double spacing);
+std::vector<Point> sample_union_boundary(const std::vector<Circle>& circles, double spacing, WorkMeter* meter = nullptr);
 
 // Symmetric Hausdorff distance between the outline (sampled every spacing) and the clump
 // boundary, absolute units. protrusion (optional): the largest distance of a clump boundary
 // point outside the outline.
 double clump_hausdorff(const std::vector<Point>& ring, const std::vector<Circle>& circles, double spacing,
-                       double* protrusion = nullptr);
+                       double* protrusion = nullptr, WorkMeter* meter = nullptr);
 
 }  // namespace clump2d

@@ -29,6 +29,7 @@ void VerletCollider::setup(Scene& scene) {
   for (double r : scene.elements.radius) max_radius_ = std::max(max_radius_, r);
   skin_ = params_.number("skin");
   if (skin_ <= 0.0) skin_ = params_.number("skin_factor") * max_radius_;
+  scene.pair_range = 2.0 * max_radius_ + skin_;
   if (restored_ && ref_gx_.size() == scene.grains.size() && ref_wall_points_.size() == scene.walls.size()) {
     // The list and its references come from the state: the next rebuild happens when it would
     // have in the run that wrote it.

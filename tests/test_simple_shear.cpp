@@ -6,6 +6,10 @@
 //     and Love stress to round-off (the images are the same lattice in another basis).
 //   - A run to gamma = 1.5 is valid, flips the cell, holds sigma_yy at sigma_n, mobilises a
 //     positive stress ratio of a frictional packing, and reports its own curve in summary.json.
+//   - A servo capped too low to follow the dilation lets sigma_yy run away: the run is invalid
+//     (exit 4) with the measured error and the tolerance in the reason.
+//   - Without flips: a shear_strain beyond the cell's lean limit is refused at setup (InputError),
+//     and a cell that reaches the limit while running stops there, marked invalid.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "core/state_io.hpp"
 #include "protocols/biaxial_measure.hpp"
 #include "protocols/simple_shear_protocol.hpp"
@@ -62,12 +67,12 @@ const fs::path& consolidated() {
   return state;
 }
 
-std::string shear_scene(double gamma_end, bool flip) {
+std::string shear_scene(double gamma_end, bool flip, const std::string& extra = "") {
   const std::string t = slurp(kSource / "cases/tests/stability/sigma0_4MPa.toml");
   const std::size_t a = t.find("[[engine]]\ntype = \"biaxial_protocol\"");
   const std::size_t b = t.find("[[engine]]\ntype = \"local_damping\"");
   return t.substr(0, a) + "[[engine]]\ntype = \"simple_shear_protocol\"\nsigma_n = 4e6\nshear_rate = 1.0\nshear_strain = " +
-         std::to_string(gamma_end) + "\nrecord_interval = 500\nflip = " + (flip ? "true" : "false") + "\n\n" + t.substr(b);
+         std::to_string(gamma_end) + "\nrecord_interval = 500\nflip = " + (flip ? "true" : "false") + "\n" + extra + "\n" + t.substr(b);
 }
 
 LoadedScene load(const std::string& text, const std::string& name) {
@@ -140,6 +145,9 @@ TEST(SimpleShear, ARunToGammaOneAndAHalfIsValidAndReportsItsCurve) {
   EXPECT_GE(c["gamma_final"].get<double>(), 1.5);
   EXPECT_GE(c["flips"].get<int>(), 1);
   EXPECT_NEAR(c["sigma_yy_final_Pa"].get<double>() / 4e6, 1.0, 0.02);
+  EXPECT_LT(c["normal_stress_mean_rel_error"].get<double>(), 0.10) << "the valid run holds sigma_n";
+  std::printf("mean |sigma_yy/sigma_n - 1| = %.4f (max %.3f), tolerance 0.10\n",
+              c["normal_stress_mean_rel_error"].get<double>(), c["normal_stress_max_rel_error"].get<double>());
   // The mobilised ratio past the first 0.2 of strain: positive, of the order of a frictional
   // packing's (mu = 0.5; 36 grains are noisy).
   const auto& g = c["gamma"];
@@ -159,6 +167,62 @@ TEST(SimpleShear, ARunToGammaOneAndAHalfIsValidAndReportsItsCurve) {
   EXPECT_GT(c["eps_v_final"].get<double>(), 0.0) << "a dense packing dilates in shear";
   std::printf("gamma %.3f, %d flips, mean tau/sigma_n %.3f past gamma 0.2, eps_v %.4f\n", c["gamma_final"].get<double>(),
               c["flips"].get<int>(), mean, c["eps_v_final"].get<double>());
+}
+
+TEST(SimpleShear, ASigmaNThatRunsAwayIsInvalid) {
+  // A servo capped at 1e-4 1/s cannot open the cell as the dense packing dilates (the shear rate is
+  // 1/s): sigma_yy climbs far above sigma_n, as in the report of a "valid" run at 19 x sigma_n.
+  fs::create_directories(kRoot);
+  const fs::path scene = kRoot / "runaway.toml";
+  std::ofstream(scene) << shear_scene(0.1, true, "servo_max_rate = 1e-4\n");
+  LoadedScene ls = read_scene_file(scene);
+  RunOptions opt;
+  opt.out_dir = kRoot / "runaway";
+  opt.from_state = consolidated();
+  opt.quiet = true;
+  const RunResult r = run_scene(ls, opt);
+  EXPECT_EQ(r.exit_code, 4) << r.message;
+  const auto j = nlohmann::json::parse(slurp(opt.out_dir / "summary.json"));
+  EXPECT_FALSE(j["valid"].get<bool>());
+  const std::string reasons = j["invalid_reasons"].dump();
+  EXPECT_NE(reasons.find("did not hold the normal stress: mean |sigma_yy/sigma_n - 1| = "), std::string::npos) << reasons;
+  EXPECT_NE(reasons.find("above normal_stress_tolerance = 10.0 %"), std::string::npos) << reasons;
+  const auto& c = j["simple_shear"];
+  EXPECT_GT(c["normal_stress_mean_rel_error"].get<double>(), 0.10);
+  std::printf("runaway: sigma_yy / sigma_n at the end %.2f, mean error %.3f\n", c["sigma_yy_final_Pa"].get<double>() / 4e6,
+              c["normal_stress_mean_rel_error"].get<double>());
+}
+
+TEST(SimpleShear, WithoutFlipsAStrainBeyondTheLeanLimitIsRefusedAtSetup) {
+  fs::create_directories(kRoot);
+  const fs::path scene = kRoot / "no_flip_far.toml";
+  std::ofstream(scene) << shear_scene(20.0, false);
+  LoadedScene ls = read_scene_file(scene);
+  load_state_file(ls.scene, consolidated(), StateUse::continue_run);
+  try {
+    setup_engines(ls.scene);
+    ADD_FAILURE() << "setup accepted shear_strain = 20 without flips";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "engine.simple_shear_protocol.shear_strain");
+    EXPECT_NE(std::string(e.what()).find("cannot be reached with flip = false"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimpleShear, WithoutFlipsACellAtTheLeanLimitStopsMarked) {
+  // Within the predicted limit at setup, then leaned (as a dilation would) to just above the
+  // collider's narrowest cell: the next step stops the run, and the result says why.
+  LoadedScene a = load(shear_scene(1.0, false), "lean_stop");
+  Scene& s = a.scene;
+  const double target_width = 1.005 * 3.0 * s.pair_range;  // m, between the collider's limit and the stop's margin
+  const double det = std::fabs(s.cell.h.det());
+  s.cell.h.xy = std::sqrt(det * det / (target_width * target_width) - s.cell.h.yy * s.cell.h.yy);
+  s.pairs_valid = false;
+  step_once(s);
+  EXPECT_TRUE(s.stop_requested);
+  EXPECT_NE(s.stop_reason.find("lean limit"), std::string::npos) << s.stop_reason;
+  const std::vector<std::string> why = protocol(s).invalid_reasons();
+  ASSERT_FALSE(why.empty());
+  EXPECT_NE(why.front().find("too narrow for the collider to bin"), std::string::npos) << why.front();
 }
 
 }  // namespace

@@ -289,6 +289,10 @@ struct Scene {
   // Whether the laws and dashpots accumulate the two sums above: set by a protocol that reads them
   // (biaxial_protocol's servo) at setup; without it the passes skip those terms (no cost).
   bool axis_sums_requested = false;
+  // The collider's pair range, 2 r_max + skin (m), set at its setup (0 without a collider): a
+  // periodic cell narrower than 3 x this across either pair of edges cannot be binned, so the
+  // simple shear without flips checks its lean against it.
+  double pair_range = 0.0;
   StiffnessHint stiffness;
   Vec2 gravity;  // m/s^2, set by the gravity engine (zero when none is listed); for the energy ledger
   EnergyLedger energy;

@@ -49,6 +49,36 @@ void SimpleShearProtocol::setup(Scene& scene) {
     throw InputError(scene.scene_file, "simple_shear_protocol", "simple shear drives the periodic cell: the scene must have no [[wall]]");
   scene.axis_sums_requested = true;  // the servo's stiffness estimate (servo_stiffness)
   if (area_0_ <= 0.0) area_0_ = std::fabs(scene.cell.h.det());
+  check_lean_limit(scene);
+}
+
+namespace {
+// The cell's width across its second pair of edges (m): |det h| / |h2|, what the collider bins.
+double width_across_h2(const Mat2& h) { return std::fabs(h.det()) / std::hypot(h.xy, h.yy); }
+}  // namespace
+
+double SimpleShearProtocol::lean_limit_gamma(const Scene& scene) const {
+  // Without flips h2_x grows by h_yy per unit gamma (h_dot = L h; the normal strain, a few per
+  // cent, neglected): the collider needs |det h| / |h2| >= 3 pair_range.
+  const Mat2& h = scene.cell.h;
+  const double widest = std::fabs(h.det()) / (kLeanLimitWidths * scene.pair_range);  // largest |h2|, m
+  if (!(scene.pair_range > 0.0) || !(std::fabs(h.yy) > 0.0)) return std::numeric_limits<double>::infinity();
+  if (widest <= std::fabs(h.yy)) return gamma_;
+  return gamma_ + (std::sqrt(widest * widest - h.yy * h.yy) - h.xy) / std::fabs(h.yy);
+}
+
+void SimpleShearProtocol::check_lean_limit(const Scene& scene) const {
+  if (flip_) return;
+  const double limit = lean_limit_gamma(scene);
+  if (gamma_end_ <= limit) return;
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "shear_strain = %g cannot be reached with flip = false: the cell leans as it shears, and at gamma = %.3g "
+                "its width across the sheared edges falls below %g x the collider's pair range (%.4g m), the narrowest "
+                "cell the collider can bin; set flip = true (the same lattice of images, any strain) or shear_strain "
+                "<= %.3g",
+                gamma_end_, limit, kLeanLimitWidths, scene.pair_range, limit);
+  throw InputError(scene.scene_file, "engine.simple_shear_protocol.shear_strain", b);
 }
 
 bool SimpleShearProtocol::current_stage(Stage& out) const {
@@ -96,6 +126,14 @@ void SimpleShearProtocol::step(Scene& scene) {
   if (gamma_ >= gamma_end_ && !scene.stop_requested) {
     scene.stop_requested = true;
     scene.stop_reason = "simple_shear_protocol: gamma reached shear_strain";
+  }
+  // Without flips the dilation can lean the cell to the collider's limit before the strain read
+  // at setup predicted: the run stops there, a marked result, rather than fail in the collider.
+  if (!flip_ && !scene.stop_requested && scene.pair_range > 0.0 &&
+      width_across_h2(scene.cell.h) < kLeanStopMargin * kLeanLimitWidths * scene.pair_range) {
+    scene.stop_requested = true;
+    scene.stop_reason = "simple_shear_protocol: the cell reached the collider's lean limit (flip = false)";
+    lean_stopped_ = true;
   }
   const Vec2 k = servo_stiffness(scene, WallBox{}, true);
   const double rate_n = scene.stop_requested ? 0.0 : servo_.rate(sigma_n_, s.yy, k.y, scene.dt);
@@ -146,7 +184,10 @@ std::vector<std::string> SimpleShearProtocol::invalid_reasons() const {
   std::vector<std::string> out;
   if (gamma_ < gamma_end_)
     out.push_back("simple_shear_protocol: the run ended at gamma = " + std::to_string(gamma_) + " before shear_strain = " +
-                  std::to_string(gamma_end_));
+                  std::to_string(gamma_end_) +
+                  (lean_stopped_ ? ", where the cell without flips (flip = false) became too narrow for the collider to bin "
+                                   "(set flip = true)"
+                                 : ""));
   const double mean = normal_stress_error_mean();
   if (err_n_ > 0 && !(mean <= tolerance_)) {
     char buf[360];

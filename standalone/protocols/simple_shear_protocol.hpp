@@ -46,6 +46,14 @@ class SimpleShearProtocol final : public Engine {
  private:
   // Replaces h2 by h2 - h1 while h2 leans by more than half of h1 (either way); true if it did.
   bool flip_cell(Scene& scene);
+  // Without flips: the gamma at which the cell's width across h2 reaches kLeanLimitWidths x the
+  // collider's pair range (infinite without a collider), and the setup's refusal of a shear_strain
+  // beyond it (InputError, exit 2).
+  double lean_limit_gamma(const Scene& scene) const;
+  void check_lean_limit(const Scene& scene) const;
+  static constexpr double kLeanLimitWidths = 3.0;  // the collider's narrowest cell, in pair ranges
+  static constexpr double kLeanStopMargin = 1.01;  // the step's stop, ahead of the collider's refusal
+  bool lean_stopped_ = false;  // the run stopped at the lean limit (not saved: it ends the run)
 
   double sigma_n_, gamma_dot_, gamma_end_, tolerance_;
   long long record_interval_;

@@ -3,6 +3,8 @@
 // (kr = ks R^2) until the cap mu_r R Fn and stays there, as a pure couple (the torques cancel, the
 // forces are the law's); the energy ledger books the spring and the slip. The trajectory-level
 // comparison with LIGGGHTS' rolling_friction epsd2 is LiggghtsParticles.RollingResistance*.
+// critical_timestep counts the moment spring: on the same pair its rotation row is exactly
+// 2 ks a^2 / I (the tangential spring on the arm a) + 2 kr / I (the moment spring, kr = kr_factor ks R^2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,8 @@
 
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
+#include "core/scene.hpp"
+#include "plugin/critical_timestep.hpp"
 #include "engine_test_util.hpp"
 #include "run/runner.hpp"
 
@@ -108,6 +112,53 @@ type = "leapfrog"
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("law listed before it"), std::string::npos) << e.what();
   }
+}
+
+// The pair of spinning_pair, stepped once (the law marks the contact touching), with a moment spring
+// of kr_factor (none when 0).
+LoadedScene blocked_pair(double kr_factor) {
+  std::string text = R"(
+[scene]
+density = 2000.0
+dt = 1e-9
+steps = 1
+allow_initial_overlap = true
+[[grain]]
+elements = [[0.0, 0.0, 0.001]]
+blocked = "xy"
+[[grain]]
+elements = [[0.00198, 0.0, 0.001]]
+blocked = "xy"
+[[engine]]
+type = "verlet_collider"
+[[engine]]
+type = "linear_spring"
+kn = 1e6
+ks = 5e5
+mu = 0.5
+)";
+  if (kr_factor > 0.0) text += "[[engine]]\ntype = \"rolling_resistance\"\nmu_r = 10.0\nkr_factor = " + test::num(kr_factor) + "\n";
+  text += "[[engine]]\ntype = \"leapfrog\"\n";
+  LoadedScene ls = test::load(text);
+  setup_engines(ls.scene);
+  step_once(ls.scene);
+  return ls;
+}
+
+TEST(RollingResistance, CriticalTimestepCountsTheMomentSpring) {
+  const double r = 0.001, reff = 0.5 * r, kr_factor = 1e4;
+  LoadedScene plain = blocked_pair(0.0), stiff = blocked_pair(kr_factor);
+  const double inertia = 1.0 / plain.scene.grains.inv_inertia[0];  // kg m, a disc: m r^2 / 2
+  const double kr = kr_factor * kKs * reff * reff;
+  const double arm = 0.5 * 0.00198;  // m, centroid to the contact point (the middle of the overlap)
+  const double tangential = 2.0 * kKs * arm * arm / inertia, moment = 2.0 * kr / inertia;  // 1/s^2
+  const double dt_plain = critical_timestep(plain.scene, 0.0), dt_stiff = critical_timestep(stiff.scene, 0.0);
+  // Without a moment spring the bound is the tangential spring's, as before.
+  EXPECT_NEAR(dt_plain, 2.0 / std::sqrt(tangential), 1e-12 * dt_plain);
+  EXPECT_NEAR(dt_stiff, 2.0 / std::sqrt(tangential + moment), 1e-12 * dt_stiff);
+  // The moment spring's own mode (the two discs counter-rotating) is 2 kr / I: dt must resolve it.
+  EXPECT_LT(dt_stiff, 2.0 / std::sqrt(moment)) << "dt_crit " << dt_stiff << " s ignores the moment spring";
+  std::printf("dt_crit without the moment spring %.4g s, with kr_factor 1e4 %.4g s\n", dt_plain, dt_stiff);
 }
 
 }  // namespace

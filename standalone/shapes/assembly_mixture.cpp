@@ -165,8 +165,17 @@ Mixture read_mixture(const Context& ctx, const toml::table& assembly, const Opti
   // Decomposed only once every entry is known to be valid: an input error costs no decomposition,
   // and a set of entries the assembly's budget cannot pay (decompose_cost.hpp) none either.
   double estimate = 0.0;
-  for (const MixtureEntry& e : m.entries)
-    if (!e.base.disc) estimate += decomposition_estimate(e.ring, e.base.decomposition);
+  for (std::size_t k = 0; k < m.entries.size(); ++k) {
+    const MixtureEntry& e = m.entries[k];
+    if (e.base.disc) continue;
+    const DecompositionOptions& d = e.base.decomposition;
+    const double one = decomposition_estimate(e.ring, d);
+    if (one > d.work_budget)
+      throw ctx.within("shape[" + std::to_string(k) + "].")
+          .error("fidelity", "'" + e.base.outline_file + "': " +
+                                 decomposition_cost_reason(one, d.work_budget, "", d.tolerance, d.min_radius, e.ring.size()));
+    estimate += one;
+  }
   if (estimate > kAssemblyDecompositionWorkBudget)
     throw ctx.error("shape", "decomposing the " + std::to_string(m.entries.size()) + " outlines needs an estimated " +
                                  fmt(estimate) + " evaluations up front, above the assembly's budget of " +

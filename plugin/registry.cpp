@@ -53,7 +53,7 @@ const std::vector<EngineInfo>& effect_rows() {
        &Gravity::param_specs, &make_engine<Gravity>},
       {"leapfrog", "integrator", "central-difference Newton-Euler for x, y, theta of each grain; cell and walls move",
        "YADE NewtonIntegrator; LIGGGHTS fix nve/sphere, fix rigid", &Leapfrog::param_specs, &make_engine<Leapfrog>},
-      {"critical_timestep", "timestep", "dt = safety * critical timestep of translation and clump rotation",
+      {"critical_timestep", "timestep", "dt = safety * critical timestep of translation and clump rotation (with rolling_resistance's moment spring)",
        "YADE GlobalStiffnessTimeStepper; LIGGGHTS none", &CriticalTimestep::param_specs,
        &make_engine<CriticalTimestep>},
   };

@@ -15,7 +15,8 @@ std::vector<ParamSpec> RollingResistance::param_specs() {
   return {number("mu_r", "-", std::nullopt, 0.0, 10.0,
                  "rolling friction coefficient: |M| <= mu_r R |Fn| (LIGGGHTS coefficientRollingFriction)"),
           number("kr_factor", "-", 1.0, 0.0, 1e6,
-                 "rolling stiffness kr = kr_factor * ks * R^2, ks the law's tangential stiffness (LIGGGHTS epsd2: 1)")};
+                 "rolling stiffness kr = kr_factor * ks * R^2, ks the law's tangential stiffness (LIGGGHTS epsd2: 1); "
+                 "critical_timestep (listed after this engine) counts it on the rotation")};
 }
 
 void RollingResistance::setup(Scene& scene) {

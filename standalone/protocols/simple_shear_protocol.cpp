@@ -35,7 +35,8 @@ std::vector<ParamSpec> SimpleShearProtocol::param_specs() {
       positive("shear_strain", "-", std::nullopt, "shear strain gamma at which the run stops (any size: the cell flips)"),
       positive("servo_max_rate", "1/s", 1.0, "largest normal strain rate the servo may impose"),
       integer("record_interval", 1000, 1, 1e12, "steps between rows of the protocol's own curve (summary.json)"),
-      boolean("flip", true, "replace h2 by h2 - h1 when the cell leans by more than half its width (long strains)"),
+      boolean("flip", true, "replace h2 by h2 - h1 when the cell leans by more than half its width (long strains); "
+                            "false: a shear_strain leaning the cell past the collider's narrowest cell is refused at setup"),
       number("normal_stress_tolerance", "-", kLateralStressTolerance, 0.0, 10.0,
              "largest mean |sigma_yy/sigma_n - 1| over the run's steps of a valid result (the biaxial lateral "
              "stress's criterion); above it the run is invalid (exit 4): sigma_n was not held"),

@@ -63,6 +63,15 @@ TEST(StateEngineFields, SimpleShearCountersAndStrain) {
   EXPECT_NE(test::load_patched(save, 0, kNaN, load).find("simple_shear_protocol.gamma is not finite"), std::string::npos);
   EXPECT_NE(test::load_patched<std::int64_t>(save, 24, -5, load).find("simple_shear_protocol.steps = -5 is outside"), std::string::npos);
   EXPECT_NE(test::load_patched(save, 32, kNaN, load).find("simple_shear_protocol.servo.sum is not finite"), std::string::npos);
+  // The normal-stress error's max, sum (f64) and count (i64) close the section: they decide
+  // validity, and a NaN mean would pass the tolerance test.
+  StateWriter w;
+  save(w);
+  const std::size_t end = w.buffer().size();
+  EXPECT_NE(test::load_patched(save, end - 16, kNaN, load).find("simple_shear_protocol.normal_stress_error_sum is not finite"),
+            std::string::npos);
+  EXPECT_NE(test::load_patched<std::int64_t>(save, end - 8, -1, load).find("simple_shear_protocol.normal_stress_error_count"),
+            std::string::npos);
 }
 
 // The circular specimen's geometry places the driven layer and the measurement circle.

@@ -340,7 +340,6 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     else if (frames.enabled()) frames.write(s, moved.displacements(s));
 
     const StepGuard guard(s);
-    EnergyLedgerCheck ledger(s);
     std::string blow_up;
     std::vector<std::string> snapshotted;
     while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
@@ -350,7 +349,6 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         record();
         break;
       }
-      ledger.observe(s);
       if (moved.due(s)) moved.sample(s);
       for (const auto& e : s.engines)
         if (const std::string tag = e->stage_end_tag(); !tag.empty()) {
@@ -392,7 +390,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
-    for (const std::string& r : ledger.invalid_reasons()) invalid.push_back(r);
+    if (blow_up.empty())
+      for (const std::string& r : energy_ledger_reasons(s)) invalid.push_back(r);
     // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
     // test's, computed when its protocol asks for them, from the full-precision rows so that the
     // summary agrees with the series beside it. A run that failed numerically has none.

@@ -26,6 +26,43 @@ std::vector<ParamSpec> CriticalTimestep::param_specs() {
                  "contacts assumed per element for grains with none yet (worst direction)")};
 }
 
+namespace {
+
+// 1/sqrt(mass or inertia) of grain gi's DOF q (x, y, theta); 0 for a blocked DOF or no grain (a wall).
+double dof_scale(const GrainArrays& g, int gi, int q) {
+  if (gi < 0 || (g.blocked[gi] & (1u << q))) return 0.0;
+  return std::sqrt(q < 2 ? g.inv_mass[gi] : g.inv_inertia[gi]);
+}
+
+// The rows of grains without contacts (count 0), from assumed ones.
+void add_assumed_contacts(const Scene& scene, const std::vector<int>& count, double assume_contacts, std::vector<double>& row) {
+  const auto& g = scene.grains;
+  const auto& el = scene.elements;
+  const double kn = scene.stiffness.kn, ks = scene.stiffness.ks, kr_factor = scene.stiffness.kr_factor;
+  // Grains without contacts: each element gets `assume_contacts` normal and tangential contacts
+  // with an identical grain, with every |J| entry at its bound (|d_x|, |d_y| <= 1,
+  // |arm x d| <= |offset| + r) at once: a bound, not a configuration.
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (count[i] > 0) continue;
+    const int gi = static_cast<int>(i);
+    const int e0 = g.first_element[i], e1 = e0 + g.element_count[i];
+    for (int e = e0; e < e1; ++e) {
+      const double arm = std::hypot(el.ox[e], el.oy[e]) + el.radius[e];
+      const double ja[3] = {dof_scale(g, gi, 0), dof_scale(g, gi, 1), arm * dof_scale(g, gi, 2)};
+      const double l1 = 2.0 * (ja[0] + ja[1] + ja[2]);
+      for (int q = 0; q < 3; ++q) row[3 * i + q] += assume_contacts * (kn + ks) * ja[q] * l1;
+      // The moment spring with an identical element (R = r / 2) of an identical grain.
+      if (kr_factor > 0.0) {
+        const double kr = kr_factor * ks * 0.25 * el.radius[e] * el.radius[e];
+        const double s2 = dof_scale(g, gi, 2);
+        row[3 * i + 2] += assume_contacts * kr * s2 * (2.0 * s2);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 double critical_timestep(const Scene& scene, double assume_contacts) {
   const double kn = scene.stiffness.kn, ks = scene.stiffness.ks;
   if (!(kn > 0.0)) throw std::runtime_error("critical_timestep needs a contact law listed before it");
@@ -37,10 +74,7 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
   // mass and drop out. Row sums per grain DOF (x, y, theta), 1/s^2.
   std::vector<double> row(3 * n, 0.0);
   std::vector<int> count(n, 0);
-  auto scale = [&](int gi, int q) -> double {
-    if (gi < 0 || (g.blocked[gi] & (1u << q))) return 0.0;
-    return std::sqrt(q < 2 ? g.inv_mass[gi] : g.inv_inertia[gi]);
-  };
+  auto scale = [&](int gi, int q) { return dof_scale(g, gi, q); };
   auto add = [&](int ga, int gb, Vec2 arm_a, Vec2 arm_b, Vec2 d, double k) {
     const double ja[3] = {std::fabs(d.x) * scale(ga, 0), std::fabs(d.y) * scale(ga, 1),
                           std::fabs(cross(arm_a, d)) * scale(ga, 2)};
@@ -87,26 +121,7 @@ double critical_timestep(const Scene& scene, double assume_contacts) {
     }
     ++count[f.grain];
   }
-  // Grains without contacts: each element gets `assume_contacts` normal and tangential contacts
-  // with an identical grain, with every |J| entry at its bound (|d_x|, |d_y| <= 1,
-  // |arm x d| <= |offset| + r) at once: a bound, not a configuration.
-  for (std::size_t i = 0; i < n && assume_contacts > 0.0; ++i) {
-    if (count[i] > 0) continue;
-    const int gi = static_cast<int>(i);
-    const int e0 = g.first_element[i], e1 = e0 + g.element_count[i];
-    for (int e = e0; e < e1; ++e) {
-      const double arm = std::hypot(el.ox[e], el.oy[e]) + el.radius[e];
-      const double ja[3] = {scale(gi, 0), scale(gi, 1), arm * scale(gi, 2)};
-      const double l1 = 2.0 * (ja[0] + ja[1] + ja[2]);
-      for (int q = 0; q < 3; ++q) row[3 * i + q] += assume_contacts * (kn + ks) * ja[q] * l1;
-      // The moment spring with an identical element (R = r / 2) of an identical grain.
-      if (kr_factor > 0.0) {
-        const double kr = kr_factor * ks * 0.25 * el.radius[e] * el.radius[e];
-        const double s2 = scale(gi, 2);
-        row[3 * i + 2] += assume_contacts * kr * s2 * (2.0 * s2);
-      }
-    }
-  }
+  if (assume_contacts > 0.0) add_assumed_contacts(scene, count, assume_contacts, row);
   double omega2 = 0.0;
   for (double r : row) omega2 = std::max(omega2, r);
   if (omega2 <= 0.0) return std::numeric_limits<double>::infinity();

@@ -1,5 +1,6 @@
 #include "plugin/rolling_resistance.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,7 +15,8 @@ std::vector<ParamSpec> RollingResistance::param_specs() {
   return {number("mu_r", "-", std::nullopt, 0.0, 10.0,
                  "rolling friction coefficient: |M| <= mu_r R |Fn| (LIGGGHTS coefficientRollingFriction)"),
           number("kr_factor", "-", 1.0, 0.0, 1e6,
-                 "rolling stiffness kr = kr_factor * ks * R^2, ks the law's tangential stiffness (LIGGGHTS epsd2: 1)")};
+                 "rolling stiffness kr = kr_factor * ks * R^2, ks the law's tangential stiffness (LIGGGHTS epsd2: 1); "
+                 "critical_timestep (listed after this engine) counts it on the rotation")};
 }
 
 void RollingResistance::setup(Scene& scene) {
@@ -22,6 +24,8 @@ void RollingResistance::setup(Scene& scene) {
   ks_ = scene.stiffness.ks;
   if (!(ks_ > 0.0))
     throw std::invalid_argument("rolling_resistance needs a contact law listed before it (its tangential stiffness sets kr)");
+  // critical_timestep (listed after it: the reader checks) counts the moment spring on the rotation.
+  scene.stiffness.kr_factor = std::max(scene.stiffness.kr_factor, kr_factor_);
 }
 
 void RollingResistance::step(Scene& scene) {

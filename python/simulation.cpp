@@ -11,6 +11,7 @@
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"
+#include "run/energy_ledger_check.hpp"
 #include "run/run_guards.hpp"
 #include "run/runner.hpp"
 #include "scene_dict.hpp"
@@ -257,6 +258,9 @@ py::dict Simulation::summary() {
   if (!failure_.empty()) invalid.append(failure_);
   for (const auto& e : s.engines)
     for (const std::string& r : e->invalid_reasons()) invalid.append(r);
+  // The ledger's verdict, as summary.json's (run/energy_ledger_check.hpp): a dissipation beyond
+  // what was put in (user work included) is no result, in Python either.
+  for (const std::string& r : energy_ledger_reasons(s)) invalid.append(r);
   d["valid"] = invalid.empty();
   d["invalid_reasons"] = invalid;
   d["failure"] = failure_;

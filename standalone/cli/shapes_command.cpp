@@ -101,6 +101,8 @@ void run_decompose(const ShapesArgs& a, bool decompose) {
       Decomposition d;
       try {
         d = decompose_outline(o.vertices, a.decomposition);
+      } catch (const DecompositionCostError& e) {
+        throw InputError(f.string(), "--fidelity", e.what());
       } catch (const InputError&) {
         throw;
       } catch (const std::runtime_error& err) {

@@ -20,6 +20,7 @@
 #include "core/parallel.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
+#include "run/energy_ledger_check.hpp"
 #include "run/run_guards.hpp"
 #include "run/result_schema.hpp"
 #include "run/progress.hpp"
@@ -394,6 +395,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!blow_up.empty()) invalid.push_back(blow_up);
     for (const auto& e : s.engines)
       for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
+    if (blow_up.empty())
+      for (const std::string& r : energy_ledger_reasons(s)) invalid.push_back(r);
     // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
     // test's, computed when its protocol asks for them, from the full-precision rows so that the
     // summary agrees with the series beside it. A run that failed numerically has none.

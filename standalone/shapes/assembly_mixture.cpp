@@ -162,20 +162,42 @@ Mixture read_mixture(const Context& ctx, const toml::table& assembly, const Opti
     throw ctx.error("shape[*].fraction", "the fractions (by " + m.basis + ") sum to " + s.str() + " (" + terms +
                                              "), not 1 (within 1e-9)");
   }
-  // Decomposed only once every entry is known to be valid: an input error costs no decomposition.
-  // A decomposition that cannot place a circle (a needle or sliver thinner than min_radius) is the
-  // entry's fault, so the error names it (exit 2), not an internal failure.
+  // Decomposed only once every entry is known to be valid: an input error costs no decomposition,
+  // and a set of entries the assembly's budget cannot pay (decompose_cost.hpp) none either.
+  double estimate = 0.0;
+  for (std::size_t k = 0; k < m.entries.size(); ++k) {
+    const MixtureEntry& e = m.entries[k];
+    if (e.base.disc) continue;
+    const DecompositionOptions& d = e.base.decomposition;
+    const double one = decomposition_estimate(e.ring, d);
+    if (one > d.work_budget)
+      throw ctx.within("shape[" + std::to_string(k) + "].")
+          .error("fidelity", "'" + e.base.outline_file + "': " +
+                                 decomposition_cost_reason(one, d.work_budget, "", d.tolerance, d.min_radius, e.ring.size()));
+    estimate += one;
+  }
+  if (estimate > kAssemblyDecompositionWorkBudget)
+    throw ctx.error("shape", "decomposing the " + std::to_string(m.entries.size()) + " outlines needs an estimated " +
+                                 fmt(estimate) + " evaluations up front, above the assembly's budget of " +
+                                 fmt(kAssemblyDecompositionWorkBudget) + " (about 1.7 ns each; "
+                                 "standalone/shapes/decompose_cost.hpp): fewer entries, or a larger fidelity or min_radius");
+  double budget_left = kAssemblyDecompositionWorkBudget;
   for (std::size_t k = 0; k < m.entries.size(); ++k) {
     MixtureEntry& e = m.entries[k];
     if (e.base.disc) continue;
+    const Context sub = ctx.within("shape[" + std::to_string(k) + "].");
     try {
-      decompose_base(e.base, e.ring);
+      decompose_base(e.base, e.ring, budget_left, sub, "fidelity", e.base.outline_file);
     } catch (const InputError&) {
       throw;
     } catch (const std::runtime_error& err) {
-      throw ctx.within("shape[" + std::to_string(k) + "].")
-          .error("outline", "'" + e.base.outline_file + "' cannot be decomposed: " + err.what() +
-                                " (the outline is thinner than its smallest circle: lower min_radius, or widen the outline)");
+      // The entry's fault (a needle or sliver thinner than min_radius, a circle budget below its
+      // corners), so the error names it (exit 2), not an internal failure.
+      throw sub.error("outline", "'" + e.base.outline_file + "' cannot be decomposed: " + err.what() +
+                                     (std::string(err.what()).find("budget") != std::string::npos
+                                          ? " (raise max_circles)"
+                                          : " (the outline is thinner than its smallest circle: lower min_radius, or widen "
+                                            "the outline)"));
     }
   }
   return m;

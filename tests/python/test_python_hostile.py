@@ -201,6 +201,21 @@ def row_failed_simulation(clump2d):
     return "summary invalid (%s); step, run, save_state refused" % s["invalid_reasons"][0][:60]
 
 
+def row_energy_ledger_verdict(clump2d):
+    # The hostile corpus' pile of spinning discs at mu_r 10, kr_factor 1e4 and a fixed dt stable for
+    # the contact springs but not the moment spring: friction dissipates ~200 x the energy put in.
+    # summary.json marks it invalid (exit 4); summary() from Python must say the same.
+    scene = pathlib.Path(__file__).resolve().parents[2] / "cases" / "tests" / "hostile" / "rolling_stiff_fixed_dt.toml"
+    sim = clump2d.Simulation(str(scene))
+    sim.run()
+    s = sim.summary()
+    reasons = " ".join(s["invalid_reasons"])
+    assert s["valid"] is False and "energy ledger: friction_dissipation reached" in reasons, \
+        "summary() of a run whose friction dissipated more than was put in: valid %s, invalid_reasons %s" % (
+            s["valid"], s["invalid_reasons"])
+    return "summary invalid: %s" % reasons[:80]
+
+
 def row_view_write_work(clump2d):
     sim = clump2d.Simulation(REST)
     sim.step(10)

@@ -135,6 +135,17 @@ void add_scene_cases(std::vector<Made>& c) {
                  return run(quoted(d / "scene.toml") + " --out " + quoted(d / "out"));
                },
                {2, "", "above its limit of 16 MiB"}});
+  // A dotted key 1e5 parts deep segfaulted inside toml++ (its tables are built recursively).
+  for (const char* form : {"key", "header"})
+    c.push_back({std::string("scene_dotted_") + form + "_1e5_deep", std::string("a dotted ") + form + " of 1e5 parts (segfaulted)",
+                 [=](const fs::path& d) {
+                   std::string deep;
+                   for (int i = 0; i < 100000; ++i) deep += "x.";
+                   std::ofstream(d / "scene.toml") << "[scene]\nsteps = 10\n"
+                                                   << (std::string(form) == "key" ? deep + "y = 1\n" : "[" + deep + "y]\n");
+                   return run(quoted(d / "scene.toml") + " --dry-run");
+                 },
+                 {2, "", "a dotted key of more than 256 parts"}});
   c.push_back({"scene_missing", "a scene path that does not exist",
                [=](const fs::path& d) { return run(quoted(d / "nope.toml") + " --out " + quoted(d / "out")); }, {2, "", "does not exist"}});
   c.push_back({"scene_empty", "an empty scene file",

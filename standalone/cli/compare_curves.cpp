@@ -42,8 +42,10 @@ std::string grid_points_bound() {
 
 void read_tolerance_file(const std::string& path, Settings& set, Tolerances& tol) {
   toml::table t;
+  const std::string text = read_input_file(path, "tolerance file", kMaxTextBytes);
+  check_toml_key_depth(text, path);
   try {
-    t = toml::parse(read_input_file(path, "tolerance file", kMaxTextBytes), path);
+    t = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream m;
     m << e.description() << " (line " << e.source().begin.line << ")";

@@ -140,8 +140,10 @@ void run_decompose(const ShapesArgs& a, bool decompose) {
 
 toml::table assembly_table(const std::string& scene) {
   toml::table root;
+  const std::string text = read_input_file(scene, "scene file", kMaxSceneBytes);
+  check_toml_key_depth(text, scene);
   try {
-    root = toml::parse(read_input_file(scene, "scene file", kMaxSceneBytes), scene);
+    root = toml::parse(text, scene);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << e.description() << " at line " << e.source().begin.line;

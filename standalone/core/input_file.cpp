@@ -1,5 +1,6 @@
 #include "core/input_file.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <sstream>
 
@@ -71,6 +72,36 @@ std::string read_input_file(const std::filesystem::path& path, const std::string
   }
   data.resize(got);
   return data;
+}
+
+void check_toml_key_depth(const std::string& text, const std::string& origin) {
+  int parts = 1;       // dot-separated parts of the key (or dotted value) being scanned
+  char quote = 0;      // inside a '...' or "..." string: its dots are not key separators
+  long long line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      quote = 0;  // a key never spans lines (multi-line strings hold values, whose dots only over-count)
+      parts = 1;
+      continue;
+    }
+    if (quote) {
+      if (c == '\\' && quote == '"') ++i;  // an escaped character, e.g. \"
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '.') {
+      if (++parts > kMaxTomlKeyParts)
+        throw InputError(origin, "", "line " + std::to_string(line) + ": a dotted key of more than " +
+                                         std::to_string(kMaxTomlKeyParts) +
+                                         " parts (the TOML reader builds it recursively; a scene's keys have 3)");
+    } else if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ' ' || c == '\t')) {
+      parts = 1;  // '=', '[', ',', '{' ... end the key
+    }
+  }
 }
 
 }  // namespace clump2d

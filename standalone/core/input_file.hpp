@@ -51,6 +51,14 @@ constexpr double kMaxCoordinate = 1e6;
 std::uintmax_t check_input_file(const std::filesystem::path& path, const std::string& what, std::uintmax_t max_bytes,
                                 const std::string& referrer = "", const std::string& key = "");
 
+// A dotted key of more parts than this (a.b.c... = 1, [a.b.c...]) is refused before toml++
+// parses the text: toml++ builds a dotted key's tables recursively, and a key of 1e5 parts
+// overflows the stack (a segfault). toml++ limits inline nesting to 256 itself; a scene needs 3.
+constexpr int kMaxTomlKeyParts = 256;
+// Refuses (InputError naming `origin` and the line) TOML text with a run of more than
+// kMaxTomlKeyParts dot-separated bare or quoted key parts; dots inside strings do not count.
+void check_toml_key_depth(const std::string& text, const std::string& origin);
+
 // check_input_file, then the whole content (refused if the file grew past max_bytes meanwhile).
 std::string read_input_file(const std::filesystem::path& path, const std::string& what, std::uintmax_t max_bytes,
                             const std::string& referrer = "", const std::string& key = "");

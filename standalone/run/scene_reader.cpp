@@ -290,6 +290,7 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
   if (text.size() > kMaxSceneBytes)
     throw InputError(origin, "", "scene text of " + std::to_string(text.size()) + " bytes, above the limit of " +
                                      std::to_string(kMaxSceneBytes) + " (core/input_file.hpp)");
+  check_toml_key_depth(text, origin);
   toml::table root;
   try {
     root = toml::parse(text, origin);

@@ -73,7 +73,7 @@ struct Outcome {
   nlohmann::json summary;
 };
 
-Outcome run_text(const std::string& name, const std::string& text) {
+Outcome run_text(const std::string& name, const std::string& text, const fs::path& from = {}) {
   const fs::path out = kRoot / name;
   fs::remove_all(out);
   fs::create_directories(kRoot);
@@ -83,6 +83,7 @@ Outcome run_text(const std::string& name, const std::string& text) {
   RunOptions opt;
   opt.out_dir = out;
   opt.quiet = true;
+  if (!from.empty()) opt.from_state = from;
   const RunResult r = run_scene(ls, opt);
   Outcome o{r.exit_code, r.message, {}};
   if (fs::exists(out / "summary.json")) o.summary = nlohmann::json::parse(slurp(out / "summary.json"));
@@ -141,8 +142,32 @@ TEST(BiaxialEqualVolume, AVolumeTheAngularSeriesCannotReachFailsAtTheBrakingStre
   EXPECT_GT(o.summary["stages"][0]["volume_end_m2"].get<double>(), 0.40 / 0.95 * loose_area(csv));
 }
 
+TEST(BiaxialEqualVolume, AnExpansionFromAStressedStateIsNotBrakedOrFailedByThePressure) {
+  // Compress to 0.48 of the loose area (stressed), then from that state expand to 0.52 with a
+  // compact_p_max below the state's stress: the stress can only fall, so the stage must land on the
+  // volume instead of failing at once as "jammed looser than the target".
+  const fs::path csv = high_assembly("periodic");
+  const double loose = loose_area(csv);
+  const Outcome dense = run_text("dense", scene("high", csv, "periodic", 0.48 * loose));
+  ASSERT_EQ(dense.exit_code, 0) << dense.message;
+  const double p = dense.summary["stages"][0]["p_end_Pa"].get<double>();
+  ASSERT_GT(p, 10.0) << "the dense state should carry a stress";
+  std::ostringstream extra;
+  extra << "compact_p_max = " << 0.5 * p << "\n";
+  std::string text = scene("high", csv, "periodic", 0.52 * loose, extra.str());
+  // --from brings the grains; the scene's assembly is replaced by a placeholder grain.
+  const std::size_t a = text.find("[assembly]"), b = text.find("[[engine]]");
+  text.replace(a, b - a, "[[grain]]\nelements = [[0.05, 0.05, 0.005]]\n");
+  text.replace(text.find("periodic = true\n"), 16, "periodic = true\nsize = [1.0, 1.0]\n");
+  const Outcome o = run_text("expand", text, kRoot / "dense" / "state_0_compact.state");
+  ASSERT_EQ(o.exit_code, 0) << o.message;
+  EXPECT_EQ(o.summary["stages"][0]["end_reason"], "volume reached compact_volume");
+  EXPECT_NEAR(o.summary["stages"][0]["volume_end_m2"].get<double>() / (0.52 * loose), 1.0, 1e-6);
+}
+
 // Setup refuses the scene: exit 2 from the runner, or the InputError itself, naming the key.
-void expect_refused(const std::string& name, const std::string& text, const std::string& fragment) {
+void expect_refused(const std::string& name, const std::string& text, const std::string& fragment,
+                    const std::string& key = "biaxial_protocol.compact_volume") {
   const fs::path file = kRoot / (name + ".toml");
   fs::create_directories(kRoot);
   std::ofstream(file) << text;
@@ -155,7 +180,7 @@ void expect_refused(const std::string& name, const std::string& text, const std:
     EXPECT_EQ(r.exit_code, 2) << r.message;
     EXPECT_NE(r.message.find(fragment), std::string::npos) << r.message;
   } catch (const InputError& e) {
-    EXPECT_EQ(e.key(), "biaxial_protocol.compact_volume") << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
 }
@@ -174,6 +199,13 @@ TEST(BiaxialEqualVolume, TheKeyRefusesASecondCriterionAndTheCircle) {
                        "boundary = \"circular\"\ncompact_volume = 0.02\n[[engine]]\ntype = \"leapfrog\"\n"
                        "[[engine]]\ntype = \"critical_timestep\"\n";
   expect_refused("circle", circle, "the circular specimen has no cell or box");
+  expect_refused("p_max_zero", scene("high", csv, "periodic", 0.02, "compact_p_max = 0.0\n"), "must be positive (Pa)",
+                 "biaxial_protocol.compact_p_max");
+  std::string without = scene("high", csv, "periodic", 0.02, "compact_p_max = 1e5\ncompact_p = 5e4\n");
+  without.replace(without.find("compact_volume = "), std::string("compact_volume = 0.02\n").size(), "");
+  expect_refused("p_max_alone", without, "applies to the equal-volume stage 1 only", "biaxial_protocol.compact_p_max");
+  // Below the grains' own area (the coarse 40 clumps fill 0.40 of the loose cell).
+  expect_refused("below_solids", scene("high", csv, "periodic", 0.30 * loose_area(csv)), "not more than the grains' own area");
 }
 
 }  // namespace

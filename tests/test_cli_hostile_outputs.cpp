@@ -126,6 +126,21 @@ std::vector<Surface> surfaces() {
          t.replace(t.find("[scene]\n"), 8, "[scene]\nvtk_interval = 2\n");
          return "run " + scene(d, t) + " --out " + quoted(d / "out");
        }},
+      // compare checks every name it writes in --out before it reads a run (the runs need not exist).
+      {"compare_out_png", "--out", "cmp/sin_phi.png",
+       [=](const fs::path& d) { return "compare " + quoted(d / "a") + " " + quoted(d / "b") + " --out " + quoted(d / "cmp"); }},
+      {"compare_out_json", "--out", "cmp/compare.json",
+       [=](const fs::path& d) { return "compare " + quoted(d / "a") + " " + quoted(d / "b") + " --out " + quoted(d / "cmp"); }},
+      // report: one finished case of the paper's manifest is enough to reach its writers.
+      {"report_out_md", "--out", "rep/report.md",
+       [=](const fs::path& d) {
+         fs::create_directories(d / "results" / "cases");
+         fs::create_directories(d / "results" / "runs" / "high_p1");
+         fs::copy_file(fs::path(CLUMP2D_SOURCE_DIR) / "cases" / "paper" / "manifest.json", d / "results" / "cases" / "manifest.json");
+         write_file(d / "results" / "runs" / "high_p1" / "summary.json",
+                    "{\"valid\": true, \"phi_max_deg\": 30.0, \"grains\": 1000, \"elements\": 25624}\n");
+         return "report " + quoted(d / "results") + " --out " + quoted(d / "rep");
+       }},
       {"run_out_vtk_frame", "--out", "out/vtk/elements_000000000002.vtp",
        [=](const fs::path& d) {
          std::string t = two_discs();

@@ -73,6 +73,9 @@ def main():
         ax[1, 1].set_visible(False)
     fig.tight_layout()
     out = os.path.join(d, "accuracy.png")
+    if os.path.lexists(out) and (os.path.islink(out) or not os.path.isfile(out)):
+        # savefig writes through a device, pipe or link: an output replaces only a regular file.
+        sys.exit(f"clump2d: error: {out}: key '--out': output is not a regular file: an output replaces only a regular file")
     fig.savefig(out, dpi=80)
     print("plot_accuracy: wrote", out)
 

@@ -91,7 +91,14 @@ def main(argv: list[str]) -> int:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="best")
         fig.tight_layout()
-        fig.savefig(out / fname, dpi=120)
+        # savefig writes through whatever the name is: a device, pipe or link is refused (exit 2;
+        # clump2d compare checks these names before it starts, this is the script's own guard).
+        target = out / fname
+        if (target.exists() or target.is_symlink()) and not (target.is_file() and not target.is_symlink()):
+            print(f"clump2d: error: {target}: key '--out': output is not a regular file: an output replaces only a "
+                  f"regular file", file=sys.stderr)
+            return 2
+        fig.savefig(target, dpi=120)
         plt.close(fig)
     return 0
 

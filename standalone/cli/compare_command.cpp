@@ -24,6 +24,7 @@
 
 #include "core/data_dir.hpp"
 #include "core/input_error.hpp"
+#include "core/output_target.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {
@@ -228,7 +229,17 @@ std::vector<Pair> compare_pairs(const CompareArgs& args, const Settings& set, co
   return pairs;
 }
 
+// Every file compare writes into --out replaces only a regular file (core/output_target.hpp):
+// checked before any run is read, so a node there is an input error (exit 2), not a write
+// failure after the work.
+void check_compare_outputs(const fs::path& out) {
+  for (const char* name : {"runs.csv", "pairs.csv", "groups.csv", "curves.csv", "compare.json", "compare.md",
+                           "sin_phi.png", "eps_v.png"})
+    check_output_target(out / name, "", "--out");
+}
+
 int run_compare(const CompareArgs& args) {
+  check_compare_outputs(args.out);
   Settings set;
   Tolerances tol;
   if (!args.tolerance.empty()) read_tolerance_file(args.tolerance, set, tol);

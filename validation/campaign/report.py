@@ -17,7 +17,9 @@ import csv
 import html
 import json
 import math
+import os
 import shutil
+import stat
 import sys
 from pathlib import Path
 
@@ -283,6 +285,31 @@ def html_table(header, rows):
     return s + "</table>\n"
 
 
+def refuse_non_regular_outputs(out, results_csv):
+    """Why the report may not be written, or "": savefig and write_text write through whatever the
+    name is, so an output named like the report's (report.*, results.csv, figure_*) that is a
+    device, pipe, socket, directory or symbolic link is refused before anything is written
+    (docs/exit-codes.md: an output replaces only a regular file)."""
+    names = []
+    if out.exists() or out.is_symlink():
+        if not out.is_dir():
+            return f"{out}: key '--out': not a directory"
+        names = [p for p in out.iterdir() if p.name.startswith(("report.", "results.csv", "figure_"))]
+    if results_csv is not None:
+        names.append(Path(results_csv))
+    for p in names:
+        try:
+            mode = os.lstat(p).st_mode
+        except FileNotFoundError:
+            continue
+        if not stat.S_ISREG(mode):
+            kind = ("a symbolic link" if stat.S_ISLNK(mode) else "a character device" if stat.S_ISCHR(mode) else
+                    "a block device" if stat.S_ISBLK(mode) else "a named pipe" if stat.S_ISFIFO(mode) else
+                    "a socket" if stat.S_ISSOCK(mode) else "a directory" if stat.S_ISDIR(mode) else "not a regular file")
+            return f"{p}: key '--out': output is {kind}: an output replaces only a regular file"
+    return ""
+
+
 def main(argv):
     ap = argparse.ArgumentParser()
     ap.add_argument("results", type=Path)
@@ -296,6 +323,10 @@ def main(argv):
         res = Results(a.results, a.cases)
     except ReportInputError as e:
         print(f"report.py: error: {e}", file=sys.stderr)
+        return 2  # nothing written
+    refusal = refuse_non_regular_outputs(out, a.results_csv)
+    if refusal:
+        print(f"report.py: error: {refusal}", file=sys.stderr)
         return 2  # nothing written
     out.mkdir(parents=True, exist_ok=True)
     tiny = res.manifest.get("tiny", False)

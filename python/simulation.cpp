@@ -106,6 +106,12 @@ void Simulation::setup() {
   remember_kinetic();
 }
 
+namespace {
+// Steps between two looks at Python's signals (a few ms for small scenes; the GIL round trip costs
+// microseconds).
+constexpr long long kSignalCheckSteps = 1000;
+}  // namespace
+
 template <class OnRow>
 void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
   if (stepping_) throw std::runtime_error("Simulation: step() or run() called from inside a callback");
@@ -121,6 +127,9 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
     long long next = end;
     if (interval > 0) next = next_multiple(s.step, interval, next);
     for (const Callback& c : callbacks_) next = next_multiple(s.step, c.every, next);
+    // Ctrl-C reaches Python only while it holds the GIL: chunks of at most kSignalCheckSteps steps
+    // let a KeyboardInterrupt stop a long step(n) between two steps (the state stays a valid one).
+    next = std::min(next, s.step + kSignalCheckSteps);
     book_user_work();  // what a callback or the caller wrote into the views since the last chunk
     std::string failure;
     try {
@@ -137,6 +146,7 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
       throw NumericalError(failure);
     }
     remember_kinetic();
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     if (interval > 0 && (s.step % interval == 0 || s.step == end || s.stop_requested)) on_row();
     const std::vector<Callback> due = callbacks_;  // a callback may add or remove callbacks
     py::object self = py::cast(this, py::return_value_policy::reference);

@@ -216,6 +216,33 @@ def row_energy_ledger_verdict(clump2d):
     return "summary invalid: %s" % reasons[:80]
 
 
+def row_interrupt_step(clump2d):
+    # Ctrl-C during a long step(n): the GIL is released while C++ steps, so the KeyboardInterrupt
+    # used to arrive only after all n steps (8.7 s for 2e6 steps). It must stop the call between two
+    # steps, leave a Simulation that can go on, and lose nothing.
+    import signal
+    import time
+    sim = clump2d.Simulation({"scene": {"name": "interrupt", "steps": 10, "dt": 1e-6, "snapshots": False},
+                              "grain": [{"elements": [[0.0, 0.0, 0.01]], "velocity": [0.1, 0.0]},
+                                        {"elements": [[0.05, 0.0, 0.01]]}],
+                              "engine": [{"type": "verlet_collider"},
+                                         {"type": "linear_spring", "kn": 1e6, "ks": 1e6, "mu": 0.5},
+                                         {"type": "leapfrog"}]})
+    threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+    t0 = time.time()
+    try:
+        sim.step(10**9)
+        raise AssertionError("step(1e9) ran to its end through a SIGINT")
+    except KeyboardInterrupt:
+        pass
+    took = time.time() - t0
+    done = sim.steps_done
+    assert took < 5.0 and 0 < done < 10**9, "KeyboardInterrupt after %.1f s at step %d" % (took, done)
+    sim.step(10)  # still a Simulation that steps
+    assert sim.steps_done == done + 10
+    return "interrupted after %.2f s at step %d" % (took, done)
+
+
 def row_view_write_work(clump2d):
     sim = clump2d.Simulation(REST)
     sim.step(10)

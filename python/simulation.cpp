@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "core/engine.hpp"
@@ -94,6 +95,19 @@ void Simulation::refuse_if_failed(const char* what) const {
   if (!failure_.empty())
     throw NumericalError(std::string("Simulation.") + what + ": this Simulation failed earlier (" + failure_ +
                          "); its state is not a result, so it is not stepped or saved. Build a new Simulation");
+}
+
+void Simulation::refuse_non_finite_state(const char* what) const {
+  // A NaN or inf written into the views is no state: the file's loader refuses it, so a file that
+  // could not be read back is not written either.
+  const GrainArrays& g = loaded_.scene.grains;
+  const std::pair<const char*, const std::vector<double>*> fields[] = {
+      {"x", &g.x}, {"y", &g.y}, {"theta", &g.theta}, {"vx", &g.vx}, {"vy", &g.vy}, {"omega", &g.omega}};
+  for (const auto& [name, v] : fields)
+    for (std::size_t i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i]))
+        throw NumericalError(std::string("Simulation.") + what + ": grain " + std::to_string(i) + "'s " + name + " is " +
+                             std::to_string((*v)[i]) + ": a state with a non-finite value is not written");
 }
 
 void Simulation::setup() {
@@ -300,6 +314,7 @@ void Simulation::save_state(const std::string& path) {
   const SceneLock hold(lock_);
   refuse_if_failed("save_state");
   check_output_target(path, "", "path");  // InputError: a device, pipe or link is never replaced
+  refuse_non_finite_state("save_state");
   book_user_work();
   // The state file's ledger has no user-work term: it is saved inside the initial energy (the
   // energy the ledger started from), so a Simulation resumed from the file still balances.

@@ -243,6 +243,22 @@ def row_interrupt_step(clump2d):
     return "interrupted after %.2f s at step %d" % (took, done)
 
 
+def row_save_state_non_finite(clump2d):
+    # A NaN written into a view: save_state wrote a file its own loader then refused.
+    sim = clump2d.Simulation({"scene": {"name": "nan", "steps": 10, "dt": 1e-6, "snapshots": False},
+                              "grain": [{"elements": [[0.0, 0.0, 0.01]]}, {"elements": [[0.05, 0.0, 0.01]]}],
+                              "engine": [{"type": "verlet_collider"},
+                                         {"type": "linear_spring", "kn": 1e6, "ks": 1e6, "mu": 0.5},
+                                         {"type": "leapfrog"}]})
+    sim.step(1)
+    sim.grains["vx"][1] = float("nan")
+    target = SCRATCH / "nan.state"
+    target.unlink(missing_ok=True)
+    expect_raise(lambda: sim.save_state(str(target)), clump2d.NumericalError, "grain 1's vx", "non-finite")
+    assert not target.exists(), "save_state wrote a state with a NaN velocity"
+    return "refused, nothing written"
+
+
 def row_view_write_work(clump2d):
     sim = clump2d.Simulation(REST)
     sim.step(10)

@@ -169,6 +169,15 @@ add_test(NAME shapes_mixture_short_run
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/mixture_run_check.sh $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/mixture_short)
 set_tests_properties(shapes_mixture_short_run PROPERTIES LABELS shapes TIMEOUT 180 PASS_REGULAR_EXPRESSION "PASS:")
 
+# The decomposition budget (shapes/decompose_cost.hpp) admits the campaign's own clumps: the high
+# series' corners decomposition of the library (fidelity 0.02, min radius 0.015; the most costly
+# of the three) for the paper's 1000-grain assembly. An assembly budget of 4e9 evaluations refused
+# it (exit 2, "above the budget"), which stopped the campaign and the shape study. ~10 s.
+add_test(NAME shapes_campaign_assembly_within_budget
+         COMMAND $<TARGET_FILE:clump2d> shapes assembly ${CMAKE_SOURCE_DIR}/cases/paper/assembly_high.toml
+                 --out ${CMAKE_BINARY_DIR}/campaign_assembly_budget/high.csv)
+set_tests_properties(shapes_campaign_assembly_within_budget PROPERTIES LABELS shapes TIMEOUT 300)
+
 # Benchmarks as smoke tests (label cli, so the default ctest run has them): `clump2d bench speed` on
 # a 100-grain prepared assembly (prepared once into the build tree, ~10 s; then tiled 2 x 2) and the
 # Google Benchmark kernels briefly on the same kind of state. They print their figures; nothing

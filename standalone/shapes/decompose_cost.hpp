@@ -19,7 +19,7 @@
 namespace clump2d {
 
 constexpr double kDecompositionWorkBudget = 2e9;          // evaluations per outline
-constexpr double kAssemblyDecompositionWorkBudget = 4e9;  // evaluations per assembly, all entries
+constexpr double kAssemblyDecompositionWorkBudget = 4e10;  // evaluations per assembly, all entries
 
 // Outlines with more vertices than this are simplified first (Douglas-Peucker at
 // kSimplifyFractionOfFidelity of the fidelity, the decomposition then aiming at the rest of it),

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/cell_collapse_error.hpp"
 #include "core/parallel.hpp"
 #include "core/state_io.hpp"
 
@@ -190,7 +191,7 @@ VerletCollider::CellGrid VerletCollider::plan_grid(const Scene& scene) const {
     g.nx = fx >= 3.0 ? static_cast<int>(fx) : 0;
     g.ny = fy >= 3.0 ? static_cast<int>(fy) : 0;
     if (g.nx < 3 || g.ny < 3)
-      throw std::runtime_error("periodic cell too small for the largest element: each cell width must exceed 3 x (2 r_max + skin) = " +
+      throw CellCollapseError("periodic cell too small for the largest element: each cell width must exceed 3 x (2 r_max + skin) = " +
                                std::to_string(3 * range) + " m");
     g.to_reduced = h.inverse();
   } else if (n > 0) {

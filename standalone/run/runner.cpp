@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "core/observables.hpp"
@@ -124,7 +125,12 @@ void advance(Scene& scene, long long steps) {
 std::string advance_checked(Scene& scene, long long steps) {
   const StepGuard guard(scene);
   for (long long i = 0; i < steps && !scene.stop_requested; ++i) {
-    step_once(scene);
+    try {
+      step_once(scene);
+    } catch (const CellCollapseError& e) {
+      return "numerical failure at step " + std::to_string(scene.step + 1) + ": " + e.what() +
+             " (the cell was compressed below the collider's limit: a crushed packing)";
+    }
     if (std::string why = guard.check(scene); !why.empty())
       return "numerical blow-up at step " + std::to_string(scene.step) + ": " + why;
   }
@@ -346,7 +352,14 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     std::string blow_up;
     std::vector<std::string> snapshotted;
     while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
-      step_once(s);
+      try {
+        step_once(s);
+      } catch (const CellCollapseError& e) {
+        blow_up = "numerical failure at step " + std::to_string(s.step + 1) + ": " + e.what() +
+                  " (the cell was compressed below the collider's limit: a crushed packing)";
+        record();
+        break;
+      }
       recorder.complete_first_row(s);
       if (const std::string why = guard.check(s); !why.empty()) {
         blow_up = "numerical blow-up at step " + std::to_string(s.step) + ": " + why;

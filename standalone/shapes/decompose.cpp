@@ -14,10 +14,6 @@ namespace clump2d {
 
 namespace {
 
-struct Box {
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-};
-
 struct Candidate {
   Point c;
   double r = 0.0;
@@ -93,13 +89,8 @@ std::vector<Circle> greedy_cover(const std::vector<Candidate>& cands, const std:
 // targets are binned in square cells, so that a candidate looks only at the cells its disc (plus
 // tc) reaches, not at every target. A list's order is the bins' (the cover uses it as a set).
 void compute_covers(std::vector<Candidate>& cands, const std::vector<Point>& targets, int nb, double tc, WorkMeter& meter) {
-  double xmin = 1e300, ymin = 1e300, xmax = -1e300, ymax = -1e300;
-  for (const Point& p : targets) {
-    xmin = std::min(xmin, p.x);
-    ymin = std::min(ymin, p.y);
-    xmax = std::max(xmax, p.x);
-    ymax = std::max(ymax, p.y);
-  }
+  const Bounds box = bounds_of(targets);
+  const double xmin = box.xmin, ymin = box.ymin, xmax = box.xmax, ymax = box.ymax;
   const double cell = 0.05;  // unit d_eq: a few interior targets (0.04 apart) per cell
   const int nx = std::max(1, static_cast<int>((xmax - xmin) / cell) + 1), ny = std::max(1, static_cast<int>((ymax - ymin) / cell) + 1);
   std::vector<std::vector<int>> bins(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
@@ -290,7 +281,7 @@ Decomposition corner_cover(const std::vector<Point>& ring, const ShapeMetrics& m
 
 // Candidate centres on the normalised ring: a grid, plus points on convex corners' bisectors (where
 // the grid is coarse compared with the small circles a corner needs).
-std::vector<Candidate> candidate_circles(const std::vector<Point>& ring, const Box& box, double tol, double rmin,
+std::vector<Candidate> candidate_circles(const std::vector<Point>& ring, const Bounds& box, double tol, double rmin,
                                          WorkMeter& meter) {
   const double protrude = 0.5 * tol;
   const double per_point = 2.0 * static_cast<double>(ring.size());  // inside test + distance
@@ -353,13 +344,7 @@ Decomposition greedy_method(const std::vector<Point>& ring, std::vector<Candidat
 // The decomposition of the normalised ring (unit d_eq about its centroid) at tolerance tol.
 Decomposition decompose_unit(const std::vector<Point>& ring, double tol, const DecompositionOptions& opt, WorkMeter& meter) {
   const double rmin = opt.min_radius;
-  Box box;
-  for (const Point& p : ring) {
-    box.xmin = std::min(box.xmin, p.x);
-    box.xmax = std::max(box.xmax, p.x);
-    box.ymin = std::min(box.ymin, p.y);
-    box.ymax = std::max(box.ymax, p.y);
-  }
+  const Bounds box = bounds_of(ring);
   std::vector<Candidate> cands = candidate_circles(ring, box, tol, rmin, meter);
   if (cands.empty()) throw std::runtime_error("decompose_outline: no circle of the minimum radius fits inside the outline");
 

@@ -70,13 +70,8 @@ std::vector<Point> simplify_ring(const std::vector<Point>& ring, double epsilon,
 }
 
 double decomposition_work_estimate(const std::vector<Point>& ring, double tolerance, double min_radius) {
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const Point& p : ring) {
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-  }
+  const Bounds box = bounds_of(ring);
+  const double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
   const double v = static_cast<double>(ring.size());
   const double w = xmax - xmin, h = ymax - ymin;
   // The candidate grid (spacing min(tol / 2, 0.02)) and the interior targets (0.04), each point

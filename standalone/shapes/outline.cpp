@@ -275,6 +275,17 @@ void write_outline_csv(const Outline& outline, const std::filesystem::path& file
   write_file_atomic(file, out.str());
 }
 
+Bounds bounds_of(const std::vector<Point>& points) {
+  Bounds b;
+  for (const Point& p : points) {
+    b.xmin = std::min(b.xmin, p.x);
+    b.xmax = std::max(b.xmax, p.x);
+    b.ymin = std::min(b.ymin, p.y);
+    b.ymax = std::max(b.ymax, p.y);
+  }
+  return b;
+}
+
 double signed_area(const std::vector<Point>& ring) {
   double a = 0;
   for (std::size_t i = 0, n = ring.size(); i < n; ++i) {

@@ -72,6 +72,11 @@ void write_outline_csv(const Outline& outline, const std::filesystem::path& file
 // Writes text to file atomically: a temporary file in the same directory, then rename.
 void write_file_atomic(const std::filesystem::path& file, const std::string& text);
 
+// The axis-aligned bounding box of a set of points (of none: xmin > xmax).
+struct Bounds {
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+};
+Bounds bounds_of(const std::vector<Point>& points);
 double signed_area(const std::vector<Point>& ring);  // > 0 for counter-clockwise
 Point centroid(const std::vector<Point>& ring);
 double perimeter(const std::vector<Point>& ring);

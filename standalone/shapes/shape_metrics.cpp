@@ -53,13 +53,8 @@ double feret_elongation(const std::vector<Point>& ring) {
 }
 
 double max_inscribed_radius(const std::vector<Point>& ring, Point* centre) {
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (const Point& p : ring) {
-    xmin = std::min(xmin, p.x);
-    xmax = std::max(xmax, p.x);
-    ymin = std::min(ymin, p.y);
-    ymax = std::max(ymax, p.y);
-  }
+  const Bounds box = bounds_of(ring);
+  const double xmin = box.xmin, xmax = box.xmax, ymin = box.ymin, ymax = box.ymax;
   const int n = 40;
   double hx = (xmax - xmin) / n, hy = (ymax - ymin) / n;
   Point best{};

@@ -55,6 +55,7 @@ BASE = {
     "mu": 0.5,
     "shear_rate": 0.5,
     "strain": 0.20,
+    "kn": 2.45e9,                # N/m per unit thickness, kn = ks (Table 1); kappa = kn / sigma3
     "rolling": 0.0,              # rolling_resistance mu_r (0: none); the discs' stand-in for shape
     "servo": {},                 # extra biaxial_protocol servo keys (circular_servo_time, servo_max_rate)
     # Stage 1's end: "pressure" (compact_p = 50 kPa, each series at its own volume) or "high_volume"
@@ -120,6 +121,12 @@ POINTS = {
     "corners_cmu0.05": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.05)},
     "corners_cmu0.1": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.1)},
     "corners_cmu0.2": {"decomposition": "corners", "min_radius": 0.015, "prep_mu": (0.0, 0.0, 0.2)},
+    # The stiffness-level axis (issue 35): kappa = kn / sigma3 at sigma3 = 1 MPa and the campaign's
+    # preparation (corners), from 600 (Table 1's kn at 4 MPa) to 24,500 (ten times Table 1's kn);
+    # corners itself is kappa = 2450. kn = ks throughout, as in Table 1.
+    "corners_kappa600": {"decomposition": "corners", "min_radius": 0.015, "kn": 6.0e8},
+    "corners_kappa8000": {"decomposition": "corners", "min_radius": 0.015, "kn": 8.0e9},
+    "corners_kappa24500": {"decomposition": "corners", "min_radius": 0.015, "kn": 2.45e10},
     # Rolling resistance (rolling_resistance, LIGGGHTS epsd2: kr = ks R^2): can discs stand in for
     # the clumps' shape? Run on the disc series.
     "rolling_0": {"rolling": 0.0},      # the discs' zero point, run with the same template and binary
@@ -180,8 +187,8 @@ output_interval = 1000
 type = "verlet_collider"
 [[engine]]
 type = "linear_spring"
-kn = 2.45e+09
-ks = 2.45e+09
+kn = {kn}
+ks = {kn}
 mu = {mu}
 [[engine]]
 type = "contact_dashpot"
@@ -265,7 +272,7 @@ def scene_text(work, point, c, series, seed, clump2d):
     mus += [f"{key} = {value}" for key, value in c["servo"].items()]
     zeta, alpha = (0.01, 5) if c["damping"] == "chosen" else (0.05, 0.01)
     cell = "" if c["boundary"] == "circular" else "[cell]\nperiodic = true"
-    text = RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, assembly="\n".join(lines), cell=cell,
+    text = RUN.format(name=f"{point}_{series}_s{seed}", seed=seed, kn=f"{c['kn']:.2e}", assembly="\n".join(lines), cell=cell,
                       mu=c["mu"], zeta=zeta, alpha=alpha, boundary=c["boundary"], compact_rate=c["compact_rate"],
                       # The compaction cap scales with its duration: 2 M steps at 5 1/s (a loose sharp
                       # start needs about 1 M), 20 M at 0.5 1/s.

@@ -115,8 +115,8 @@ def place_paper(level_rows, limits, kappa):
     phi_max and its dilation at 18 %, at the stiffness level kappa."""
     out = []
     for series, (phi, dil) in PAPER.items():
-        lv = sorted((r for r in level_rows if r["series"] == series and abs(r["kappa"] - kappa) < 1e-6 * kappa
-                     and r["point"] != LOOSEST_POINT), key=lambda r: r["solid_fraction"])
+        lv = sorted((r for r in level_rows if r["series"] == series and abs(r["kappa"] - kappa) < 1e-6 * kappa),
+                    key=lambda r: r["solid_fraction"])
         if not lv:
             continue
         row = {"series": series, "paper_phi_max_deg": phi, "paper_dilation_18_pct": dil,
@@ -125,6 +125,11 @@ def place_paper(level_rows, limits, kappa):
         for name, target, column in (("phi", phi, "phi_max_deg"), ("dilation", dil, "dilation_18_pct")):
             sf = crossing([(r["solid_fraction"], r[column]) for r in lv], target)
             row[f"solid_fraction_for_{name}"] = sf if sf is not None else float("nan")
+            # Outside the series' reachable range: say on which side, not only "nan".
+            values = [r[column] for r in lv]
+            row[f"{name}_reach"] = ("within" if sf is not None else
+                                    "above the densest state" if target > max(values) else
+                                    "below the loosest state" if target < min(values) else "not monotonic")
             e = (1.0 - sf) / sf if sf is not None else float("nan")
             row[f"relative_density_for_{name}"] = relative_density(limits, series, e)
         out.append(row)

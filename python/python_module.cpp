@@ -28,6 +28,7 @@
 #include "run/scene_reader.hpp"
 #include "scene_dict.hpp"
 #include "scene_source.hpp"
+#include "control_bindings.hpp"
 #include "simulation.hpp"
 
 namespace py = pybind11;
@@ -57,15 +58,8 @@ an '='), or a dict with the scene file's structure, e.g. {"scene": {"steps": 100
 [{"elements": [[0, 0, 0.01]]}], "engine": [{"type": "leapfrog"}]}. Relative paths in a string or
 dict scene resolve against base_dir (default: the working directory).)doc";
 
-}  // namespace
-
-PYBIND11_MODULE(clump2d, m) {
-  m.doc() = "clump2d native engine: build, run and step scenes; read and write state files (docs/python.md)";
-  m.attr("__version__") = CLUMP2D_VERSION;
-
-  register_input_error(m);
-  py::register_exception<NumericalError>(m, "NumericalError", PyExc_RuntimeError);
-
+// read_scene, scene_toml, run: scenes in, results out.
+void bind_scene_functions(py::module_& m) {
   m.def(
       "read_scene",
       [](py::object source, const std::string& state, bool setup, const std::string& base_dir) {
@@ -117,6 +111,10 @@ state: start from a native state file (mechanical state only). Raises NumericalE
 `clump2d run` exits 3.
 )doc") + kSourceDoc).c_str());
 
+}
+
+// run_to_dir and engines: the CLI's run and registry.
+void bind_cli_functions(py::module_& m) {
   m.def(
       "run_to_dir",
       [](py::object source, const std::string& out, const std::string& state, const std::string& base_dir) {
@@ -152,6 +150,80 @@ state: start from a native state file (mechanical state only). Raises NumericalE
         return l;
       },
       "The registry: every engine a scene may list.");
+
+}
+
+// clump2d.Simulation (simulation.hpp), and its control calls (control_bindings.cpp).
+void bind_simulation(py::module_& m) {
+  py::class_<Simulation> simulation(m, "Simulation",
+                         "A native scene kept in memory: step it with callbacks, look at it through numpy views, save it "
+                         "(docs/python.md).");
+  simulation.def(py::init([](py::object source, const std::string& state, bool state_with_engines, const std::string& base_dir) {
+             return std::make_unique<Simulation>(load_scene_source(source, base_dir), state, state_with_engines);
+           }),
+           py::arg("source"), py::arg("state") = "", py::arg("state_with_engines") = false, py::arg("base_dir") = "",
+           (std::string("state: a native state file loaded first (state_with_engines: with the engines' own state, as a "
+                        "checkpoint).\n") + kSourceDoc).c_str())
+      .def("setup", &Simulation::setup, "Sets the engines up (done by the first step or run otherwise).")
+      .def("step", &Simulation::step, py::arg("n") = 1,
+           "Runs n steps, or fewer when a protocol stops the run (see stopped), with the runner's numerical guards "
+           "after every step and the callbacks on their steps. Raises NumericalError on a blow-up, and on every call "
+           "after one (a failed Simulation is not stepped); ValueError for n < 0 or a count past the 64-bit step "
+           "counter. Releases the GIL while the engines run; another thread's calls on this Simulation wait.")
+      .def("run", &Simulation::run, py::arg("steps") = -1, py::arg("interval") = 0, py::arg("trajectory") = false,
+           "Runs steps and returns the series rows recorded meanwhile (see clump2d.run; steps=-1: up to the scene's "
+           "step limit). Refuses a failed Simulation and counts as step() does.")
+      .def("add_callback", &Simulation::add_callback, py::arg("fn"), py::arg("every"),
+           "Calls fn(simulation) after every step whose number is a multiple of `every` (YADE's PyRunner with "
+           "iterPeriod), during step() and run(). Returns an id for remove_callback. An exception in fn stops the "
+           "stepping at that step and propagates.")
+      .def("remove_callback", &Simulation::remove_callback, py::arg("id"))
+      .def_property_readonly(
+          "grains", [](py::object self) { return self.cast<Simulation&>().grains(self); },
+          "numpy views (no copy) of the per-grain arrays: x, y (m), theta (rad), vx, vy (m/s; the fluctuation part in "
+          "a periodic cell), omega (rad/s), fx, fy (N/m), torque (N m/m): the last step's, mass (kg/m), inertia "
+          "(kg m), area (m^2), blocked, first_element, element_count, type. vx, vy and omega are writeable (the "
+          "energy ledger books a write as user_work before the next step); the others are read-only. Read or write "
+          "them only while no other thread steps this Simulation (docs/python.md, Threads).")
+      .def_property_readonly(
+          "elements", [](py::object self) { return self.cast<Simulation&>().elements(self); },
+          "numpy views (read-only) of the per-element arrays: x, y (world centre, m), r (m), grain, ox, oy (body "
+          "frame, m).")
+      .def("contacts", &Simulation::contacts,
+           "The contact network now (copies; run/contact_network.hpp): from, to, normal ((n, 2) arrays, m and unit), "
+           "fn, fs (N/m), overlap (m), friction_limit (N/m), sliding, element_a, element_b, grain_a, grain_b, wall "
+           "(-1 for element pairs).")
+      .def("observe", &Simulation::observe, "The series row of the state now, as a dict (series.csv's columns).")
+      .def("summary", &Simulation::summary,
+           "A dict: scene, case_sha256, steps, time_s, dt_s, grains, elements, stage, stopped, stop_reason, valid, "
+           "invalid_reasons, failure (the numerical failure, \"\" when none), energy (the ledger, user_work "
+           "included, and energy_error), and the engines' summaries (a protocol's stages) as summary.json carries "
+           "them. After a failure valid is False with the failure as the first invalid reason.")
+      .def("state", &Simulation::state, "The current scene as read_scene returns it (copies).")
+      .def("save_state", &Simulation::save_state, py::arg("path"),
+           "Writes a native state file (full, with engines). Refuses a failed Simulation (NumericalError).")
+      .def_property_readonly("steps_done", &Simulation::steps_done, "The step count (the scene's clock).")
+      .def_property_readonly("time", &Simulation::time, "Simulated time, s.")
+      .def_property_readonly("dt", &Simulation::dt, "The timestep, s (after setup).")
+      .def_property_readonly("stage", &Simulation::stage)
+      .def_property_readonly("stopped", &Simulation::stopped, "A protocol ended the run (stop_reason says why).")
+      .def_property_readonly("stop_reason", &Simulation::stop_reason);
+  bind_control(m, simulation);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(clump2d, m) {
+  m.doc() = "clump2d native engine: build, run and step scenes; read and write state files (docs/python.md)";
+  m.attr("__version__") = CLUMP2D_VERSION;
+
+  register_input_error(m);
+  py::register_exception<NumericalError>(m, "NumericalError", PyExc_RuntimeError);
+  // A failed write (disk full, permissions): where `clump2d run` exits 5.
+  py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
+
+  bind_scene_functions(m);
+  bind_cli_functions(m);
 
   // The result schema (run/result_schema.hpp): what a driver of another engine writes and computes.
   m.def("series_columns", &series_column_names, "The series.csv columns, in order.");
@@ -207,58 +279,5 @@ invalid_reasons says it; "" when it is a result.)doc");
 at most; both |s_lateral/sigma3 - 1|) is not a constant-sigma3 result, as the native summary.json's
 invalid_reasons says it (mean above the native tolerance, 10 %); "" when it is one.)doc");
 
-  py::class_<Simulation>(m, "Simulation",
-                         "A native scene kept in memory: step it with callbacks, look at it through numpy views, save it "
-                         "(docs/python.md).")
-      .def(py::init([](py::object source, const std::string& state, bool state_with_engines, const std::string& base_dir) {
-             return std::make_unique<Simulation>(load_scene_source(source, base_dir), state, state_with_engines);
-           }),
-           py::arg("source"), py::arg("state") = "", py::arg("state_with_engines") = false, py::arg("base_dir") = "",
-           (std::string("state: a native state file loaded first (state_with_engines: with the engines' own state, as a "
-                        "checkpoint).\n") + kSourceDoc).c_str())
-      .def("setup", &Simulation::setup, "Sets the engines up (done by the first step or run otherwise).")
-      .def("step", &Simulation::step, py::arg("n") = 1,
-           "Runs n steps, or fewer when a protocol stops the run (see stopped), with the runner's numerical guards "
-           "after every step and the callbacks on their steps. Raises NumericalError on a blow-up, and on every call "
-           "after one (a failed Simulation is not stepped); ValueError for n < 0 or a count past the 64-bit step "
-           "counter. Releases the GIL while the engines run; another thread's calls on this Simulation wait.")
-      .def("run", &Simulation::run, py::arg("steps") = -1, py::arg("interval") = 0, py::arg("trajectory") = false,
-           "Runs steps and returns the series rows recorded meanwhile (see clump2d.run; steps=-1: up to the scene's "
-           "step limit). Refuses a failed Simulation and counts as step() does.")
-      .def("add_callback", &Simulation::add_callback, py::arg("fn"), py::arg("every"),
-           "Calls fn(simulation) after every step whose number is a multiple of `every` (YADE's PyRunner with "
-           "iterPeriod), during step() and run(). Returns an id for remove_callback. An exception in fn stops the "
-           "stepping at that step and propagates.")
-      .def("remove_callback", &Simulation::remove_callback, py::arg("id"))
-      .def_property_readonly(
-          "grains", [](py::object self) { return self.cast<Simulation&>().grains(self); },
-          "numpy views (no copy) of the per-grain arrays: x, y (m), theta (rad), vx, vy (m/s; the fluctuation part in "
-          "a periodic cell), omega (rad/s), fx, fy (N/m), torque (N m/m): the last step's, mass (kg/m), inertia "
-          "(kg m), area (m^2), blocked, first_element, element_count, type. vx, vy and omega are writeable (the "
-          "energy ledger books a write as user_work before the next step); the others are read-only. Read or write "
-          "them only while no other thread steps this Simulation (docs/python.md, Threads).")
-      .def_property_readonly(
-          "elements", [](py::object self) { return self.cast<Simulation&>().elements(self); },
-          "numpy views (read-only) of the per-element arrays: x, y (world centre, m), r (m), grain, ox, oy (body "
-          "frame, m).")
-      .def("contacts", &Simulation::contacts,
-           "The contact network now (copies; run/contact_network.hpp): from, to, normal ((n, 2) arrays, m and unit), "
-           "fn, fs (N/m), overlap (m), friction_limit (N/m), sliding, element_a, element_b, grain_a, grain_b, wall "
-           "(-1 for element pairs).")
-      .def("walls", &Simulation::walls, "The walls by name: point, normal, velocity (m/s), force (N/m) of the last step.")
-      .def("observe", &Simulation::observe, "The series row of the state now, as a dict (series.csv's columns).")
-      .def("summary", &Simulation::summary,
-           "A dict: scene, case_sha256, steps, time_s, dt_s, grains, elements, stage, stopped, stop_reason, valid, "
-           "invalid_reasons, failure (the numerical failure, \"\" when none), energy (the ledger, user_work "
-           "included, and energy_error), and the engines' summaries (a protocol's stages) as summary.json carries "
-           "them. After a failure valid is False with the failure as the first invalid reason.")
-      .def("state", &Simulation::state, "The current scene as read_scene returns it (copies).")
-      .def("save_state", &Simulation::save_state, py::arg("path"),
-           "Writes a native state file (full, with engines). Refuses a failed Simulation (NumericalError).")
-      .def_property_readonly("steps_done", &Simulation::steps_done, "The step count (the scene's clock).")
-      .def_property_readonly("time", &Simulation::time, "Simulated time, s.")
-      .def_property_readonly("dt", &Simulation::dt, "The timestep, s (after setup).")
-      .def_property_readonly("stage", &Simulation::stage)
-      .def_property_readonly("stopped", &Simulation::stopped, "A protocol ended the run (stop_reason says why).")
-      .def_property_readonly("stop_reason", &Simulation::stop_reason);
+  bind_simulation(m);
 }

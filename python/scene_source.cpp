@@ -117,6 +117,15 @@ std::string scene_toml(py::handle scene) {
   return o.str();
 }
 
+toml::table scene_table(py::handle dict, const std::string& origin, const std::string& key_prefix) {
+  Walk walk;
+  try {
+    return to_table(dict, "", walk);
+  } catch (const InputError& e) {
+    throw InputError(origin, key_prefix + e.key(), e.reason());
+  }
+}
+
 LoadedScene load_scene_source(py::handle source, const std::string& base_dir) {
   const std::filesystem::path base = base_dir.empty() ? std::filesystem::current_path() : std::filesystem::path(base_dir);
   if (py::isinstance<py::dict>(source)) return read_scene_text(scene_toml(source), kDictOrigin, base);

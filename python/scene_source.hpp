@@ -11,6 +11,7 @@
 #include <pybind11/pybind11.h>
 
 #include <string>
+#include <toml++/toml.h>
 
 #include "run/scene_reader.hpp"
 
@@ -19,5 +20,7 @@ namespace clump2d::py_module {
 LoadedScene load_scene_source(pybind11::handle source, const std::string& base_dir);
 // The TOML text of a dict scene (what load_scene_source parses, and hashes as case_sha256).
 std::string scene_toml(pybind11::handle scene);
+// A dict of values as a TOML table (the same conversion); errors name `origin` and key_prefix + key.
+toml::table scene_table(pybind11::handle dict, const std::string& origin, const std::string& key_prefix);
 
 }  // namespace clump2d::py_module

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "core/output_target.hpp"
@@ -110,6 +111,38 @@ void Simulation::refuse_non_finite_state(const char* what) const {
                              std::to_string((*v)[i]) + ": a state with a non-finite value is not written");
 }
 
+namespace {
+
+// The energy put in less the energy stored and dissipated (J/m): energy_error's numerator.
+double ledger_gap(const Scene& s) {
+  const EnergyLedger& e = s.energy;
+  const double kinetic = s.step > 0 ? s.kinetic_centred : s.kinetic_energy();
+  return e.initial + e.boundary_work + e.gravity_work + e.user_work -
+         (s.elastic_energy + kinetic + e.friction_dissipation + e.viscous_dissipation + e.local_damping_dissipation +
+          e.dashpot_dissipation);
+}
+
+}  // namespace
+
+std::string step_after_edit(Scene& s) {
+  // An edit of positions (a grain placed, a wall moved), of the grain list or of a stiffness
+  // changes the energy stored in the springs, which only the next step's law pass computes. The
+  // gap of the ledger over that one step is the edit's work (plus one step's integration error,
+  // at the integrator's accuracy): booked as user work before the guards look, so a legitimate
+  // edit is not a blow-up. A blow-up grows over many steps, each checked as before.
+  const double before = ledger_gap(s);
+  try {
+    step_once(s);
+  } catch (const CellCollapseError& e) {
+    return "numerical failure at step " + std::to_string(s.step + 1) + ": " + e.what() +
+           " (the cell was compressed below the collider's limit: a crushed packing)";
+  }
+  const double after = ledger_gap(s);
+  if (std::isfinite(after)) s.energy.user_work += before - after;
+  if (std::string why = StepGuard(s).check(s); !why.empty()) return "numerical blow-up at step " + std::to_string(s.step) + ": " + why;
+  return "";
+}
+
 void Simulation::setup() {
   const SceneLock hold(lock_);
   if (set_up_) return;
@@ -148,7 +181,13 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
     std::string failure;
     try {
       py::gil_scoped_release release;  // C++ only until the chunk is done; the lock stays held
-      failure = advance_checked(s, next - s.step);
+      // After an edit of positions, grains or parameters, the first step closes the ledger
+      // (step_after_edit); the rest of the chunk runs with the guards as always.
+      if (edited_) {
+        edited_ = false;
+        failure = step_after_edit(s);
+      }
+      if (failure.empty() && s.step < next) failure = advance_checked(s, next - s.step);
     } catch (const std::exception& e) {
       // An error inside a step leaves it half done: not a state to go on from.
       failure_ = "an error inside step " + std::to_string(s.step + 1) + ": " + e.what();

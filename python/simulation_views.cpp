@@ -15,39 +15,42 @@ namespace py = pybind11;
 py::dict Simulation::grains(py::handle self) {
   const SceneLock hold(lock_);
   auto& g = loaded_.scene.grains;
+  const py::object owner = view_owner(self);
   py::dict d;
-  d["x"] = view(g.x, self, false);
-  d["y"] = view(g.y, self, false);
-  d["theta"] = view(g.theta, self, false);
+  d["x"] = view(g.x, owner, false);
+  d["y"] = view(g.y, owner, false);
+  d["theta"] = view(g.theta, owner, false);
   // Velocities may be set (as YADE's state.vel): the integrator reads them at the next step. In a
   // periodic cell they are the fluctuation part. The change of kinetic energy a write makes is
   // booked as user work in the energy ledger before the next step (Simulation::book_user_work).
-  d["vx"] = view(g.vx, self, true);
-  d["vy"] = view(g.vy, self, true);
-  d["omega"] = view(g.omega, self, true);
-  d["fx"] = view(g.fx, self, false);
-  d["fy"] = view(g.fy, self, false);
-  d["torque"] = view(g.torque, self, false);
-  d["mass"] = view(g.mass, self, false);
-  d["inertia"] = view(g.inertia, self, false);
-  d["area"] = view(g.area, self, false);
-  d["blocked"] = view(g.blocked, self, false);
-  d["first_element"] = view(g.first_element, self, false);
-  d["element_count"] = view(g.element_count, self, false);
-  d["type"] = view(g.type, self, false);
+  d["vx"] = view(g.vx, owner, true);
+  d["vy"] = view(g.vy, owner, true);
+  d["omega"] = view(g.omega, owner, true);
+  for (const char* k : {"vx", "vy", "omega"}) note_writeable(d[k]);
+  d["fx"] = view(g.fx, owner, false);
+  d["fy"] = view(g.fy, owner, false);
+  d["torque"] = view(g.torque, owner, false);
+  d["mass"] = view(g.mass, owner, false);
+  d["inertia"] = view(g.inertia, owner, false);
+  d["area"] = view(g.area, owner, false);
+  d["blocked"] = view(g.blocked, owner, false);
+  d["first_element"] = view(g.first_element, owner, false);
+  d["element_count"] = view(g.element_count, owner, false);
+  d["type"] = view(g.type, owner, false);
   return d;
 }
 
 py::dict Simulation::elements(py::handle self) {
   const SceneLock hold(lock_);
   auto& e = loaded_.scene.elements;
+  const py::object owner = view_owner(self);
   py::dict d;
-  d["x"] = view(e.wx, self, false);
-  d["y"] = view(e.wy, self, false);
-  d["r"] = view(e.radius, self, false);
-  d["grain"] = view(e.grain, self, false);
-  d["ox"] = view(e.ox, self, false);
-  d["oy"] = view(e.oy, self, false);
+  d["x"] = view(e.wx, owner, false);
+  d["y"] = view(e.wy, owner, false);
+  d["r"] = view(e.radius, owner, false);
+  d["grain"] = view(e.grain, owner, false);
+  d["ox"] = view(e.ox, owner, false);
+  d["oy"] = view(e.oy, owner, false);
   return d;
 }
 
@@ -74,14 +77,7 @@ py::dict Simulation::contacts() {
 py::dict Simulation::walls() {
   const SceneLock hold(lock_);
   py::dict d;
-  for (const Wall& w : loaded_.scene.walls) {
-    py::dict one;
-    one["point"] = py::make_tuple(w.point.x, w.point.y);
-    one["normal"] = py::make_tuple(w.normal.x, w.normal.y);
-    one["velocity"] = py::make_tuple(w.velocity.x, w.velocity.y);
-    one["force"] = py::make_tuple(w.force.x, w.force.y);
-    d[py::str(w.name)] = one;
-  }
+  for (std::size_t i = 0; i < loaded_.scene.walls.size(); ++i) d[py::str(loaded_.scene.walls[i].name)] = wall_state(i);
   return d;
 }
 

@@ -324,10 +324,14 @@ void Simulation::set_param(py::handle engine, const std::string& key, py::handle
   s.engines = std::move(fresh);
   try {
     resetup_engines();
-  } catch (...) {
+  } catch (const std::exception& e) {
     s.engines = rebuild(types.size(), ParamValues{});
     resetup_engines();
-    throw;
+    // Named by the parameter that made the setup refuse (as a scene file's key would be).
+    const auto* input = dynamic_cast<const InputError*>(&e);
+    throw InputError(origin, prefix + key, std::string("the engines' setup refuses the new value: ") +
+                                               (input ? input->key() + ": " + input->reason() : std::string(e.what())) +
+                                               "; the engines are as they were");
   }
   loaded_.pipeline.at(index) = std::string(info->name) + "(" + s.engines[index]->params().describe() + ")";
   mark_edited();  // a stiffness changes the energy stored in the springs now

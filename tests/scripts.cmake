@@ -283,6 +283,22 @@ if(TARGET clump2d_py)
                        PASS_REGULAR_EXPRESSION "python_result_schema: ok")
 endif()
 
+# Python control between steps (issue 33 item 2; docs/python.md, Control): walls, grains and
+# engine parameters set between steps, grains inserted and deleted, VTK frames, edits booked as
+# user work (tests/python/test_python_control.py, ~2 s), and the worked example of docs/python.md
+# (docs/examples/python_control.py, ~1 s) as it is written.
+if(TARGET clump2d_py)
+  add_test(NAME python_control
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_control.py
+                   $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_control)
+  set_tests_properties(python_control PROPERTIES LABELS cli TIMEOUT 120 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_control: ok")
+  add_test(NAME python_control_example
+           COMMAND bash -c "rm -rf ${CMAKE_BINARY_DIR}/python_control_example && PYTHONPATH=$<TARGET_FILE_DIR:clump2d_py> /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/docs/examples/python_control.py ${CMAKE_BINARY_DIR}/python_control_example")
+  set_tests_properties(python_control_example PROPERTIES LABELS cli TIMEOUT 120 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_control_example: ok")
+endif()
+
 # The progress display (issue 18, part 4): stage changes with their reasons, and the stage's
 # progress toward its target instead of the step cap (tests/check_progress.sh).
 add_test(NAME cli_progress

@@ -16,6 +16,17 @@ others still run:
     a state saved after such writes resumes balanced;
   - step_counts: step(2**63 - 1) after 10 steps, run(steps=2**63 - 1), step(-1), step(2**64) raise
     ValueError with nothing done; a large count that fits is accepted and steps.
+  - control_non_finite: NaN and inf positions, velocities, wall points and circles (set_grain,
+    Wall.point, Wall.velocity, add_grain) raise ValueError and change nothing;
+  - control_delete: a grain deleted twice (the second index out of range), the last grain, a
+    deletion or insertion from inside a callback: refused with the scene unchanged;
+  - control_insert_huge: 1e7 circles in one add_grain, and a 1e7-grain loop cut by the refusal of
+    the first overlapping grain, return at once;
+  - control_wall_param: a wall index out of range (IndexError), an unknown wall (KeyError), a
+    parameter out of bounds, unknown, of the wrong type or refused by a setup (InputError naming
+    engine[i].type.key): the engines as they were, the run bit-identical to one never edited;
+  - control_vtk_targets: write_vtk into a directory whose .pvd or frame is a FIFO or a dangling
+    link, or that is itself a link: InputError, the FIFO and links left as they were.
 
     test_python_hostile.py MODULE_DIR SCRATCH_DIR [ROW]
 """
@@ -322,6 +333,129 @@ def row_step_counts(clump2d):
     huge = sim.add_callback(lambda s: None, every=2**62)  # a period that large does not overflow
     sim.remove_callback(huge)
     return "refused with nothing done; 2**63 - 11 steps accepted"
+
+
+def row_control_non_finite(clump2d):
+    import numpy as np
+    sim = clump2d.Simulation(BOX)
+    sim.step(100)
+    before = sim.state()
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        for field in ("x", "y", "theta", "vx", "omega"):
+            expect_raise(lambda: sim.set_grain(1, **{field: bad}), ValueError, "grain 1 " + field, "not finite")
+        expect_raise(lambda: setattr(sim.wall("left"), "point", (bad, 0.0)), ValueError, "not finite")
+        expect_raise(lambda: setattr(sim.wall(0), "velocity", (0.0, bad)), ValueError, "not finite")
+        expect_raise(lambda: sim.add_grain(circles=[[0.2, 0.2, bad]]), ValueError, "circles[0]")
+    expect_raise(lambda: sim.set_grain(1, x=2e6), ValueError, "beyond")
+    after = sim.state()
+    for k in ("x", "y", "theta", "vx", "vy", "omega"):
+        assert np.array_equal(before["grains"][k], after["grains"][k]), k
+    assert before["walls"] == after["walls"]
+    sim.step(100)
+    assert sim.summary()["valid"]
+    return "NaN/inf refused in set_grain, Wall.point, Wall.velocity, add_grain; state unchanged"
+
+
+def row_control_delete(clump2d):
+    sim = clump2d.Simulation(BOX)
+    sim.step(100)
+    sim.remove_grain(2)
+    expect_raise(lambda: sim.remove_grain(2), IndexError, "out of range", "2 grains")  # deleted twice
+    sim.remove_grain(0)
+    expect_raise(lambda: sim.remove_grain(0), ValueError, "last grain")
+
+    def delete_in_callback(s):
+        s.remove_grain(0)
+    sim2 = clump2d.Simulation(BOX)
+    sim2.add_callback(delete_in_callback, every=10)
+    expect_raise(lambda: sim2.step(100), RuntimeError, "not from inside a callback")
+    assert sim2.summary()["grains"] == 3 and sim2.steps_done == 10, sim2.summary()["grains"]
+    sim3 = clump2d.Simulation(BOX)
+    sim3.add_callback(lambda s: s.add_grain(circles=[[0.3, 0.3, 0.01]]), every=10)
+    expect_raise(lambda: sim3.step(100), RuntimeError, "not from inside a callback")
+    # The contacts of a deleted grain go with it: at step 10000 grain 1 of BOX touches grain 0 and
+    # the bottom wall, and grain 2 touches nothing.
+    sim4 = clump2d.Simulation(BOX)
+    sim4.step(10000)
+    c = sim4.contacts()
+    assert sorted(zip(c["grain_a"], c["grain_b"])) == [(0, 1), (1, -1), (1, -1)], list(zip(c["grain_a"], c["grain_b"]))
+    sim4.remove_grain(1)
+    c = sim4.contacts()
+    assert len(c["fn"]) == 0 and sim4.summary()["grains"] == 2, list(zip(c["grain_a"], c["grain_b"]))
+    sim4.step(1000)
+    assert sim4.summary()["valid"]
+    return "second delete IndexError, last grain refused, callback edits RuntimeError, contacts gone"
+
+
+def row_control_insert_huge(clump2d):
+    import time
+    sim = clump2d.Simulation(REST)
+    sim.step(10)
+    t0 = time.time()
+    expect_raise(lambda: sim.add_grain(circles=[[0.0, 0.0, 0.01]] * 10**7), ValueError, "above the limit of 2000")
+    n = 0
+    try:
+        for i in range(10**7):  # the second disc overlaps the first: refused at once
+            sim.add_grain(circles=[[0.5, 0.5, 0.01]])
+            n += 1
+    except ValueError as e:
+        assert "overlaps grain" in str(e), e
+    took = time.time() - t0
+    assert n == 1 and sim.summary()["grains"] == 2 and took < 5.0, (n, took)
+    sim.step(10)
+    return "1e7 circles refused; loop stopped at the first overlap after %.2f s" % took
+
+
+def row_control_wall_param(clump2d):
+    import numpy as np
+    sim = clump2d.Simulation(BOX)
+    sim.step(1000)
+    expect_raise(lambda: sim.wall(2), IndexError, "out of range", "2 walls")
+    expect_raise(lambda: sim.wall(-3), IndexError, "out of range")
+    expect_raise(lambda: sim.wall("top"), KeyError, "bottom, left")
+    e = expect_raise(lambda: sim.set_param("linear_spring", "mu", 1e9), clump2d.InputError, "out of bounds")
+    assert e.key == "engine[1].linear_spring.mu", e.key
+    e = expect_raise(lambda: sim.set_param(1, "kn", "stiff"), clump2d.InputError, "expected a number")
+    assert e.key == "engine[1].linear_spring.kn", e.key
+    e = expect_raise(lambda: sim.set_param(1, "nu", 0.3), clump2d.InputError, "unknown key")
+    assert e.key == "engine[1].linear_spring.nu", e.key
+    expect_raise(lambda: sim.set_param(9, "kn", 1e6), IndexError, "out of range")
+    expect_raise(lambda: sim.set_param("hertz_mindlin", "kn", 1e6), KeyError, "no engine")
+    # dt = 1e-5 s is fixed: kn = 1e12 puts it above the stability limit, which leapfrog's setup
+    # refuses; the engines must be the ones before the call.
+    e = expect_raise(lambda: sim.set_param(1, "kn", 1e12), clump2d.InputError, "setup refuses", "above")
+    assert e.key == "engine[1].linear_spring.kn", e.key
+    assert sim.engines()[1]["params"]["kn"] == 1e6
+    sim.step(1000)
+    plain = clump2d.Simulation(BOX)
+    plain.step(2000)
+    for k in ("x", "y", "vx", "omega"):
+        assert np.array_equal(sim.grains[k], plain.grains[k]), "refused set_param changed the run: " + k
+    return "IndexError/KeyError for walls and engines; InputError %s; run bit-identical after the refusals" % e.key
+
+
+def row_control_vtk_targets(clump2d):
+    import tempfile
+    sim = clump2d.Simulation(REST)
+    sim.step(10)
+    top = pathlib.Path(tempfile.mkdtemp(dir=SCRATCH))
+    fifo_dir = top / "fifo"
+    fifo_dir.mkdir()
+    os.mkfifo(fifo_dir / "vtk_grains.pvd")
+    e = expect_raise(lambda: sim.write_vtk(str(fifo_dir)), clump2d.InputError, "is a named pipe", "nothing written")
+    assert (fifo_dir / "vtk_grains.pvd").is_fifo() and not (fifo_dir / "vtk").exists()
+    dangling = top / "dangling"
+    (dangling / "vtk").mkdir(parents=True)
+    os.symlink(top / "absent", dangling / "vtk" / ("elements_%012d.vtp" % 10))
+    expect_raise(lambda: sim.write_vtk(str(dangling)), clump2d.InputError, "is a symbolic link")
+    assert os.path.islink(dangling / "vtk" / ("elements_%012d.vtp" % 10)) and not (top / "absent").exists()
+    link = top / "link"
+    os.symlink(top / "elsewhere", link)
+    expect_raise(lambda: sim.write_vtk(str(link)), clump2d.InputError, "not a directory")
+    assert not (top / "elsewhere").exists()
+    sim.write_vtk(str(top / "ok"))
+    assert (top / "ok" / "vtk_grains.pvd").is_file()
+    return "FIFO, dangling link and linked directory refused (%s)" % str(e)[:60]
 
 
 ROWS = {name[4:]: fn for name, fn in sorted(globals().items()) if name.startswith("row_")}

@@ -131,13 +131,16 @@ def case_blow_up_still_caught():
 
 
 def case_insert_large_radius():
-    sim = clump2d.Simulation(REST)
+    # A row of 20 small discs: the collider bins them in cells of about one small diameter, so a
+    # large disc put on one is out of reach of the old binning unless the collider is set up again.
+    row = dict(REST, grain=[{"elements": [[0.01 + 0.02 * i, 0.2, 0.005]]} for i in range(20)])
+    sim = clump2d.Simulation(row)
     sim.step(10)
     big = 0.05
-    i = sim.add_grain(circles=[[0.05 + 0.02 + big - 0.001, 0.2, big]], max_overlap=0.1)
+    i = sim.add_grain(circles=[[0.01 + 0.02 * 10, 0.2 + 0.005 + big - 0.0003, big]])
     sim.step(1)
     c = sim.contacts()
-    assert list(zip(c["grain_a"], c["grain_b"])) == [(0, i)], list(zip(c["grain_a"], c["grain_b"]))
+    assert list(zip(c["grain_a"], c["grain_b"])) == [(10, i)], list(zip(c["grain_a"], c["grain_b"]))
     sim.step(2000)
     assert sim.summary()["valid"]
     return "contact with the larger grain found at the first step"

@@ -217,7 +217,7 @@ int Simulation::add_grain(py::handle circles, py::handle shape, const py::dict& 
     if (!loaded_.assembly || type < 0 || static_cast<std::size_t>(type) >= loaded_.assembly->types.size())
       throw py::index_error("Simulation.add_grain: no shape " + std::string(py::str(shape)) + "; the assembly has " +
                             std::to_string(loaded_.assembly ? loaded_.assembly->types.size() : 0) +
-                            " (state()['grain_types'] names them)");
+                            " (state()['grain_type_names'] names them)");
     const double x = placement_value(placement, "x", 0.0, kMaxCoordinate), y = placement_value(placement, "y", 0.0, kMaxCoordinate);
     const double a = placement_value(placement, "angle", 0.0, 1e15), c = std::cos(a), sn = std::sin(a);
     for (const Circle& e : loaded_.assembly->types[static_cast<std::size_t>(type)].circles)

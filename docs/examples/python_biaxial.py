@@ -16,7 +16,7 @@ sigma0 = 1e5  # Pa, the confining stress of the shear
 scene = {
     "scene": {"name": "python-biaxial", "density": 2000.0, "steps": 5_000_000, "output_interval": 1000},
     "cell": {"periodic": True},
-    # 40 grains of the high-angular series, 10-40 mm (the paper's grading), loose; stage 1 compacts them.
+    # 100 grains of the high-angular series, 10-40 mm (the paper's grading), loose; stage 1 compacts them.
     "assembly": {"series": "high", "count": 100, "solid_fraction": 0.4, "seed": 1, "boundary": "periodic",
                  "gsd": [[10.0, 0.0], [20.0, 40.0], [30.0, 75.0], [40.0, 100.0]]},
     "engine": [

@@ -156,12 +156,12 @@ def case_insert_shape():
     sim = clump2d.Simulation(scene)
     sim.step(10)
     h = sim.state()["cell"]["h"]
-    types = sim.state()["grain_types"] if "grain_types" in sim.state() else None
+    name = sim.state()["grain_type_names"][0]
     placed = None
     for fx in np.linspace(0.05, 0.95, 10):
         for fy in np.linspace(0.05, 0.95, 10):
             try:
-                placed = sim.add_grain(shape=0, x=fx * h[0][0], y=fy * h[1][1], angle=0.3, max_overlap=0.0)
+                placed = sim.add_grain(shape=name, x=fx * h[0][0], y=fy * h[1][1], angle=0.3, max_overlap=0.0)
                 break
             except ValueError as e:
                 assert "overlaps" in str(e), e
@@ -172,7 +172,7 @@ def case_insert_shape():
     assert st["grains"]["element_count"][6] == st["grains"]["element_count"][list(st["grains"]["type"]).index(0)]
     sim.step(500)
     assert sim.summary()["valid"]
-    return "grain type 0 placed as grain %d (%s)" % (placed, "types listed" if types else "by index")
+    return "grain type 0 (%s) placed as grain %d" % (name, placed)
 
 
 def case_views_frozen():

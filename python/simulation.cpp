@@ -72,7 +72,12 @@ Simulation::Simulation(LoadedScene loaded, const std::string& state, bool state_
     : loaded_(std::move(loaded)), resumed_(!state.empty() && state_with_engines) {
   if (!state.empty()) load_state_file(loaded_.scene, state, state_with_engines);
   // A resumed ledger runs on from the file's: a velocity written before the first step is work.
-  if (resumed_) remember_kinetic();
+  // The file may have been saved after a position edit whose energy only the next step computes
+  // (the file has no field for a pending edit): the first step closes the ledger (step_after_edit).
+  if (resumed_) {
+    remember_kinetic();
+    edited_ = true;
+  }
 }
 
 void Simulation::remember_kinetic() { kinetic_left_ = loaded_.scene.kinetic_energy(); }

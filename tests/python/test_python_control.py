@@ -8,6 +8,8 @@ case checks one promise of the docs, exactly where an exact value exists.
   - teleport_work: a grain set into a wall at 5 % of its radius books 1/2 kn d^2 of user work over
     the next step and raises nothing (before the booking it tripped the blow-up guard);
   - wall_point_work: a wall moved into a grain books the same;
+  - saved_after_edit: so does a Simulation resumed from a state saved after the edit, before the
+    step that books it;
   - blow_up_still_caught: a scene that blows up still raises NumericalError with a position and a
     velocity edit after every step (each step's gap booked as the edit's: the tunnelling guard);
   - insert_large_radius: a grain with an element larger than any before is found in contact at the
@@ -93,6 +95,16 @@ def case_teleport_work():
     sim.step(10)
     sim.set_grain(0, y=0.02 - 0.05 * 0.02)  # 5 % of the radius into the bottom wall
     return overlap_work(sim)
+
+
+def case_saved_after_edit():
+    # Saved between the edit and the step that books it: the resumed Simulation books it.
+    sim = clump2d.Simulation(REST)
+    sim.step(10)
+    sim.set_grain(0, y=0.02 - 0.05 * 0.02)
+    path = SCRATCH / "edited.state"
+    sim.save_state(str(path))
+    return overlap_work(clump2d.Simulation(REST, state=str(path), state_with_engines=True))
 
 
 def case_wall_point_work():

@@ -160,6 +160,7 @@ def row_threads_hammer(clump2d):
                 sim.observe()
                 sim.contacts()
                 sim.walls()
+                assert sim.wall("bottom").point == (0.0, 0.0) and len(sim.engines()) == 4
                 assert sim.steps_done % chunk == 0 and sim.stage == "run" and sim.stop_reason == ""
                 float(views["x"].sum() + views["vy"].sum())  # a view read mid-step: any value, no crash
         except Exception as e:  # noqa: BLE001 -- reported by the main thread

@@ -88,7 +88,9 @@ void Simulation::book_user_work() {
   if ((!set_up_ && !resumed_) || !failure_.empty()) return;
   Scene& s = loaded_.scene;
   const double now = s.kinetic_energy();
-  if (now == kinetic_left_) return;
+  // A NaN or inf written into a view is refused by the next step (refuse_non_finite_views), not
+  // booked: the ledger keeps its last finite value.
+  if (now == kinetic_left_ || !std::isfinite(now)) return;
   const double work = now - kinetic_left_;
   s.energy.user_work += work;
   // The ledger's kinetic term (the integrator's centred value) moves by the same amount until the
@@ -101,6 +103,19 @@ void Simulation::refuse_if_failed(const char* what) const {
   if (!failure_.empty())
     throw NumericalError(std::string("Simulation.") + what + ": this Simulation failed earlier (" + failure_ +
                          "); its state is not a result, so it is not stepped or saved. Build a new Simulation");
+}
+
+void Simulation::refuse_non_finite_views() const {
+  // The writeable views take any double: a NaN or inf velocity would make the step's state
+  // non-finite and fail the Simulation. Refused before the step instead, with nothing stepped,
+  // so that the caller can write a finite value and go on.
+  if (std::isfinite(loaded_.scene.kinetic_energy())) return;
+  const GrainArrays& g = loaded_.scene.grains;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (const auto& [name, v] : {std::pair{"vx", g.vx[i]}, std::pair{"vy", g.vy[i]}, std::pair{"omega", g.omega[i]}})
+      if (!std::isfinite(v))
+        throw py::value_error("Simulation.step: grain " + std::to_string(i) + "'s " + name + " is " + std::to_string(v) +
+                              " (written into a view): nothing stepped; write a finite value");
 }
 
 void Simulation::refuse_non_finite_state(const char* what) const {
@@ -182,6 +197,7 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
     // Ctrl-C reaches Python only while it holds the GIL: chunks of at most kSignalCheckSteps steps
     // let a KeyboardInterrupt stop a long step(n) between two steps (the state stays a valid one).
     next = std::min(next, s.step + kSignalCheckSteps);
+    refuse_non_finite_views();
     book_user_work();  // what a callback or the caller wrote into the views since the last chunk
     std::string failure;
     try {

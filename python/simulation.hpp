@@ -108,7 +108,8 @@ class Simulation {
   void advance_to(long long end, long long interval, OnRow&& on_row);
   // Raises NumericalError naming the earlier failure when this Simulation failed (what: the call).
   void refuse_if_failed(const char* what) const;
-  void refuse_non_finite_state(const char* what) const;  // NumericalError naming the grain and field
+  void refuse_non_finite_state(const char* what) const;
+  void refuse_non_finite_views() const;  // ValueError naming the grain and field; nothing stepped  // NumericalError naming the grain and field
   // Books velocities written since the engines last ran (through the views or in a callback) as
   // user work in the energy ledger: the change of kinetic energy they made.
   void book_user_work();

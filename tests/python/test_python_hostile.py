@@ -17,7 +17,8 @@ others still run:
   - step_counts: step(2**63 - 1) after 10 steps, run(steps=2**63 - 1), step(-1), step(2**64) raise
     ValueError with nothing done; a large count that fits is accepted and steps.
   - control_non_finite: NaN and inf positions, velocities, wall points and circles (set_grain,
-    Wall.point, Wall.velocity, add_grain) raise ValueError and change nothing;
+    Wall.point, Wall.velocity, add_grain) raise ValueError and change nothing; a NaN or inf written
+    into a velocity view is refused by the next step (ValueError, nothing stepped, not failed);
   - control_delete: a grain deleted twice (the second index out of range), the last grain, a
     deletion or insertion from inside a callback: refused with the scene unchanged;
   - control_insert_huge: 1e7 circles in one add_grain, and a 1e7-grain loop cut by the refusal of
@@ -337,6 +338,7 @@ def row_step_counts(clump2d):
 
 
 def row_control_non_finite(clump2d):
+    import math
     import numpy as np
     sim = clump2d.Simulation(BOX)
     sim.step(100)
@@ -354,7 +356,19 @@ def row_control_non_finite(clump2d):
     assert before["walls"] == after["walls"]
     sim.step(100)
     assert sim.summary()["valid"]
-    return "NaN/inf refused in set_grain, Wall.point, Wall.velocity, add_grain; state unchanged"
+    # Written into a writeable view: refused by the next step, nothing stepped, the Simulation
+    # not failed (it used to blow up on the NaN and stay failed).
+    g = sim.grains
+    for bad in (float("nan"), float("inf")):
+        keep = float(g["omega"][2])
+        g["omega"][2] = bad
+        steps = sim.steps_done
+        expect_raise(lambda: sim.step(10), ValueError, "grain 2's omega", "nothing stepped")
+        assert sim.steps_done == steps and math.isfinite(sim.summary()["energy"]["user_work"])
+        g["omega"][2] = keep
+    sim.step(100)
+    assert sim.summary()["valid"]
+    return "NaN/inf refused in set_grain, Wall.point, Wall.velocity, add_grain and the views; state unchanged"
 
 
 def row_control_delete(clump2d):

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
 #include "core/observables.hpp"
 #include "core/output_target.hpp"
@@ -71,7 +72,12 @@ Simulation::Simulation(LoadedScene loaded, const std::string& state, bool state_
     : loaded_(std::move(loaded)), resumed_(!state.empty() && state_with_engines) {
   if (!state.empty()) load_state_file(loaded_.scene, state, state_with_engines);
   // A resumed ledger runs on from the file's: a velocity written before the first step is work.
-  if (resumed_) remember_kinetic();
+  // The file may have been saved after a position edit whose energy only the next step computes
+  // (the file has no field for a pending edit): the first step closes the ledger (step_after_edit).
+  if (resumed_) {
+    remember_kinetic();
+    edited_ = true;
+  }
 }
 
 void Simulation::remember_kinetic() { kinetic_left_ = loaded_.scene.kinetic_energy(); }
@@ -82,7 +88,9 @@ void Simulation::book_user_work() {
   if ((!set_up_ && !resumed_) || !failure_.empty()) return;
   Scene& s = loaded_.scene;
   const double now = s.kinetic_energy();
-  if (now == kinetic_left_) return;
+  // A NaN or inf written into a view is refused by the next step (refuse_non_finite_views), not
+  // booked: the ledger keeps its last finite value.
+  if (now == kinetic_left_ || !std::isfinite(now)) return;
   const double work = now - kinetic_left_;
   s.energy.user_work += work;
   // The ledger's kinetic term (the integrator's centred value) moves by the same amount until the
@@ -97,6 +105,19 @@ void Simulation::refuse_if_failed(const char* what) const {
                          "); its state is not a result, so it is not stepped or saved. Build a new Simulation");
 }
 
+void Simulation::refuse_non_finite_views() const {
+  // The writeable views take any double: a NaN or inf velocity would make the step's state
+  // non-finite and fail the Simulation. Refused before the step instead, with nothing stepped,
+  // so that the caller can write a finite value and go on.
+  if (std::isfinite(loaded_.scene.kinetic_energy())) return;
+  const GrainArrays& g = loaded_.scene.grains;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (const auto& [name, v] : {std::pair{"vx", g.vx[i]}, std::pair{"vy", g.vy[i]}, std::pair{"omega", g.omega[i]}})
+      if (!std::isfinite(v))
+        throw py::value_error("Simulation.step: grain " + std::to_string(i) + "'s " + name + " is " + std::to_string(v) +
+                              " (written into a view): nothing stepped; write a finite value");
+}
+
 void Simulation::refuse_non_finite_state(const char* what) const {
   // A NaN or inf written into the views is no state: the file's loader refuses it, so a file that
   // could not be read back is not written either.
@@ -108,6 +129,38 @@ void Simulation::refuse_non_finite_state(const char* what) const {
       if (!std::isfinite((*v)[i]))
         throw NumericalError(std::string("Simulation.") + what + ": grain " + std::to_string(i) + "'s " + name + " is " +
                              std::to_string((*v)[i]) + ": a state with a non-finite value is not written");
+}
+
+namespace {
+
+// The energy put in less the energy stored and dissipated (J/m): energy_error's numerator.
+double ledger_gap(const Scene& s) {
+  const EnergyLedger& e = s.energy;
+  const double kinetic = s.step > 0 ? s.kinetic_centred : s.kinetic_energy();
+  return e.initial + e.boundary_work + e.gravity_work + e.user_work -
+         (s.elastic_energy + kinetic + e.friction_dissipation + e.viscous_dissipation + e.local_damping_dissipation +
+          e.dashpot_dissipation);
+}
+
+}  // namespace
+
+std::string step_after_edit(Scene& s) {
+  // An edit of positions (a grain placed, a wall moved), of the grain list or of a stiffness
+  // changes the energy stored in the springs, which only the next step's law pass computes. The
+  // gap of the ledger over that one step is the edit's work (plus one step's integration error,
+  // at the integrator's accuracy): booked as user work before the guards look, so a legitimate
+  // edit is not a blow-up. A blow-up grows over many steps, each checked as before.
+  const double before = ledger_gap(s);
+  try {
+    step_once(s);
+  } catch (const CellCollapseError& e) {
+    return "numerical failure at step " + std::to_string(s.step + 1) + ": " + e.what() +
+           " (the cell was compressed below the collider's limit: a crushed packing)";
+  }
+  const double after = ledger_gap(s);
+  if (std::isfinite(after)) s.energy.user_work += before - after;
+  if (std::string why = StepGuard(s).check(s); !why.empty()) return "numerical blow-up at step " + std::to_string(s.step) + ": " + why;
+  return "";
 }
 
 void Simulation::setup() {
@@ -144,11 +197,18 @@ void Simulation::advance_to(long long end, long long interval, OnRow&& on_row) {
     // Ctrl-C reaches Python only while it holds the GIL: chunks of at most kSignalCheckSteps steps
     // let a KeyboardInterrupt stop a long step(n) between two steps (the state stays a valid one).
     next = std::min(next, s.step + kSignalCheckSteps);
+    refuse_non_finite_views();
     book_user_work();  // what a callback or the caller wrote into the views since the last chunk
     std::string failure;
     try {
       py::gil_scoped_release release;  // C++ only until the chunk is done; the lock stays held
-      failure = advance_checked(s, next - s.step);
+      // After an edit of positions, grains or parameters, the first step closes the ledger
+      // (step_after_edit); the rest of the chunk runs with the guards as always.
+      if (edited_) {
+        edited_ = false;
+        failure = step_after_edit(s);
+      }
+      if (failure.empty() && s.step < next) failure = advance_checked(s, next - s.step);
     } catch (const std::exception& e) {
       // An error inside a step leaves it half done: not a state to go on from.
       failure_ = "an error inside step " + std::to_string(s.step + 1) + ": " + e.what();

@@ -62,10 +62,11 @@ add_custom_target(check_layers ALL
   COMMENT "Checking that every include points to the same or a lower layer" VERBATIM)
 
 set(CLUMP2D_LAYER_TARGETS "")  # every layer library, for fuzz/CMakeLists.txt's instrumentation
-# clump2d_layer(TARGET [DIRS dir...] [SOURCES file...] [BELOW lower_target]): a layer's library of
-# the .cpp files in DIRS (globbed) and SOURCES; it is built after the include check passes.
+# clump2d_layer(TARGET [DIRS dir...] [SOURCES file...] [BELOW lower_target...]): a layer's library of
+# the .cpp files in DIRS (globbed) and SOURCES, linking the layers directly below it (the diamond of
+# cmake/check_layers.py's BELOW); it is built after the include check passes.
 function(clump2d_layer target)
-  cmake_parse_arguments(L "" "BELOW" "DIRS;SOURCES" ${ARGN})
+  cmake_parse_arguments(L "" "" "DIRS;SOURCES;BELOW" ${ARGN})
   set(sources ${L_SOURCES})
   foreach(dir ${L_DIRS})
     file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
@@ -81,9 +82,10 @@ clump2d_layer(clump2d_core DIRS standalone/core BELOW clump2d_geometry)
 target_link_libraries(clump2d_core PRIVATE OpenSSL::Crypto)  # core/sha256.cpp only
 clump2d_layer(clump2d_shapes DIRS standalone/shapes BELOW clump2d_core)
 target_link_libraries(clump2d_shapes PRIVATE pugixml::pugixml)  # shapes/outline_svg.cpp only
-clump2d_layer(clump2d_effects DIRS plugin BELOW clump2d_shapes)
-clump2d_layer(clump2d_protocols DIRS standalone/protocols BELOW clump2d_effects)
-clump2d_layer(clump2d_run DIRS standalone/run BELOW clump2d_protocols)
+# shapes, effects and protocols sit side by side on core; run is the first layer that uses them all.
+clump2d_layer(clump2d_effects DIRS plugin BELOW clump2d_core)
+clump2d_layer(clump2d_protocols DIRS standalone/protocols BELOW clump2d_core)
+clump2d_layer(clump2d_run DIRS standalone/run BELOW clump2d_shapes clump2d_effects clump2d_protocols)
 clump2d_layer(clump2d_bench_state SOURCES ${CMAKE_SOURCE_DIR}/bench/prepared_state.cpp BELOW clump2d_run)
 # Everything, under the one name the tests, the CLI and fuzz/ link.
 add_library(clump2d_lib INTERFACE)
@@ -148,9 +150,35 @@ if(CLUMP2D_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # One executable per tests/test_<thing>.cpp. The label comes from the file name prefix so that
-  # cross-engine and stability suites can be run alone: `ctest -L yade`, `-L liggghts`, `-L stability`.
+  # One executable per tests/test_<thing>.cpp. Its label is declared here, not read off the file
+  # name (test_yade_cundall_strack checks the native twin law and needs no YADE): a file is `unit`
+  # unless a list below names it, so that a suite can be run alone (`ctest -L liggghts`,
+  # `-L stability`, `-L biaxial`). The script tests (tests/scripts.cmake) set their own labels.
   file(GLOB CLUMP2D_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/test_*.cpp)
+  set(CLUMP2D_TEST_LABEL_liggghts test_liggghts_particles)  # runs LIGGGHTS (validation/liggghts/run_case.py)
+  set(CLUMP2D_TEST_LABEL_stability test_stability_blowup test_stability_cases test_stability_guards)
+  set(CLUMP2D_TEST_LABEL_biaxial test_biaxial_affine test_biaxial_checkpoint test_biaxial_circular
+      test_biaxial_circular_servo test_biaxial_equal_volume test_biaxial_run test_biaxial_servo test_biaxial_stress
+      test_biaxial_stress_servo test_biaxial_tiling test_biaxial_validity)
+  set(CLUMP2D_TEST_LABEL_shapes test_shapes_campaign_descriptors test_shapes_decompose_cost test_shapes_library
+      test_shapes_mixture test_shapes_svg_outline)
+  set(CLUMP2D_TEST_LABEL_cli test_cli_bad_input test_cli_compare test_cli_compare_hostile test_cli_engine
+      test_cli_from_first_row test_cli_hostile test_cli_hostile_outputs test_cli_hostile_state
+      test_cli_output_integrity test_cli_plot test_cli_restart test_cli_resume)
+  # Every GoogleTest case gets a TIMEOUT (seconds, each case on its own): the longest cases take
+  # ~20 s on one core, so 300 s is a hung case, not a slow machine; the suites that start an
+  # external engine or run to a blow-up get 900 s.
+  set(CLUMP2D_TEST_TIMEOUT_DEFAULT 300)
+  set(CLUMP2D_TEST_TIMEOUT_liggghts 900)
+  set(CLUMP2D_TEST_TIMEOUT_stability 900)
+  set(CLUMP2D_TEST_LABELS liggghts stability biaxial shapes cli)
+  foreach(label ${CLUMP2D_TEST_LABELS})
+    foreach(name ${CLUMP2D_TEST_LABEL_${label}})
+      if(NOT EXISTS ${CMAKE_SOURCE_DIR}/tests/${name}.cpp)
+        message(FATAL_ERROR "CLUMP2D_TEST_LABEL_${label} names tests/${name}.cpp, which does not exist")
+      endif()
+    endforeach()
+  endforeach()
   # Every test that imports the Python module (the cross-engine drivers through
   # validation/clump2d_module.py, the Python tests) is told where this build put it, so that any
   # build directory works (one outside the source tree, or beside another build*/ whose module the
@@ -166,18 +194,23 @@ if(CLUMP2D_BUILD_TESTS)
   foreach(src ${CLUMP2D_TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     set(label unit)
-    foreach(prefix yade liggghts stability biaxial shapes cli)
-      if(name MATCHES "^test_${prefix}")
-        set(label ${prefix})
+    foreach(l ${CLUMP2D_TEST_LABELS})
+      if(name IN_LIST CLUMP2D_TEST_LABEL_${l})
+        set(label ${l})
       endif()
     endforeach()
+    set(timeout ${CLUMP2D_TEST_TIMEOUT_DEFAULT})
+    if(DEFINED CLUMP2D_TEST_TIMEOUT_${label})
+      set(timeout ${CLUMP2D_TEST_TIMEOUT_${label}})
+    endif()
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE clump2d_lib GTest::gtest GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE CLUMP2D_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                                CLUMP2D_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     # Passive OpenMP waiting: ctest runs tests side by side, and spinning threads of a threaded test
     # would starve the others (results do not depend on it, only the time).
-    gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE ${CLUMP2D_GTEST_PYTHON_ENV}
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout}
+                         ENVIRONMENT OMP_WAIT_POLICY=PASSIVE ${CLUMP2D_GTEST_PYTHON_ENV}
                          DISCOVERY_TIMEOUT 60)
   endforeach()
   # Script-driven tests (CLI end to end, cross-engine drivers) register themselves here.

@@ -31,15 +31,19 @@ LAYER_DIRS = {
     "python": "python",
 }
 # Layer -> the layers directly below it; a layer may include itself and everything reachable.
-# cli, python and bench are the top (three users of run); cli also uses bench's prepared states
-# (`clump2d bench`), while python and bench include neither cli nor each other.
+# A diamond, not a chain: shapes (grain outlines, assemblies), effects (laws, colliders, dashpots)
+# and protocols (biaxial stages) each build on core alone and know nothing of each other, so an
+# effect including a shape, or a protocol including an effect, fails; run is the first layer that
+# puts them together (the scene reader builds shapes' assemblies and effects' engines for a
+# protocol). cli, python and bench are the top (three users of run); cli also uses bench's
+# prepared states (`clump2d bench`), while python and bench include neither cli nor each other.
 BELOW = {
     "geometry": [],
     "core": ["geometry"],
     "shapes": ["core"],
-    "effects": ["shapes"],
-    "protocols": ["effects"],
-    "run": ["protocols"],
+    "effects": ["core"],
+    "protocols": ["core"],
+    "run": ["shapes", "effects", "protocols"],
     "bench": ["run"],
     "cli": ["bench"],
     "python": ["run"],
@@ -117,7 +121,7 @@ def main(argv):
         print(v, file=sys.stderr)
     if violations:
         print(f"check_layers: {len(violations)} wrong-direction include(s); the order is geometry < core < "
-              "shapes < effects < protocols < run < bench < cli, run < python (README.md, Layout)",
+              "{shapes | effects | protocols} < run < bench < cli, run < python (README.md, Layout)",
               file=sys.stderr)
         return 1
     if files == 0:

@@ -152,7 +152,7 @@ struct PairPassScratch {
 // without a branch (idx[m] = i; m += active), so the ~10 % of active candidates, scattered through
 // the list, cost no mispredicted branch each (the dense 1000-grain state: ~2 x 1.4k per pass, tens of
 // cycles each, a third of the dashpot's pass). The kernel then runs on the active pairs only, with
-// the key and a reference to the 64-byte record (history), which it reads or writes: the pass
+// the key and a reference to the 32-byte record (ElementPair, history), which it reads or writes: the pass
 // streams the keys and touches the records of the active pairs alone. A kernel that changes
 // `touching` writes it to both.
 //

@@ -27,7 +27,6 @@ class VerletCollider final : public Engine {
 
   // Forces a rebuild now (the scene changed outside the normal motion). Public for tests.
   void rebuild(Scene& scene);
-  long long rebuild_count() const { return rebuilds_; }
 
  private:
   bool needs_rebuild(const Scene& scene) const;
@@ -50,7 +49,6 @@ class VerletCollider final : public Engine {
   void take_reference(const Scene& scene);                      // the Verlet test's reference state
 
   double skin_ = 0.0;      // m
-  double skin_factor_ = 0.0;
   double max_radius_ = 0.0;
   long long rebuilds_ = 0;
   bool restored_ = false;  // load_state gave the references: setup keeps the scene's list

@@ -44,6 +44,11 @@ def main(argv):
         ("standalone/core/scene.cpp", '#include "protocols/biaxial_protocol.hpp"', "core", "protocols"),
         ("plugin/gravity.cpp", '#include "run/runner.hpp"', "effects", "run"),
         ("python/python_module.cpp", '#include "cli/cli_errors.hpp"', "python", "cli"),
+        # The diamond: shapes, effects and protocols are side by side on core, not a chain.
+        ("plugin/gravity.cpp", '#include "shapes/assembly.hpp"', "effects", "shapes"),
+        ("standalone/protocols/biaxial_measure.cpp", '#include "plugin/contact_law.hpp"', "protocols", "effects"),
+        ("standalone/protocols/biaxial_measure.cpp", '#include "shapes/assembly.hpp"', "protocols", "shapes"),
+        ("standalone/shapes/assembly.cpp", '#include "protocols/biaxial_measure.hpp"', "shapes", "protocols"),
     ]
     for rel, line, layer, target in plants:
         with tempfile.TemporaryDirectory() as tmp:

@@ -95,23 +95,6 @@ inline WallFrame wall_frame(const Scene& s, const WallPair& p, double distance) 
   return f;
 }
 
-// Applies force f (N/m) on grain b at arm_b and -f on grain a at arm_a; adds f (x) branch to the
-// contact virial used for the Love stress.
-inline void apply_pair_force(Scene& s, const PairFrame& fr, Vec2 f) {
-  auto& gr = s.grains;
-  gr.fx[fr.grain_b] += f.x;
-  gr.fy[fr.grain_b] += f.y;
-  gr.torque[fr.grain_b] += cross(fr.arm_b, f);
-  gr.fx[fr.grain_a] -= f.x;
-  gr.fy[fr.grain_a] -= f.y;
-  gr.torque[fr.grain_a] -= cross(fr.arm_a, f);
-  Mat2& v = s.contact_virial;
-  v.xx += f.x * fr.branch.x;
-  v.xy += f.x * fr.branch.y;
-  v.yx += f.y * fr.branch.x;
-  v.yy += f.y * fr.branch.y;
-}
-
 // Applies force f (N/m) on the element's grain and -f on the wall. Adds -f (x) arm to the contact
 // virial: the Love stress of a wall box, -(1/A) sum over grains and their contacts of
 // f (x) (x_c - x_g), counts the wall contacts too (for a grain pair the two terms make f (x) l).

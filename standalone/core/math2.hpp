@@ -56,10 +56,5 @@ inline Mat2 operator-(const Mat2& a, const Mat2& b) {
   return {a.xx - b.xx, a.xy - b.xy, a.yx - b.yx, a.yy - b.yy};
 }
 inline Mat2 operator*(double s, const Mat2& a) { return {s * a.xx, s * a.xy, s * a.yx, s * a.yy}; }
-// Largest absolute row sum: a cheap bound on how far a matrix moves a vector (used by the
-// Verlet-skin test for cell deformation).
-inline double norm_inf(const Mat2& a) {
-  return std::fmax(std::fabs(a.xx) + std::fabs(a.xy), std::fabs(a.yx) + std::fabs(a.yy));
-}
 
 }  // namespace clump2d

@@ -68,7 +68,6 @@ struct Wall {
   Vec2 normal;          // unit normal pointing into the granular domain
   Vec2 velocity;        // m/s
   Vec2 force;           // force the grains exert on the wall this step, N/m
-  double friction = 0;  // unused by the core; laws read their own wall friction
 };
 
 // An element pair the collider found within interaction range (+ skin): who, which image, whether

@@ -52,7 +52,6 @@ class StateReader {
   std::vector<std::uint8_t> u8s();
   void bytes(void* data, std::size_t n);
   const std::string& origin() const { return origin_; }
-  bool at_end() const { return pos_ >= buf_.size(); }
   std::string rest() const { return pos_ < buf_.size() ? buf_.substr(pos_) : std::string(); }  // the unread bytes
 
  private:

@@ -75,7 +75,6 @@ class BiaxialProtocol final : public Engine {
   double servo_max_error() const { return err_max_; }           // max |sigma_lateral/sigma0 - 1| in shear
   double servo_max_error_settled() const { return err_max_settled_; }  // same after the first 1 % of eps_a
   double servo_mean_error() const { return err_n_ > 0 ? err_sum_ / static_cast<double>(err_n_) : 0.0; }
-  Vec2 strain_rates() const { return {rate_x_, rate_y_}; }  // 1/s, compression positive, this step
   const CircularSpecimen& specimen() const { return specimen_; }  // boundary = "circular" only
   double lateral_rate_limit() const { return shear_max_rate_; }  // 1/s, the shear stage's lateral servo limit
   bool circular() const { return circular_; }

@@ -87,7 +87,6 @@ class VtkSeries {
   // those frames must exist; else InputError (exit 2), before anything is written.
   void resume(long long step, long long run_start);
   void write(const Scene& s, const std::vector<Vec2>& displacement);
-  long long last_step() const { return last_step_; }
 
  private:
   std::filesystem::path dir_;

@@ -55,8 +55,6 @@ class Grid {
       for (int i : is)
         for (int id : cells_[static_cast<std::size_t>(j) * nx_ + i]) f(id);
   }
-  double cell_w() const { return lx_ / nx_; }
-  double cell_h() const { return ly_ / ny_; }
 
  private:
   double lx_, ly_;

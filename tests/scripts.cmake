@@ -1,14 +1,21 @@
 # Script-driven tests (CLI end to end). Included by CMakeLists.txt; every engineer appends here.
 
+# The validation drivers are the package validation/ run as `python3 -m validation.<...>`: the
+# repository on PYTHONPATH, wherever ctest runs them from (validation/README.md, Package).
+set(CLUMP2D_VALIDATION_ENV "PYTHONPATH=${CMAKE_SOURCE_DIR}")
+
 # Native-engine verification (tests/test_cli_engine.cpp has the detailed checks): the dry run
 # prints the pipeline and a bad scene fails with exit code 2 naming the key.
 add_test(NAME cli_dry_run_pipeline
          COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/clumps_box.toml --dry-run)
 set_tests_properties(cli_dry_run_pipeline PROPERTIES LABELS cli
                      PASS_REGULAR_EXPRESSION "pipeline:.*1\\. verlet_collider.*2\\. linear_spring.*3\\. leapfrog")
+# Exit 2 exactly (bad input) with the key named: any other non-zero code (a crash, 1, 3) fails.
 add_test(NAME cli_unknown_engine_fails
-         COMMAND $<TARGET_FILE:clump2d> run ${CMAKE_SOURCE_DIR}/cases/tests/bad/unknown_engine.toml --dry-run)
-set_tests_properties(cli_unknown_engine_fails PROPERTIES LABELS cli WILL_FAIL TRUE)
+         COMMAND sh -c "out=$(\"$0\" run \"$1\" --dry-run 2>&1); rc=$?; echo \"$out\"; echo \"exit code $rc\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q \"key 'engine.1..type'\""
+                 $<TARGET_FILE:clump2d> ${CMAKE_SOURCE_DIR}/cases/tests/bad/unknown_engine.toml)
+set_tests_properties(cli_unknown_engine_fails PROPERTIES LABELS cli TIMEOUT 60
+                     REQUIRED_FILES ${CMAKE_SOURCE_DIR}/cases/tests/bad/unknown_engine.toml)
 
 # YADE cross-check, particle level (validation/yade/compare_particles.py): native yade_cundall_strack
 # and YADE 2023.02a trajectories (x, y, theta, v, omega every 5 steps) agree to 1e-4 relative.
@@ -20,10 +27,10 @@ if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   foreach(case two_disc_normal oblique_disc dimer_rebound dimer_damped dimer_global_damping hertz_oblique_disc
                hertz_dimer_rebound)
     add_test(NAME yade_particle_${case}
-             COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_particles.py --tol 1e-4
+             COMMAND /usr/bin/python3.11 -m validation.yade.compare_particles --tol 1e-4
                      --out ${CMAKE_BINARY_DIR}/yade_particles ${CMAKE_SOURCE_DIR}/validation/yade/cases/${case}.toml)
     set_tests_properties(yade_particle_${case} PROPERTIES LABELS yade TIMEOUT 300
-                         ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                         ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
   endforeach()
 endif()
 
@@ -40,10 +47,10 @@ endif()
 # -0.116; numbers in validation/README.md (LIGGGHTS, assembly level). ~4-5 min on 2 loaded cores.
 if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_assembly_biaxial
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/assembly_check.py
+           COMMAND /usr/bin/python3.11 -m validation.liggghts.assembly_check
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_assembly --jobs 2)
   set_tests_properties(liggghts_assembly_biaxial PROPERTIES LABELS liggghts TIMEOUT 900 PROCESSORS 2
-                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 
 # Biaxial protocol: the default case parses and lists the protocol; its help prints the keys.
@@ -71,10 +78,10 @@ set_tests_properties(biaxial_help PROPERTIES LABELS biaxial PASS_REGULAR_EXPRESS
 # numbers in validation/README.md (YADE, assembly level). ~0.5-1.5 min.
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   add_test(NAME yade_assembly_shear
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/yade/compare_assembly.py
+           COMMAND /usr/bin/python3.11 -m validation.yade.compare_assembly
                    --clump2d $<TARGET_FILE:clump2d> --out ${CMAKE_BINARY_DIR}/yade_assembly)
   set_tests_properties(yade_assembly_shear PROPERTIES LABELS yade TIMEOUT 400
-                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 
 # What the cross-engine routes refuse and the split they offer (validation/route_checks.py, issue
@@ -85,28 +92,28 @@ endif()
 # `run --from`; the round-off ensemble refuses replicas that cannot have measured scatter. ~10-20 s.
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE)
   add_test(NAME yade_route_checks
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/route_checks.py --engine yade
+           COMMAND /usr/bin/python3.11 -m validation.route_checks --engine yade
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/yade_route_checks)
   set_tests_properties(yade_route_checks PROPERTIES LABELS yade TIMEOUT 300
-                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 # The speed harness (validation/speed/side_by_side.py) end to end on a small prepared state: the
 # native timed partial shear (exit 4, "still running", accepted as a timing only), YADE -j1 and
 # LIGGGHTS step the same state; every engine must be timed. Figures are printed, not asserted. ~1 min.
 if(TARGET clump2d_py AND CLUMP2D_YADE_EXECUTABLE AND EXISTS /usr/bin/liggghts)
   add_test(NAME yade_side_by_side_smoke
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/speed/side_by_side.py
+           COMMAND /usr/bin/python3.11 -m validation.speed.side_by_side
                    --clump2d $<TARGET_FILE:clump2d> --grains 60 --steps 200 --expect native,yade,liggghts
                    --cache ${CMAKE_BINARY_DIR}/side_by_side/cache --work ${CMAKE_BINARY_DIR}/side_by_side/work
                    --out ${CMAKE_BINARY_DIR}/side_by_side/figures.json)
   set_tests_properties(yade_side_by_side_smoke PROPERTIES LABELS "yade;liggghts" TIMEOUT 600
-                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_route_checks
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/route_checks.py --engine liggghts
+           COMMAND /usr/bin/python3.11 -m validation.route_checks --engine liggghts
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_route_checks)
-  set_tests_properties(liggghts_route_checks PROPERTIES LABELS liggghts TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+  set_tests_properties(liggghts_route_checks PROPERTIES LABELS liggghts TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 
 # The paper campaign (validation/campaign) end to end in its tiny configuration: 40 grains, 2 %
@@ -126,10 +133,10 @@ endif()
 # asserts that it runs and holds the wall stress, records the differences. About 2 min.
 if(EXISTS /usr/bin/liggghts AND TARGET clump2d_py)
   add_test(NAME liggghts_wallbox_multisphere
-           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/validation/liggghts/wallbox_check.py
+           COMMAND /usr/bin/python3.11 -m validation.liggghts.wallbox_check
                    --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/liggghts_wallbox)
   set_tests_properties(liggghts_wallbox_multisphere PROPERTIES LABELS liggghts TIMEOUT 400
-                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV}")
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}")
 endif()
 
 # Fuzz smoke test (fuzz/fuzz_scene_reader.cpp), only in a clang build configured with
@@ -279,8 +286,17 @@ if(TARGET clump2d_py)
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_result_schema.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_result_schema)
   set_tests_properties(python_result_schema PROPERTIES LABELS cli TIMEOUT 300
-                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
+                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}"
                        PASS_REGULAR_EXPRESSION "python_result_schema: ok")
+  # The row formulas of the drivers (validation/formulas.py) against the native rows, double for
+  # double through the module's observe() and within print precision from a native series.csv
+  # (tests/python/test_validation_formulas.py). ~2 s.
+  add_test(NAME validation_formulas
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_validation_formulas.py
+                   $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/validation_formulas)
+  set_tests_properties(validation_formulas PROPERTIES LABELS "unit;validation" TIMEOUT 120
+                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}"
+                       PASS_REGULAR_EXPRESSION "validation_formulas: ok")
 endif()
 
 # The progress display (issue 18, part 4): stage changes with their reasons, and the stage's
@@ -296,7 +312,8 @@ set_tests_properties(cli_progress PROPERTIES LABELS cli TIMEOUT 300 PASS_REGULAR
 add_test(NAME split_route_command
          COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_split_route.py $<TARGET_FILE:clump2d>
                  ${CMAKE_BINARY_DIR}/split_route_command)
-set_tests_properties(split_route_command PROPERTIES LABELS cli TIMEOUT 120 PASS_REGULAR_EXPRESSION "split_route_command: ok")
+set_tests_properties(split_route_command PROPERTIES LABELS cli TIMEOUT 120 PASS_REGULAR_EXPRESSION "split_route_command: ok"
+                     ENVIRONMENT "${CLUMP2D_VALIDATION_ENV}")
 
 # The VTK output (issue 18, part 1), read back with VTK's own reader (Debian python3-vtk9, which
 # scripts/setup.sh installs): collections, arrays, counts, contact geometry and forces, the force

@@ -6,6 +6,8 @@ The drivers take the result schema from it (series_columns, series_units, shear_
 functions the native runner writes with), so no driver keeps its own copy."""
 from __future__ import annotations
 
+import importlib.machinery
+import importlib.util
 import os
 import sys
 
@@ -13,7 +15,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def module_dir() -> str | None:
-    """The directory to put on sys.path (None: rely on an installed module)."""
+    """The directory holding the compiled module (None: rely on an installed module)."""
     if os.environ.get("CLUMP2D_PYTHON"):
         return os.environ["CLUMP2D_PYTHON"]
     for d in sorted(os.listdir(REPO)):
@@ -24,16 +26,38 @@ def module_dir() -> str | None:
     return None
 
 
+def _load_from(d: str):
+    """The module file in d loaded as `clump2d`, without putting d on sys.path (nothing else of d is
+    importable by accident); None when d holds no module this interpreter can load."""
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        path = os.path.join(d, "clump2d" + suffix)
+        if os.path.isfile(path):
+            spec = importlib.util.spec_from_file_location("clump2d", path)
+            module = importlib.util.module_from_spec(spec)
+            sys.modules["clump2d"] = module
+            try:
+                spec.loader.exec_module(module)
+            except BaseException:
+                del sys.modules["clump2d"]
+                raise
+            return module
+    return None
+
+
 def import_clump2d():
+    """The clump2d module: once loaded, the same object (sys.modules), so `import clump2d` after this
+    call finds it too."""
+    if "clump2d" in sys.modules:
+        return sys.modules["clump2d"]
     d = module_dir()
-    if d and d not in sys.path:
-        sys.path.insert(0, d)
     try:
-        import clump2d
+        module = _load_from(d) if d else None
+        if module is None:
+            import clump2d as module
     except ImportError as e:
         raise SystemExit("the clump2d Python module was not found (%s); build it (target clump2d_py), install it, "
                          "or set CLUMP2D_PYTHON to its directory" % e)
-    return clump2d
+    return module
 
 
 def shear_metrics(rows: list[dict]) -> dict:

@@ -38,8 +38,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import ensemble_check  # noqa: E402  (shear_sin_phi, interp)
+from validation import ensemble_check  # shear_sin_phi, interp
 
 ROUTES = {"yade": ["yade", "-n", "-j1", "-x", str(HERE / "yade" / "run_case.py")],
           "liggghts": [str(HERE / "liggghts" / "run_case")]}

@@ -19,13 +19,11 @@ import os
 import pathlib
 import sys
 
-sys.path.insert(0, sys.argv[1])
-import clump2d  # noqa: E402
-
-REPO = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "validation"))
 os.environ["CLUMP2D_PYTHON"] = sys.argv[1]
-import clump2d_module  # noqa: E402
+from validation import clump2d_module  # noqa: E402  (the repository on PYTHONPATH, tests/scripts.cmake)
+
+clump2d = clump2d_module.import_clump2d()
+REPO = pathlib.Path(__file__).resolve().parents[2]
 
 scratch = pathlib.Path(sys.argv[2])
 scratch.mkdir(parents=True, exist_ok=True)

@@ -15,9 +15,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+from validation import split_route  # the repository on PYTHONPATH (tests/scripts.cmake)
+
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "validation"))
-import split_route  # noqa: E402
 
 clump2d, scratch = sys.argv[1], Path(sys.argv[2])
 shutil.rmtree(scratch, ignore_errors=True)

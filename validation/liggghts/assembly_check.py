@@ -30,10 +30,8 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent))
-import compare_series  # noqa: E402
-import ensemble_check  # noqa: E402
+from validation import ensemble_check
+from validation.liggghts import compare_series
 
 
 def main() -> int:
@@ -66,7 +64,7 @@ def main() -> int:
 
     def liggghts() -> Path:
         if not done(w / "liggghts"):
-            run([sys.executable, HERE / "run_case.py", shear_scene, "--from", state, "--out", w / "liggghts",
+            run([HERE / "run_case", shear_scene, "--from", state, "--out", w / "liggghts",
                  "--clump2d", args.clump2d])
         return w / "liggghts"
 

@@ -5,11 +5,9 @@ from __future__ import annotations
 import csv
 import json
 import math
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the module and the result schema)
+from validation import clump2d_module, formulas
 
 # Columns of the native series.csv (run/result_schema.cpp, from the module); what LIGGGHTS cannot
 # provide is written as "nan".
@@ -81,12 +79,6 @@ def grain_states(ex: dict, layout: dict, atoms: dict, prev_theta: list[float] | 
     return out
 
 
-def principal(sxx: float, syy: float, sxy: float) -> tuple[float, float]:
-    c = 0.5 * (sxx + syy)
-    r = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy ** 2)
-    return c + r, c - r
-
-
 def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup: str, wall_time: float,
                   stages: dict | None = None, extra: dict | None = None) -> dict:
     grains = ex["grains"]
@@ -118,17 +110,8 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, setup:
         if layout["periodic"] and step in raw:
             pxx, pyy, pxy, lx, ly = raw[step]
             area = lx * ly
-            row["sxx"], row["syy"], row["sxy"] = "%.10g" % pxx, "%.10g" % pyy, "%.10g" % pxy
-            s1, s3 = principal(pxx, pyy, pxy)
-            p, q = 0.5 * (s1 + s3), 0.5 * (s1 - s3)
-            row["p"], row["q"] = "%.10g" % p, "%.10g" % q
-            row["sin_phi"] = "%.10g" % (q / p if p > 0 else 0.0)
+            row.update({k: "%.10g" % v for k, v in formulas.shear_row(pxx, pyy, pxy, lx, ly, ref, area).items()})
             row["solid_fraction"] = "%.8g" % (total_area / area)
-            if ref[0] > 0 and ref[1] > 0:
-                row["eps_xx"] = "%.10g" % (-math.log(lx / ref[0]))
-                row["eps_yy"] = "%.10g" % (-math.log(ly / ref[1]))
-                row["eps_a"] = row["eps_yy"]
-                row["eps_v"] = "%.10g" % ((area - ref[0] * ref[1]) / (ref[0] * ref[1]))
         rows.append(row)
     out.mkdir(parents=True, exist_ok=True)
     with (out / "series.csv").open("w", newline="") as f:

@@ -25,8 +25,9 @@ import subprocess
 import time
 from pathlib import Path
 
-import run_case as rc
-from liggghts_outputs import clump2d_module  # validation/clump2d_module.py, as liggghts_outputs finds it
+from validation import clump2d_module, formulas
+from validation.liggghts.liggghts_outputs import SERIES_COLUMNS, biaxial_results, rot
+from validation.liggghts.mapping import MappingError
 
 L = 100.0      # m -> cm
 M = 1000.0     # kg -> g
@@ -58,14 +59,14 @@ def wall_stl(path: Path, point, normal, half_len: float, zhalf: float):
 
 def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
     if ex["cell"]["periodic"]:
-        raise rc.MappingError("setup b is the wall box: give a scene with [[wall]]s or a walls boundary")
+        raise MappingError("setup b is the wall box: give a scene with [[wall]]s or a walls boundary")
     proto = m["protocol"]
     if proto is None or proto["boundary"] != "walls" or proto["start_stage"] != "shear":
-        raise rc.MappingError("setup b maps the biaxial shear stage in a wall box (start_stage = \"shear\", "
+        raise MappingError("setup b maps the biaxial shear stage in a wall box (start_stage = \"shear\", "
                               "boundary = \"walls\", from a consolidated native state)")
     walls = {w["name"]: w for w in ex["walls"]}
     if not all(k in walls for k in ("left", "right", "bottom", "top")):
-        raise rc.MappingError("the wall box needs walls named left, right, bottom, top")
+        raise MappingError("the wall box needs walls named left, right, bottom, top")
     law = m["law"]
     grains = ex["grains"]
     rmax = max(e[2] for g in grains for e in g["elements"])
@@ -99,7 +100,7 @@ def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
     for gi, g in enumerate(grains):
         sph = []
         for (wx, wy, r, ox, oy) in g["elements"]:
-            dx, dy = rc.rot(g["theta"], ox, oy)
+            dx, dy = rot(g["theta"], ox, oy)
             sph.append("%.12g %.12g 0 %.12g" % (dx * L, dy * L, r * L))
         mass = g["mass"] * T_SLAB * M
         j = g["inertia"] * T_SLAB * M * L * L
@@ -271,20 +272,18 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, wall: 
     for (step, sxx, syy, width, height) in rows:
         if step % out_every:
             continue
-        r = {c: "nan" for c in rc.SERIES_COLUMNS}
-        s1, s3 = max(sxx, syy), min(sxx, syy)
-        p, q = 0.5 * (s1 + s3), 0.5 * (s1 - s3)
-        area = width * height
+        r = {c: "nan" for c in SERIES_COLUMNS}
+        # The wall stresses are principal (no shear stress on a frictionless-box axis): sxy = 0.
+        cols = formulas.stress_invariants(sxx, syy, 0.0)
+        cols.update(formulas.strains(width, height, ref[0], ref[1]))
+        r.update({k: "%.10g" % v for k, v in cols.items()})
         r.update(step=step, time="%.10g" % (step * dt), stage="shear", dt="%.6g" % dt,
-                 sxx_wall="%.10g" % sxx, syy_wall="%.10g" % syy, p="%.10g" % p, q="%.10g" % q,
-                 sin_phi="%.10g" % (q / p if p > 0 else 0), eps_xx="%.10g" % (-math.log(width / ref[0])),
-                 eps_yy="%.10g" % (-math.log(height / ref[1])), eps_a="%.10g" % (-math.log(height / ref[1])),
-                 eps_v="%.10g" % ((area - ref[0] * ref[1]) / (ref[0] * ref[1])),
-                 solid_fraction="%.8g" % (total_area / area), sxx="nan", syy="nan")
+                 sxx_wall="%.10g" % sxx, syy_wall="%.10g" % syy,
+                 solid_fraction="%.8g" % (total_area / (width * height)), sxx="nan", syy="nan")
         srows.append(r)
     out.mkdir(parents=True, exist_ok=True)
     with (out / "series.csv").open("w", newline="") as f:
-        wr = csv.DictWriter(f, fieldnames=rc.SERIES_COLUMNS)
+        wr = csv.DictWriter(f, fieldnames=SERIES_COLUMNS)
         wr.writeheader()
         for r in srows:
             wr.writerow(r)
@@ -295,7 +294,7 @@ def write_outputs(ex: dict, m: dict, layout: dict, work: Path, out: Path, wall: 
                "elements": sum(len(g["elements"]) for g in ex["grains"]), "mapping_notes": m["notes"],
                "stress": "wall force / (wall length x 1 m); sin_phi from the wall stresses"}
     summary.update(extra or {})
-    summary.update(rc.biaxial_results(srows))
+    summary.update(biaxial_results(srows))
     clump2d_module.mark_lateral_stress(summary, summary.get("servo_mean_error"), summary.get("servo_max_error"))
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

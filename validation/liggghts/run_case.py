@@ -28,23 +28,19 @@ import sys
 import time
 from pathlib import Path
 
+from validation import split_route
+from validation.liggghts import multisphere_setup
+from validation.liggghts.liggghts_outputs import rot, write_outputs
+from validation.liggghts.mapping import MappingError, law_lines, map_contact_history, map_engines
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent))
-import split_route  # noqa: E402  (validation/split_route.py)
-# (SERIES_COLUMNS, biaxial_results and rot are used by multisphere_setup as run_case.*)
-from liggghts_outputs import SERIES_COLUMNS, biaxial_results, rot, write_outputs  # noqa: E402,F401
 
 # Radius of the companion atom that makes a one-element grain a valid fix rigid body (fix rigid
 # needs >= 2 atoms per body), relative to the element radius. It sits inside the element at half
 # its radius from the centre, so it touches nothing unless an overlap exceeds half a radius.
 PHANTOM_RADIUS = 1e-4
 PHANTOM_OFFSET = 0.5
-
-
-class MappingError(Exception):
-    pass
 
 
 def find_clump2d(explicit: str | None) -> str:
@@ -64,128 +60,6 @@ def export_scene(clump2d: str, scene: Path, from_state: str | None, out: Path) -
         cmd += ["--from", from_state]
     subprocess.run(cmd, check=True)
     return json.loads(out.read_text())
-
-
-# --------------------------------------------------------------------------------------------
-# Engine mapping
-# --------------------------------------------------------------------------------------------
-
-def law_lines(law: dict) -> list:
-    """The pair style and its properties: hooke/stiffness (kn, kt, gamman given) or hertz (moduli and
-    restitution given), tangential history, no tangential damping; rolling_friction epsd2 with
-    rolling_resistance."""
-    lines = law_model_lines(law)
-    if law.get("mu_r") is not None:
-        lines.insert(-1, "fix rf all property/global coefficientRollingFriction peratomtypepair 1 %.17g" % law["mu_r"])
-        lines[-1] = lines[-1].replace(" tangential history ", " tangential history rolling_friction epsd2 ")
-    return lines
-
-
-def law_model_lines(law: dict) -> list:
-    if law.get("model") == "hertz":
-        # hard_particles: LIGGGHTS refuses youngsModulus > 1e9 Pa in SI units without it
-        return ["hard_particles yes",
-                "fix ym all property/global youngsModulus peratomtype %.17g" % law["young"],
-                "fix pr all property/global poissonsRatio peratomtype %.17g" % law["poisson"],
-                "fix er all property/global coefficientRestitution peratomtypepair 1 %.17g" % law["restitution"],
-                "fix mu all property/global coefficientFriction peratomtypepair 1 %.17g" % law["mu"],
-                "pair_style gran model hertz tangential history limitForce on tangential_damping off"]
-    return ["fix kn all property/global kn peratomtypepair 1 %.17g" % law["kn"],
-            "fix kt all property/global kt peratomtypepair 1 %.17g" % law["kt"],
-            "fix gn all property/global gamman peratomtypepair 1 %.17g" % law["gamma_n"],
-            "fix gt all property/global gammat peratomtypepair 1 0",
-            "fix mu all property/global coefficientFriction peratomtypepair 1 %.17g" % law["mu"],
-            "pair_style gran model hooke/stiffness tangential history limitForce %s tangential_damping off" %
-            ("on" if law["limit_force"] else "off")]
-
-
-def map_engines(ex: dict, approximate: bool) -> dict:
-    """Reads the native engine list into the LIGGGHTS settings; refuses what has no counterpart."""
-    m = {"law": None, "skin": None, "protocol": None, "notes": []}
-    rmax = max(e[2] for g in ex["grains"] for e in g["elements"])
-    for eng in ex["engines"]:
-        t, p = eng["type"], eng["params"]
-        if t == "verlet_collider":
-            m["skin"] = p["skin"] if p.get("skin", 0) > 0 else p["skin_factor"] * rmax
-        elif t == "liggghts_hooke_stiffness":
-            if p.get("affine_velocity", 0) and ex["cell"]["periodic"]:
-                raise MappingError("liggghts_hooke_stiffness affine_velocity = true has no LIGGGHTS counterpart "
-                                   "(fix deform remap x leaves the affine field out of contact velocities)")
-            m["law"] = {"kn": p["kn"], "kt": p["kt"], "gamma_n": p["gamma_n"], "mu": p["mu"],
-                        "wall_mu": p.get("wall_mu", p["mu"]), "limit_force": bool(p["limit_force"])}
-        elif t == "liggghts_hertz":
-            if p.get("affine_velocity", 0) and ex["cell"]["periodic"]:
-                raise MappingError("liggghts_hertz affine_velocity = true has no LIGGGHTS counterpart")
-            # Forces per unit thickness of a slab t: LIGGGHTS' with youngsModulus Y / t (plugin/liggghts_hertz.hpp).
-            m["law"] = {"model": "hertz", "young": p["young"] / ex["thickness"], "poisson": p["poisson"],
-                        "restitution": p["restitution"], "mu": p["mu"], "wall_mu": p.get("wall_mu", p["mu"]),
-                        "limit_force": True}
-        elif t == "linear_spring":
-            if not approximate:
-                raise MappingError("linear_spring is not hooke/stiffness term by term (scalar shear force carried by "
-                                   "the frame, not a projected displacement): use liggghts_hooke_stiffness, or pass "
-                                   "--approximate")
-            m["law"] = {"kn": p["kn"], "kt": p["ks"], "gamma_n": 0.0, "mu": p["mu"],
-                        "wall_mu": p.get("wall_mu", p["mu"]), "limit_force": True}
-            m["notes"].append("linear_spring mapped approximately onto hooke/stiffness tangential history")
-        elif t == "rolling_resistance":
-            if p["kr_factor"] != 1.0:
-                raise MappingError("rolling_resistance kr_factor = %g: LIGGGHTS' epsd2 has kr = kt R^2 (kr_factor = 1)"
-                                   % p["kr_factor"])
-            m["mu_r"] = p["mu_r"]
-        elif t == "leapfrog":
-            pass  # fix rigid: velocity Verlet, the same positions as leapfrog (see README)
-        elif t == "critical_timestep":
-            m["notes"].append("critical_timestep: LIGGGHTS uses the exported dt %.6g s" % ex["dt"])
-        elif t == "biaxial_protocol":
-            m["protocol"] = dict(p)
-            m["protocol_given"] = eng.get("given", [])
-        elif t in ("local_damping", "global_damping", "contact_dashpot", "gravity") and approximate:
-            m["notes"].append("%s has no term-by-term LIGGGHTS counterpart: left out" % t)
-        else:
-            raise MappingError("engine %s has no LIGGGHTS counterpart in this generator (validation/README.md "
-                               "lists the mappings)" % t)
-    if m["law"] is not None and "mu_r" in m:
-        m["law"]["mu_r"] = m["mu_r"]
-    if m["law"] is None:
-        raise MappingError("the scene lists no contact law LIGGGHTS can run (liggghts_hooke_stiffness, liggghts_hertz)")
-    if m["protocol"] is not None and "shear_mu" in m["protocol_given"]:
-        # The shear stage's friction (the only stage mapped) is the pair style's coefficientFriction.
-        m["notes"].append("biaxial_protocol shear_mu = %g used as coefficientFriction (the law's mu is %g)" % (
-            m["protocol"]["shear_mu"], m["law"]["mu"]))
-        m["law"]["mu"] = m["protocol"]["shear_mu"]
-    if m["skin"] is None:
-        m["skin"] = 0.3 * rmax
-    return m
-
-
-def map_contact_history(ex: dict, m: dict, approximate: bool) -> None:
-    """Refuses a state whose contacts carry a tangential spring: LIGGGHTS 3.8 cannot be given one.
-    pair_gran's history (the spring displacement, 3 values per contact) lives in fix
-    contacthistory and starts at zero when a contact is first seen; read_data has no section for
-    it, and the only way in, read_restart, needs LIGGGHTS' own binary restart file. Dropping the
-    springs would start the LIGGGHTS run from another state (tangential forces zeroed) without a
-    word, so that is done only with --approximate and listed in mapping_notes."""
-    # A loaded spring is a contact carrying a tangential force (the export's shear_force column,
-    # every law's; its history columns hold the spring in the law's own units).
-    def shear_forces(rows_key, columns_key):
-        cols = ex.get(columns_key, [])
-        k = cols.index("shear_force") if "shear_force" in cols else None
-        return [abs(p[k]) for p in ex.get(rows_key, []) if k is not None and p[k] != 0.0]
-    loaded = shear_forces("touching_pairs", "pair_columns") + shear_forces("touching_wall_pairs", "wall_pair_columns")
-    if not loaded:
-        return
-    largest_force = max(loaded)
-    touching = len(ex.get("touching_pairs", [])) + len(ex.get("touching_wall_pairs", []))
-    what = ("%d of %d touching contacts carry a non-zero tangential spring (largest tangential force %.3g N/m, "
-            "|s| = %.3g m at kt)" % (len(loaded), touching, largest_force, largest_force / m["law"]["kt"]))
-    if not approximate:
-        raise MappingError(
-            what + ": LIGGGHTS 3.8 cannot be given contact history (pair_gran's spring starts at zero on every "
-            "contact; read_data has no section for it). Prepare the state with zero springs (biaxial_protocol "
-            "consolidate_mu = 0, as validation/liggghts/cases/assembly_prep.toml does), or pass --approximate "
-            "to start LIGGGHTS with them set to zero (listed in mapping_notes)")
-    m["notes"].append(what + ": dropped, LIGGGHTS starts them at zero (--approximate)")
 
 
 # --------------------------------------------------------------------------------------------
@@ -541,11 +415,6 @@ def main(argv=None) -> int:
         if args.setup == "a":
             layout = write_2d_inputs(ex, m, work, args)
         else:
-            try:
-                import multisphere_setup  # noqa: E402  (setup b lives in its own file)
-            except ImportError:
-                raise MappingError("setup b (quasi-2-D multisphere in a wall box) is not implemented yet: see "
-                                   "validation/README.md, LIGGGHTS section, 'Setup (b)'")
             layout = multisphere_setup.write_inputs(ex, m, work, args)
             wall, rows, extra = multisphere_setup.run_servo(work, args.liggghts, ex, layout, args)
             s = multisphere_setup.write_outputs(ex, m, layout, work, args.out, wall, rows, extra)
@@ -569,13 +438,10 @@ def main(argv=None) -> int:
     except (RuntimeError, subprocess.CalledProcessError) as e:
         print("run_case: %s" % e, file=sys.stderr)
         return 1
-    except Exception as e:  # noqa: BLE001  (multisphere_setup raises run_case.MappingError from its own import)
-        if type(e).__name__ != "MappingError":
-            raise
+    except MappingError as e:
         print("run_case: cannot map the scene: %s" % e, file=sys.stderr)
         return 2
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(HERE))
     sys.exit(main())

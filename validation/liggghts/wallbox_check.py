@@ -16,8 +16,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import compare_series  # noqa: E402
+from validation.liggghts import compare_series
 
 
 def main() -> int:
@@ -32,7 +31,7 @@ def main() -> int:
     run([args.clump2d, "run", cases / "wallbox_prep.toml", "--out", w / "prep", "--quiet"])
     state = w / "prep" / "state_2_consolidate.state"
     run([args.clump2d, "run", cases / "wallbox_shear.toml", "--from", state, "--out", w / "native", "--quiet"])
-    run([sys.executable, HERE / "run_case.py", cases / "wallbox_shear.toml", "--setup", "b", "--from", state,
+    run([HERE / "run_case", cases / "wallbox_shear.toml", "--setup", "b", "--from", state,
          "--out", w / "liggghts", "--clump2d", args.clump2d, "--servo-interval", args.servo_interval])
     r = compare_series.compare(w / "native", w / "liggghts", 0.1, stress="wall")
     lig = json.loads((w / "liggghts" / "summary.json").read_text())

@@ -15,8 +15,7 @@ import json
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import study  # noqa: E402  (the runs' reader and the seeds' syntax)
+from validation.shape_study import study  # the runs' reader and the seeds' syntax
 
 # Tables 2 and 3 of the seed paper at sigma3 = 1 MPa, mu = 0.5 (shared/seed-paper.txt).
 PAPER = {"high": (41.5, 6.2), "medium": (36.8, 5.5), "round": (30.4, 3.9)}

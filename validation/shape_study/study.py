@@ -35,8 +35,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the native result schema)
+from validation import clump2d_module  # the native result schema
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -211,7 +211,7 @@ def main() -> int:
         out = work / ("liggghts" + tag)
         scene_n = work / ("scene%s.toml" % tag)
         scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        wall, cpu = run([sys.executable, REPO / "validation" / "liggghts" / "run_case.py", scene_n, "--from", state,
+        wall, cpu = run([REPO / "validation" / "liggghts" / "run_case", scene_n, "--from", state,
                          "--out", out, "--clump2d", clump2d, "--steps", str(steps), "--approximate"],
                         log=work / ("liggghts%s.log" % tag))
         loop_s, loop_steps = 0.0, 0

@@ -34,17 +34,16 @@ import os
 import re
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent))
-from compare_particles import MODULE_DIR  # noqa: E402  (also puts the module on sys.path)
-import clump2d  # noqa: E402
-import ensemble_check  # noqa: E402
+from validation import ensemble_check
+from validation.clump2d_module import import_clump2d
+from validation.yade.compare_particles import MODULE_DIR
+
+clump2d = import_clump2d()
 
 TOLERANCE = HERE.parent / "tolerances" / "campaign_case_ensemble.toml"
 CASES = REPO / "cases" / "paper"
@@ -216,7 +215,7 @@ def main():
             if r.returncode != 0 or not (ydir / "summary.json").exists():
                 raise SystemExit("campaign_case: the YADE shear failed (exit %d, log %s.log, %.0f s)"
                                  % (r.returncode, ydir, time.time() - t0))
-        import compare_assembly  # noqa: E402  (without_step0: YADE's row 0 carries its set-up forces)
+        from validation.yade import compare_assembly  # without_step0: YADE's row 0 carries its set-up forces
         rows = compare_assembly.without_step0(str(ydir), str(out / "yade_rows"))
         ysum = json.loads((ydir / "summary.json").read_text())
         res["yade"] = {k: ysum.get(k) for k in ("phi_max_deg", "eps_a_at_peak", "dilation_at_18", "phi_residual_deg",

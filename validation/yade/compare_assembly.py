@@ -32,11 +32,11 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
 CASES = os.path.join(HERE, "cases")
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.dirname(HERE))
-from compare_particles import MODULE_DIR  # noqa: E402  (also puts the module on sys.path)
-import clump2d  # noqa: E402
-import ensemble_check  # noqa: E402
+from validation import ensemble_check
+from validation.clump2d_module import import_clump2d
+from validation.yade.compare_particles import MODULE_DIR
+
+clump2d = import_clump2d()
 
 
 def read_series(path):

@@ -2,7 +2,8 @@
 # Particle-level cross-check: runs each scene natively (clump2d module) and in YADE (run_case.py),
 # and compares the grain trajectories row by row (same dt, same output steps).
 #
-#   /usr/bin/python3.11 validation/yade/compare_particles.py [--tol 1e-4] [--out DIR] SCENE.toml ...
+#   /usr/bin/python3.11 -m validation.yade.compare_particles [--tol 1e-4] [--out DIR] SCENE.toml ...
+#   (from the repository root, or with it on PYTHONPATH)
 #
 # Relative error of a quantity = max over rows and grains of |native - yade| divided by its scale:
 #   x, y   the largest displacement of any grain from its start (m): the error is measured against
@@ -16,6 +17,12 @@ import subprocess
 import sys
 
 import numpy as np
+
+from validation import clump2d_module
+
+MODULE_DIR = clump2d_module.module_dir()
+if MODULE_DIR is None:
+    raise SystemExit("compare_particles.py: clump2d module not found (build target clump2d_py or set CLUMP2D_PYTHON)")
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(os.path.dirname(HERE))
@@ -37,7 +44,7 @@ def run_yade(scene, out, interval):
 
 
 def compare(scene, out_root, tol, interval):
-    import clump2d
+    clump2d = clump2d_module.import_clump2d()
     name = os.path.splitext(os.path.basename(scene))[0]
     out = os.path.join(out_root, name)
     os.makedirs(out, exist_ok=True)
@@ -92,14 +99,6 @@ def main():
     ok = all([compare(s, out, tol, interval) for s in scenes])
     sys.exit(0 if ok else 1)
 
-
-sys.path.insert(0, os.path.dirname(HERE))
-import clump2d_module  # noqa: E402  (validation/clump2d_module.py)
-
-MODULE_DIR = clump2d_module.module_dir()
-if MODULE_DIR is None:
-    raise SystemExit("compare_particles.py: clump2d module not found (build target clump2d_py or set CLUMP2D_PYTHON)")
-sys.path.insert(0, MODULE_DIR)
 
 if __name__ == "__main__":
     main()

@@ -42,14 +42,18 @@ from yade import utils
 # Under `yade -x` __file__ is yade's launcher: locate this script through argv when it is the one run.
 _HERE = os.path.dirname(os.path.abspath(sys.argv[0] if os.path.basename(sys.argv[0]) == "run_case.py" else __file__))
 _REPO = os.path.dirname(os.path.dirname(_HERE))
+# validation/'s one sys.path entry point: `yade -x` runs this file as a script (it has no `-m`), so
+# the package it imports (validation.*) is found from here; every other driver is run as
+# `python3 -m validation.<...>` with the repository on the path (validation/README.md, Package).
+if _REPO not in sys.path:
+    sys.path.insert(0, _REPO)
+from validation import clump2d_module, formulas, split_route  # noqa: E402
+from validation.clump2d_module import import_clump2d  # noqa: E402
+from validation.yade.mapping import map_engine  # noqa: E402
 
 # A private generator: utils.sphere() reseeds Python's global `random`, so nothing here may rely on
 # it (nothing random is needed today; any future jitter must use RNG).
 RNG = random.Random(12345)
-
-sys.path.insert(0, os.path.dirname(_HERE))
-import clump2d_module  # noqa: E402  (validation/clump2d_module.py: the module and the result schema)
-from clump2d_module import import_clump2d  # noqa: E402
 
 # The native series.csv columns (run/result_schema.cpp), from the module.
 COLUMNS = tuple(import_clump2d().series_columns())
@@ -156,6 +160,8 @@ def centroid_weights(p, c, w0):
 
 
 class YadeCase:
+    route_command = staticmethod(route_command)  # for a refusal naming this route (mapping.py)
+
     def __init__(self, scene_path, state_path="", stage="", out="", omit=()):
         self.clump2d = import_clump2d()
         self.path = os.path.abspath(scene_path)
@@ -192,49 +198,7 @@ class YadeCase:
                 self.mapping["omitted"].append(typ)
                 self.mapping["notes"].append("%s left out (--omit): not simulated in YADE" % typ)
                 continue
-            if typ in ("yade_cundall_strack", "linear_spring", "hertz_mindlin"):
-                if self.law is not None:
-                    raise SystemExit("run_case.py: only one contact law can be mapped")
-                self.law = (typ, prm)
-                if typ == "linear_spring":
-                    self.mapping["notes"].append(
-                        "linear_spring mapped to Law2_ScGeom_FrictPhys_CundallStrack: the native frame law "
-                        "differs in the shear rotation and relative velocity (use yade_cundall_strack for a "
-                        "term-by-term match)")
-                    if "cohesion" in prm.get("_given", []):
-                        raise SystemExit("run_case.py: linear_spring cohesion has no mapping here")
-            elif typ == "local_damping":
-                self.damping = float(prm["lambda"])
-                if prm.get("velocity") != "predicted":
-                    self.mapping["notes"].append(
-                        "local_damping velocity='%s' but NewtonIntegrator uses v + a dt/2 ('predicted')"
-                        % prm.get("velocity"))
-            elif typ == "gravity":
-                self.gravity = tuple(prm["acceleration"])
-            elif typ == "global_damping":
-                self.global_alpha = float(prm["alpha"])
-                self.mapping["notes"].append(
-                    "global_damping: a PyRunner before NewtonIntegrator adds -alpha m v and -alpha I omega to each "
-                    "clump, v the fluctuation velocity (vel - velGrad pos, as the native grain velocity), every step")
-            elif typ in ("verlet_collider", "leapfrog", "critical_timestep"):
-                pass
-            elif typ == "biaxial_protocol":
-                self.protocol = prm
-                stage = prm.get("start_stage", "compact")
-                if self.stage_override == "shear":
-                    prm["start_stage"] = "shear"
-                    self.mapping["notes"].append("--stage shear: the scene's shear stage (start_stage = \"%s\" in the "
-                                                 "file) from the consolidated state given" % stage)
-                elif stage != "shear":
-                    sys.path.insert(0, os.path.dirname(_HERE))
-                    import split_route  # noqa: E402  (validation/split_route.py)
-                    sys.stderr.write("run_case.py: " + split_route.refusal("yade", route_command(), Path(self.path),
-                                                                          Path(self.out), stage) + "\n")
-                    sys.exit(2)
-            else:
-                raise SystemExit("run_case.py: engine '%s' has no YADE mapping (mapped: verlet_collider, "
-                                 "yade_cundall_strack, linear_spring, hertz_mindlin, local_damping, global_damping, gravity, leapfrog, "
-                                 "critical_timestep, biaxial_protocol)" % typ)
+            map_engine(self, typ, prm)
         if self.law is None:
             raise SystemExit("run_case.py: the scene lists no contact law")
         if self.sc["walls"]:
@@ -330,11 +294,11 @@ class YadeCase:
             InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=agr)], [self.ip2], [self.law2]),
         ]
         if self.protocol is not None:
-            from biaxial_yade import make_protocol  # noqa: E402  (validation/yade/biaxial_yade.py)
+            from validation.yade.biaxial_yade import make_protocol
             self.protocol_driver = make_protocol(self, self.protocol)
             engines += self.protocol_driver.engines()
         if self.global_alpha > 0.0:
-            from yade_global_damping import global_damping_runner  # noqa: E402  (validation/yade/)
+            from validation.yade.yade_global_damping import global_damping_runner
             engines.append(global_damping_runner(self))
         engines.append(NewtonIntegrator(damping=self.damping,
                                         gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
@@ -406,21 +370,10 @@ class YadeCase:
         area = 0.0
         if periodic:
             hs = O.cell.hSize
-            w = math.hypot(hs[0, 0], hs[1, 0])
-            hgt = math.hypot(hs[0, 1], hs[1, 1])
-            area = abs(hs[0, 0] * hs[1, 1] - hs[0, 1] * hs[1, 0])
-            rx, ry = self.ref_size
-            row["eps_xx"] = -math.log(w / rx)
-            row["eps_yy"] = -math.log(hgt / ry)
-            row["eps_a"] = row["eps_yy"]
-            row["eps_v"] = (area - rx * ry) / (rx * ry)
+            w, hgt, area = formulas.cell_size(hs[0, 0], hs[0, 1], hs[1, 0], hs[1, 1])
             s = utils.getStress()
-            sxx, syy, sxy = -s[0, 0], -s[1, 1], -0.5 * (s[0, 1] + s[1, 0])
-            row["sxx"], row["syy"], row["sxy"] = sxx, syy, sxy
-            c = 0.5 * (sxx + syy)
-            rad = math.sqrt(0.25 * (sxx - syy) ** 2 + sxy ** 2)
-            row["p"], row["q"] = c, rad
-            row["sin_phi"] = rad / c if c > 0 else 0.0
+            row.update(formulas.shear_row(-s[0, 0], -s[1, 1], -0.5 * (s[0, 1] + s[1, 0]), w, hgt, self.ref_size,
+                                          area))
             row["solid_fraction"] = float(np.sum(self.sc["grains"]["area"])) / area
         # Contacts: coordination (distinct grain pairs), elastic energy, unbalanced force ratio.
         pairs = set()
@@ -568,10 +521,7 @@ def _yade_version():
 
 def main():
     args = parse_args(sys.argv[1:])
-    sys.path.insert(0, _HERE)
     if args["split"]:
-        sys.path.insert(0, os.path.dirname(_HERE))
-        import split_route  # noqa: E402  (validation/split_route.py)
         sys.exit(split_route.run("yade", route_command(), Path(os.path.abspath(args["scene"])),
                                  Path(os.path.abspath(args["out"])), find_clump2d(args["clump2d"])))
     case = YadeCase(args["scene"], args["state"], args["stage"], args["out"], args["omit"])

@@ -70,9 +70,10 @@ Trajectory run_liggghts(const std::string& case_name) {
   const fs::path out = fs::path(CLUMP2D_BINARY_DIR) / "liggghts_particles" / case_name;
   fs::remove_all(out);
   fs::create_directories(out.parent_path());
-  const std::string cmd = "/usr/bin/python3.11 " + (kSource / "validation/liggghts/run_case.py").string() + " " +
-                          scene.string() + " --out " + out.string() + " --clump2d " + kBinary.string() + " > " +
-                          (out.string() + ".log") + " 2>&1";
+  // The driver's wrapper runs it as the module validation.liggghts.run_case with the repository on
+  // PYTHONPATH (the package's entry point; validation/README.md).
+  const std::string cmd = (kSource / "validation/liggghts/run_case").string() + " " + scene.string() + " --out " +
+                          out.string() + " --clump2d " + kBinary.string() + " > " + (out.string() + ".log") + " 2>&1";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << "run_case failed: see " << out << ".log";
   return read_grains_csv(out / "grains.csv");
 }

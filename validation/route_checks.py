@@ -24,7 +24,7 @@ liggghts_route_checks; issue 16, part 6). On a small four-stage scene of each en
                        and that alone moves sin(phi) by ~0.03 here, which is why it is refused by
                        default.
 
-  /usr/bin/python3.11 validation/route_checks.py --engine yade|liggghts --clump2d build/bin/clump2d --work DIR
+  /usr/bin/python3.11 -m validation.route_checks --engine yade|liggghts --clump2d build/bin/clump2d --work DIR
 """
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 """The strength-density map (issue 35): phi_max (and dilation at 18 %) against the solid fraction at
 shear start, one curve per series, the paper's 1 MPa values as horizontal lines.
 
-    /usr/bin/python3.11 validation/shape_study/density_map.py --work /work/study --seeds 1-3 \\
+    /usr/bin/python3.11 -m validation.shape_study.density_map --work /work/study --seeds 1-3 \\
         --points corners_densest,corners_cmu0.05,corners_cmu0.1,corners_cmu0.2,corners,corners_literal \\
         --out docs/shape_study/density_map
 

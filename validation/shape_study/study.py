@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """The shape-effect sensitivity study (issue 19): which factors open the angular-round gap.
 
-    python3 validation/shape_study/study.py run   --points base,densest --seeds 1-6 [--series disc,round,medium,high]
+    python3 -m validation.shape_study.study run   --points base,densest --seeds 1-6 [--series disc,round,medium,high]
                                                   [--jobs 2] [--work runs/shape_study] [--clump2d build/bin/clump2d]
-    python3 validation/shape_study/study.py table [--points ...] [--out docs/shape_study/table.md]
-    python3 validation/shape_study/study.py list
+    python3 -m validation.shape_study.study table [--points ...] [--out docs/shape_study/table.md]
+    python3 -m validation.shape_study.study list
 
 A *point* is one model configuration (POINTS below): the base (today's campaign: greedy decomposition
 at fidelity 0.02, stages 1-2 frictionless, consolidation and shear at mu = 0.5, damping alpha = 5 1/s

@@ -3,7 +3,7 @@
 # route (validation/yade/run_case.py) and judged against native round-off ensembles from the same
 # consolidated state with `clump2d compare --ensembles`.
 #
-#   /usr/bin/python3.11 validation/yade/campaign_case.py --grains 150 --out DIR [--case high_p1]
+#   /usr/bin/python3.11 -m validation.yade.campaign_case --grains 150 --out DIR [--case high_p1]
 #                       [--clump2d build/bin/clump2d] [--replicas 5] [--no-yade] [--no-plot]
 #
 # The case's own scene files (cases/paper/assembly_<series>.toml, <series>_prep.toml, <case>.toml)

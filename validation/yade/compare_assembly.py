@@ -4,7 +4,7 @@
 # replicas that differ only in round-off, once in YADE, and once natively with mu = 0.2 (negative
 # control). Design and helpers: validation/ensemble_check.py.
 #
-#   /usr/bin/python3.11 validation/yade/compare_assembly.py --clump2d build/bin/clump2d [--out DIR]
+#   /usr/bin/python3.11 -m validation.yade.compare_assembly --clump2d build/bin/clump2d [--out DIR]
 #                       [--no-check] [--replicas 5] [--negative-mu 0.2 (0: none)] [--no-plot]
 #
 # Native replicas: [scene] dt moved by k = 0 .. 4 ulps (round-off only; each must report the dt it was

@@ -211,7 +211,7 @@ class YadeCase:
         typ, prm = self.law
         mu = float(prm["mu"])
         fric = math.atan(mu)
-        el, gr = sc["elements"], sc["grains"]
+        el = sc["elements"]
         cell = sc["cell"]
         if cell["periodic"]:
             h = cell["h"]
@@ -221,6 +221,54 @@ class YadeCase:
             if t <= 2.0 * rmax:
                 raise SystemExit("run_case.py: thickness %g m must exceed the largest element diameter %g m "
                                  "(z-images would touch)" % (t, 2 * rmax))
+        self._build_bodies(typ, prm, fric)
+
+        agr = bool(prm.get("avoid_granular_ratcheting", 1.0)) if typ != "linear_spring" else False
+        self.mapping.update({"frictionAngle_rad": fric, "avoidGranularRatcheting": agr, "damping": self.damping})
+        if typ == "hertz_mindlin":
+            # Spheres of the elements' radii in the slab of thickness t: YADE's forces are t times the
+            # native per-unit-thickness ones, on t times the masses (plugin/hertz_mindlin.hpp).
+            self.mapping.update({"young_Pa": float(prm["young"]), "poisson": float(prm["poisson"])})
+            self.ip2 = Ip2_FrictMat_FrictMat_MindlinPhys()
+            self.law2 = Law2_ScGeom_MindlinPhys_Mindlin(preventGranularRatcheting=agr)
+        else:
+            kn, ks = float(prm["kn"]) * t, float(prm["ks"]) * t
+            self.mapping.update({"kn_yade_N_per_m": kn, "ks_yade_N_per_m": ks})
+            self.ip2 = Ip2_FrictMat_FrictMat_FrictPhys(kn=kn, ks=ks)
+            self.law2 = Law2_ScGeom_FrictPhys_CundallStrack()
+        engines = [
+            ForceResetter(),
+            InsertionSortCollider([Bo1_Sphere_Aabb()]),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=agr)], [self.ip2], [self.law2]),
+        ]
+        if self.protocol is not None:
+            from validation.yade.biaxial_yade import make_protocol
+            self.protocol_driver = make_protocol(self, self.protocol)
+            engines += self.protocol_driver.engines()
+        if self.global_alpha > 0.0:
+            from validation.yade.yade_global_damping import global_damping_runner
+            engines.append(global_damping_runner(self))
+        engines.append(NewtonIntegrator(damping=self.damping,
+                                        gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
+        O.engines = engines
+        O.dt = float(sc["dt"])
+        if cell["periodic"]:
+            L = cell["velocity_gradient"]
+            O.cell.velGrad = Matrix3(L[0][0], L[0][1], 0, L[1][0], L[1][1], 0, 0, 0, 0)
+        self._transfer_contacts()
+        O.trackEnergy = True
+        self.stage = sc.get("stage", "run")
+        self.h_ref = None
+        if cell["periodic"]:
+            self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
+        else:
+            self.ref_size = None
+
+    def _build_bodies(self, typ, prm, fric):
+        """One clump per grain (a plain sphere for one element), masses and inertias of the slab,
+        blocked freedoms and the native velocities; the offsets of YADE's reference points."""
+        sc, t = self.sc, self.t
+        el, gr = sc["elements"], sc["grains"]
         offsets = []
         mats = {}
         for g in range(len(gr["mass"])):
@@ -274,47 +322,6 @@ class YadeCase:
         self.mapping["reference_point_offset_max_m"] = float(np.max(pos_err))
         self.mapping["reference_point_offset_max_rel_radius"] = float(np.max(pos_err) / np.min(el["r"]))
         self.mapping["weights_residual_max_m"] = float(np.max(self.offsets))
-
-        agr = bool(prm.get("avoid_granular_ratcheting", 1.0)) if typ != "linear_spring" else False
-        self.mapping.update({"frictionAngle_rad": fric, "avoidGranularRatcheting": agr, "damping": self.damping})
-        if typ == "hertz_mindlin":
-            # Spheres of the elements' radii in the slab of thickness t: YADE's forces are t times the
-            # native per-unit-thickness ones, on t times the masses (plugin/hertz_mindlin.hpp).
-            self.mapping.update({"young_Pa": float(prm["young"]), "poisson": float(prm["poisson"])})
-            self.ip2 = Ip2_FrictMat_FrictMat_MindlinPhys()
-            self.law2 = Law2_ScGeom_MindlinPhys_Mindlin(preventGranularRatcheting=agr)
-        else:
-            kn, ks = float(prm["kn"]) * t, float(prm["ks"]) * t
-            self.mapping.update({"kn_yade_N_per_m": kn, "ks_yade_N_per_m": ks})
-            self.ip2 = Ip2_FrictMat_FrictMat_FrictPhys(kn=kn, ks=ks)
-            self.law2 = Law2_ScGeom_FrictPhys_CundallStrack()
-        engines = [
-            ForceResetter(),
-            InsertionSortCollider([Bo1_Sphere_Aabb()]),
-            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(avoidGranularRatcheting=agr)], [self.ip2], [self.law2]),
-        ]
-        if self.protocol is not None:
-            from validation.yade.biaxial_yade import make_protocol
-            self.protocol_driver = make_protocol(self, self.protocol)
-            engines += self.protocol_driver.engines()
-        if self.global_alpha > 0.0:
-            from validation.yade.yade_global_damping import global_damping_runner
-            engines.append(global_damping_runner(self))
-        engines.append(NewtonIntegrator(damping=self.damping,
-                                        gravity=Vector3(self.gravity[0], self.gravity[1], 0.0), label="newton"))
-        O.engines = engines
-        O.dt = float(sc["dt"])
-        if cell["periodic"]:
-            L = cell["velocity_gradient"]
-            O.cell.velGrad = Matrix3(L[0][0], L[0][1], 0, L[1][0], L[1][1], 0, 0, 0, 0)
-        self._transfer_contacts()
-        O.trackEnergy = True
-        self.stage = sc.get("stage", "run")
-        self.h_ref = None
-        if cell["periodic"]:
-            self.ref_size = (O.cell.hSize[0, 0], O.cell.hSize[1, 1])
-        else:
-            self.ref_size = None
 
     def _transfer_contacts(self):
         """Starts YADE with the native tangential forces of a loaded state.

@@ -59,6 +59,16 @@ def split_compare(eng, text, run, w):
     return ok, "exit %d of `%s`; see %s" % (code, printed[-1], w / "split_compare.log")
 
 
+def write_results(eng, w, results, info):
+    """The checks printed one a line and written to route_checks.json."""
+    for k, (ok, why) in results.items():
+        print("route_checks %s: %s %s (%s)" % (eng, k, "ok" if ok else "FAILED", why))
+    for k, v in info.items():
+        print("route_checks %s: %s: %s (information)" % (eng, k, v))
+    (w / "route_checks.json").write_text(json.dumps({k: {"pass": bool(v[0]), "detail": v[1]} for k, v in
+                                                     results.items()}, indent=1) + "\n")
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--engine", choices=sorted(ROUTES), required=True)
@@ -134,12 +144,7 @@ def main() -> int:
             info["split_d_sin_phi_springs_dropped"] = detail
         else:
             results["split_agrees"] = (worst <= MAX_D_SIN_PHI, detail + " (<= %g)" % MAX_D_SIN_PHI)
-    for k, (ok, why) in results.items():
-        print("route_checks %s: %s %s (%s)" % (eng, k, "ok" if ok else "FAILED", why))
-    for k, v in info.items():
-        print("route_checks %s: %s: %s (information)" % (eng, k, v))
-    (w / "route_checks.json").write_text(json.dumps({k: {"pass": bool(v[0]), "detail": v[1]} for k, v in
-                                                     results.items()}, indent=1) + "\n")
+    write_results(eng, w, results, info)
     passed = all(v[0] for v in results.values())
     print("route_checks %s: %s" % (eng, "PASS" if passed else "FAIL"))
     return 0 if passed else 1

@@ -34,6 +34,64 @@ from validation import ensemble_check
 from validation.liggghts import compare_series
 
 
+def servo_window(lig, replicas) -> float:
+    """The end of the compared strain window (see main): where the LIGGGHTS servo lost sigma3."""
+    lig_ea, _, _, lig_sxx = compare_series.shear_rows(lig)
+    sigma0 = float(np.median(compare_series.shear_rows(replicas[0])[3]))
+    lig_err = np.abs(lig_sxx / sigma0 - 1.0)
+    window = 0.1
+    for i in range(len(lig_ea)):
+        recent = (lig_ea > lig_ea[i] - 0.005) & (lig_ea <= lig_ea[i])
+        if lig_ea[i] > 0.005 and float(lig_err[recent].mean()) > 0.10:
+            window = float(min(0.1, lig_ea[i] - 0.005))
+            break
+    return window
+
+
+def print_report(r, separation, window, native_peak_strain, crit, negative):
+    print("assembly_check: native replicas separate (|d sin_phi| > %g) from eps_a = %s; LIGGGHTS servo error "
+          "mean %.4f, max %.3f (%d-step means); window [0, %.4f], native peak at %.4f" % (
+              separation["separated_at_d_sin_phi"], "%.4f" % separation["separation_eps_a"]
+              if separation["separation_eps_a"] is not None else "never", r["liggghts_servo"]["servo_mean_error"],
+              r["liggghts_servo"]["servo_max_error"], r["liggghts_servo"]["servo_interval_steps"], window,
+              native_peak_strain))
+    print("assembly_check: " + ensemble_check.report_line(r["liggghts"]))
+    if negative:
+        print("assembly_check: negative control " + ensemble_check.report_line(r["negative_control"]))
+    print("assembly_check: %s (%s)" % ("PASS" if r["pass"] else "FAIL",
+                                       ", ".join("%s %s" % (k, "ok" if v else "FAILED") for k, v in crit.items())))
+
+
+def shears(args, shear_scene: Path, state: Path, overrides: list, run, done):
+    """The shears from the common state, --jobs at a time: LIGGGHTS, the native replicas and the
+    negative control (None without); their directories."""
+    w = args.work
+
+    def native(name: str, overrides: dict) -> Path:
+        # A shear from the common state with engine parameters set (validation/ensemble_check.py).
+        scene = ensemble_check.write_variant(shear_scene, w / "scenes" / (name + ".toml"), overrides)
+        if not done(w / name):
+            run([args.clump2d, "run", scene, "--from", state, "--out", w / name, "--quiet"])
+        return w / name
+
+    def liggghts() -> Path:
+        if not done(w / "liggghts"):
+            run([HERE / "run_case", shear_scene, "--from", state, "--out", w / "liggghts",
+                 "--clump2d", args.clump2d])
+        return w / "liggghts"
+
+    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        lig_f = pool.submit(liggghts)  # first: the longest run
+        rep_f = [pool.submit(native, "native_ulp%d" % k, ov) for k, ov in enumerate(overrides)]
+        neg_f = (pool.submit(native, "negative_mu%g" % args.negative_mu,
+                             {"liggghts_hooke_stiffness": {"mu": args.negative_mu}})
+                 if args.negative_mu > 0 else None)
+        lig = lig_f.result()
+        replicas = [f.result() for f in rep_f]
+        negative = neg_f.result() if neg_f else None
+    return lig, replicas, negative
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--clump2d", required=True)
@@ -55,29 +113,8 @@ def main() -> int:
         run([args.clump2d, "run", cases / "assembly_prep.toml", "--out", w / "prep", "--quiet"])
     state = w / "prep" / "state_2_consolidate.state"
 
-    def native(name: str, overrides: dict) -> Path:
-        # A shear from the common state with engine parameters set (validation/ensemble_check.py).
-        scene = ensemble_check.write_variant(shear_scene, w / "scenes" / (name + ".toml"), overrides)
-        if not done(w / name):
-            run([args.clump2d, "run", scene, "--from", state, "--out", w / name, "--quiet"])
-        return w / name
-
-    def liggghts() -> Path:
-        if not done(w / "liggghts"):
-            run([HERE / "run_case", shear_scene, "--from", state, "--out", w / "liggghts",
-                 "--clump2d", args.clump2d])
-        return w / "liggghts"
-
     overrides = [ensemble_check.replica_overrides(shear_scene, k) for k in range(args.replicas)]
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        lig_f = pool.submit(liggghts)  # first: the longest run
-        rep_f = [pool.submit(native, "native_ulp%d" % k, ov) for k, ov in enumerate(overrides)]
-        neg_f = (pool.submit(native, "negative_mu%g" % args.negative_mu,
-                             {"liggghts_hooke_stiffness": {"mu": args.negative_mu}})
-                 if args.negative_mu > 0 else None)
-        lig = lig_f.result()
-        replicas = [f.result() for f in rep_f]
-        negative = neg_f.result() if neg_f else None
+    lig, replicas, negative = shears(args, shear_scene, state, overrides, run, done)
     dirs = replicas + ([negative] if negative else [])
     separation = ensemble_check.check_replicas(replicas, overrides)
 
@@ -89,15 +126,7 @@ def main() -> int:
     # |sxx/sigma0 - 1| over the last 0.5 % of axial strain first exceeds 10 % (at 10 % strain if
     # never), and it must extend past the native peak by 1 % of strain, or the check fails (it
     # cannot become vacuous).
-    lig_ea, _, _, lig_sxx = compare_series.shear_rows(lig)
-    sigma0 = float(np.median(compare_series.shear_rows(replicas[0])[3]))
-    lig_err = np.abs(lig_sxx / sigma0 - 1.0)
-    window = 0.1
-    for i in range(len(lig_ea)):
-        recent = (lig_ea > lig_ea[i] - 0.005) & (lig_ea <= lig_ea[i])
-        if lig_ea[i] > 0.005 and float(lig_err[recent].mean()) > 0.10:
-            window = float(min(0.1, lig_ea[i] - 0.005))
-            break
+    window = servo_window(lig, replicas)
     native_peak_strain = max(float(ea[np.argmax(sp)]) for ea, sp, _, _ in (compare_series.shear_rows(d) for d in replicas))
     code_l, cj_l = ensemble_check.compare(args.clump2d, w / "compare", replicas, ("liggghts", lig),
                                           "/usr/bin/python3.11", max_strain=window, plot=not args.no_plot)
@@ -129,17 +158,7 @@ def main() -> int:
     r["pass"] = all(crit.values())
     (w / "comparison.json").write_text(json.dumps(r, indent=2) + "\n")
     print(json.dumps(r, indent=2))
-    print("assembly_check: native replicas separate (|d sin_phi| > %g) from eps_a = %s; LIGGGHTS servo error "
-          "mean %.4f, max %.3f (%d-step means); window [0, %.4f], native peak at %.4f" % (
-              separation["separated_at_d_sin_phi"], "%.4f" % separation["separation_eps_a"]
-              if separation["separation_eps_a"] is not None else "never", r["liggghts_servo"]["servo_mean_error"],
-              r["liggghts_servo"]["servo_max_error"], r["liggghts_servo"]["servo_interval_steps"], window,
-              native_peak_strain))
-    print("assembly_check: " + ensemble_check.report_line(r["liggghts"]))
-    if negative:
-        print("assembly_check: negative control " + ensemble_check.report_line(r["negative_control"]))
-    print("assembly_check: %s (%s)" % ("PASS" if r["pass"] else "FAIL",
-                                       ", ".join("%s %s" % (k, "ok" if v else "FAILED") for k, v in crit.items())))
+    print_report(r, separation, window, native_peak_strain, crit, negative)
     return 0 if r["pass"] else 1
 
 

@@ -57,27 +57,11 @@ def wall_stl(path: Path, point, normal, half_len: float, zhalf: float):
         for a, b, c_ in ((v[0], v[1], v[2]), (v[0], v[2], v[3]))) + "endsolid w\n")
 
 
-def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
-    if ex["cell"]["periodic"]:
-        raise MappingError("setup b is the wall box: give a scene with [[wall]]s or a walls boundary")
-    proto = m["protocol"]
-    if proto is None or proto["boundary"] != "walls" or proto["start_stage"] != "shear":
-        raise MappingError("setup b maps the biaxial shear stage in a wall box (start_stage = \"shear\", "
-                              "boundary = \"walls\", from a consolidated native state)")
-    walls = {w["name"]: w for w in ex["walls"]}
-    if not all(k in walls for k in ("left", "right", "bottom", "top")):
-        raise MappingError("the wall box needs walls named left, right, bottom, top")
+def header_lines(ex: dict, m: dict, box: tuple, zhalf: float) -> list:
+    """The input's set-up (cgs): box, neighbours, the pair style of the mapped law, dt."""
     law = m["law"]
-    grains = ex["grains"]
-    rmax = max(e[2] for g in grains for e in g["elements"])
-    zhalf = 2.5 * rmax * L
-    xl, xr = walls["left"]["point"][0], walls["right"]["point"][0]
-    yb, yt = walls["bottom"]["point"][1], walls["top"]["point"][1]
-    pad = 0.5 * max(xr - xl, yt - yb)
-    box = ((xl - pad) * L, (xr + pad) * L, (yb - pad) * L, (yt + pad) * L)
-    pr = primes(3 * len(grains) + 4)
     kn, kt = law["kn"] * T_SLAB * F / L, law["kt"] * T_SLAB * F / L
-    head = [
+    return [
         "# LIGGGHTS 3.8 input written by validation/liggghts/run_case.py, setup (b) quasi-2-D multisphere, cgs",
         "# scene %s (sha256 %s)" % (ex["scene_file"], ex["case_sha256"]),
         "atom_style sphere", "atom_modify map array sort 0 0", "boundary f f f", "newton off",
@@ -96,6 +80,10 @@ def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         "pair_coeff * *",
         "timestep %.17g" % ex["dt"],
     ]
+
+
+def template_lines(grains: list, pr: list) -> list:
+    """One particletemplate/multisphere per grain: its spheres in the body frame, mass, inertia."""
     templates = []
     for gi, g in enumerate(grains):
         sph = []
@@ -108,27 +96,34 @@ def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
             "fix pts%d all particletemplate/multisphere %d atom_type 1 density constant 1 nspheres %d ntry 100000 "
             "spheres %s type %d mass %.17g inertia_tensor %.17g 0 0 %.17g 0 %.17g use_volume fflag on on off "
             "tflag off off on" % (gi + 1, pr[3 * gi], len(sph), " ".join(sph), gi + 1, mass, 0.5 * j, 0.5 * j, j))
-    # LIGGGHTS puts the template's Monte Carlo centre of mass (of the 3-D sphere union, whatever mass
-    # is given) at the random insertion point, and keeps the template's orientation. Pass 1 inserts
-    # every grain at its centroid and measures the translation of its atoms; pass 2 shifts each
-    # region by it. The seeds are the same, so pass 2 draws the same points: placement is exact.
+    return templates
+
+
+def insertions(grains: list, pr: list, shift: list) -> list:
+    """One insertion per grain, in a 6 um cube at its centroid less the placement shift (cm)."""
     half = 3e-4  # cm: a 6 um cube, 2.2e-10 cm^3 > LIGGGHTS' 1e-10 limit
+    lines = []
+    for gi, g in enumerate(grains):
+        cx, cy, cz = g["x"] * L - shift[gi][0], g["y"] * L - shift[gi][1], -shift[gi][2]
+        lines += ["fix pdd%d all particledistribution/discrete %d 1 pts%d 1.0" % (gi + 1, pr[3 * gi + 1], gi + 1),
+                  "region r%d block %.12g %.12g %.12g %.12g %.12g %.12g units box" % (
+                      gi + 1, cx - half, cx + half, cy - half, cy + half, cz - half, cz + half),
+                  "fix ins%d all insert/pack seed %d distributiontemplate pdd%d vel constant %.12g %.12g 0 "
+                  "omega constant 0 0 %.12g orientation template insert_every once overlapcheck no all_in no "
+                  "region r%d particles_in_region 1 ntry_mc 10000" % (
+                      gi + 1, pr[3 * gi + 2], gi + 1, g["vx"] * L, g["vy"] * L, g["omega"], gi + 1)]
+    return lines
 
-    def insertions(shift):
-        lines = []
-        for gi, g in enumerate(grains):
-            cx, cy, cz = g["x"] * L - shift[gi][0], g["y"] * L - shift[gi][1], -shift[gi][2]
-            lines += ["fix pdd%d all particledistribution/discrete %d 1 pts%d 1.0" % (gi + 1, pr[3 * gi + 1], gi + 1),
-                      "region r%d block %.12g %.12g %.12g %.12g %.12g %.12g units box" % (
-                          gi + 1, cx - half, cx + half, cy - half, cy + half, cz - half, cz + half),
-                      "fix ins%d all insert/pack seed %d distributiontemplate pdd%d vel constant %.12g %.12g 0 "
-                      "omega constant 0 0 %.12g orientation template insert_every once overlapcheck no all_in no "
-                      "region r%d particles_in_region 1 ntry_mc 10000" % (
-                          gi + 1, pr[3 * gi + 2], gi + 1, g["vx"] * L, g["vy"] * L, g["omega"], gi + 1)]
-        return lines
 
+def placement_shift(work: Path, ex: dict, pr: list, lines: list) -> list:
+    """Pass 1 of the placement (cm per grain). LIGGGHTS puts the template's Monte Carlo centre of mass
+    (of the 3-D sphere union, whatever mass is given) at the random insertion point, and keeps the
+    template's orientation. Pass 1 inserts every grain at its centroid and measures the translation
+    of its atoms; pass 2 shifts each region by it. The seeds are the same, so pass 2 draws the same
+    points: placement is exact."""
+    grains = ex["grains"]
     zero = [(0.0, 0.0, 0.0)] * len(grains)
-    (work / "in.place").write_text("\n".join(head + templates + insertions(zero) + [
+    (work / "in.place").write_text("\n".join(lines + insertions(grains, pr, zero) + [
         "fix integr all multisphere", "dump place all custom 1 dump.place id mol x y z",
         "dump_modify place sort id format \"%d %d %.17g %.17g %.17g\"", "run 1"]) + "\n")
     subprocess.run(["liggghts", "-in", "in.place", "-log", "log.place"], cwd=work, check=True,
@@ -150,7 +145,32 @@ def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         sy = sum(float(x[3]) for x in a) / n_e - (sum(e[1] for e in g["elements"]) / n_e + g["vy"] * ex["dt"]) * L
         sz = sum(float(x[4]) for x in a) / n_e
         shift.append((sx, sy, sz))
-    ins = insertions(shift)
+    return shift
+
+
+def write_inputs(ex: dict, m: dict, work: Path, args) -> dict:
+    if ex["cell"]["periodic"]:
+        raise MappingError("setup b is the wall box: give a scene with [[wall]]s or a walls boundary")
+    proto = m["protocol"]
+    if proto is None or proto["boundary"] != "walls" or proto["start_stage"] != "shear":
+        raise MappingError("setup b maps the biaxial shear stage in a wall box (start_stage = \"shear\", "
+                              "boundary = \"walls\", from a consolidated native state)")
+    walls = {w["name"]: w for w in ex["walls"]}
+    if not all(k in walls for k in ("left", "right", "bottom", "top")):
+        raise MappingError("the wall box needs walls named left, right, bottom, top")
+    law = m["law"]
+    grains = ex["grains"]
+    rmax = max(e[2] for g in grains for e in g["elements"])
+    zhalf = 2.5 * rmax * L
+    xl, xr = walls["left"]["point"][0], walls["right"]["point"][0]
+    yb, yt = walls["bottom"]["point"][1], walls["top"]["point"][1]
+    pad = 0.5 * max(xr - xl, yt - yb)
+    box = ((xl - pad) * L, (xr + pad) * L, (yb - pad) * L, (yt + pad) * L)
+    pr = primes(3 * len(grains) + 4)
+    head = header_lines(ex, m, box, zhalf)
+    templates = template_lines(grains, pr)
+    shift = placement_shift(work, ex, pr, head + templates)
+    ins = insertions(grains, pr, shift)
     # Each wall a rectangle through the mid-point of its side, reaching half-way into the padding
     # on both ends (mesh elements must stay inside the box).
     span = (0.5 * max(xr - xl, yt - yb) + 0.5 * pad) * L

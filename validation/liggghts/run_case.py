@@ -78,6 +78,41 @@ def body_atoms(g: dict) -> list[tuple[float, float, float, float, float]]:
 
 
 def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
+    periodic, box, zhalf = domain_box(ex)
+    atom_of_grain = write_bodies(ex, work, periodic, box, zhalf)
+    law = m["law"]
+    steps = int(ex["steps"]) if args.steps is None else args.steps
+    lines = input_lines(ex, m, args, periodic, steps)
+    proto = m["protocol"]
+    layout = {"atom_of_grain": atom_of_grain, "periodic": periodic, "steps": steps, "box": box}
+    if proto is not None and law.get("model") == "hertz":
+        raise MappingError("the biaxial servo mapping sizes its steps on constant kn, kt: liggghts_hertz is mapped "
+                           "for particle-level scenes only")
+    if proto is not None:
+        if not periodic or proto["boundary"] != "periodic":
+            raise MappingError("setup a maps the periodic biaxial protocol; a wall box is setup b")
+        n = args.servo_interval
+        # The servo reads the mean of the stress sampled every `servo_sample` steps of its interval
+        # (each Love-stress evaluation costs ~3 x n_bodies fix rigid array terms: at every step it
+        # doubled the run time of the assembly shear).
+        k = max(1, min(n, args.servo_sample))
+        if n % k:
+            raise MappingError("--servo-sample %d must divide --servo-interval %d" % (k, n))
+        lines += ["fix avs all ave/time %d %d %d %s" % (k, n // k, n, STRESS_VALUES),
+                  "variable sxx equal f_avs[1]", "variable syy equal f_avs[2]", "variable sxy equal f_avs[3]",
+                  "fix servo all print %d \"SERVO ${st} ${sxx} ${syy} ${sxy} ${lx} ${ly}\" screen yes" % n]
+        (work / "in.header").write_text("\n".join(lines) + "\n")
+        layout["servo"] = {"interval": n, "E": affine_stiffness(ex, law), "proto": proto}
+    else:
+        lines += ["run %d" % steps]
+        (work / "in.liggghts").write_text("\n".join(lines) + "\n")
+    return layout
+
+
+
+
+def domain_box(ex: dict) -> tuple:
+    """Periodic or not, the LIGGGHTS box (xlo, xhi, ylo, yhi; m) and its z half-height."""
     grains = ex["grains"]
     cell = ex["cell"]
     periodic = cell["periodic"]
@@ -93,8 +128,12 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         pad = 4 * max(a[2] for g in grains for a in body_atoms(g))
         box = (min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad)
     rmax = max(e[2] for g in grains for e in g["elements"])
-    zhalf = 2 * rmax
+    return periodic, box, 2 * rmax
 
+
+def write_bodies(ex: dict, work: Path, periodic: bool, box: tuple, zhalf: float) -> list:
+    """data.clumps (atoms and velocities) and rigid.infile (the bodies); the atoms of each grain."""
+    grains = ex["grains"]
     atoms, vels, infile = [], [], []
     atom_of_grain = []  # first atom id and the body offsets used for the reconstruction
     aid = 0
@@ -143,10 +182,14 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
     (work / "data.clumps").write_text("\n".join(data))
     (work / "rigid.infile").write_text("# mass xcm ycm zcm ixx iyy izz ixy ixz iyz (kg/m, m, kg m)\n%d\n%s\n" %
                                        (len(infile), "\n".join(infile)))
+    return atom_of_grain
 
+
+def input_lines(ex: dict, m: dict, args, periodic: bool, steps: int) -> list:
+    """The input script up to the run: the law, fix rigid, the stress and the outputs."""
+    grains = ex["grains"]
     law = m["law"]
     out_every = int(ex["output_interval"])
-    steps = int(ex["steps"]) if args.steps is None else args.steps
     bnd = "p p p" if periodic else "m m p"
     blocked_lines = []
     for gi, g in enumerate(grains):
@@ -179,30 +222,7 @@ def write_2d_inputs(ex: dict, m: dict, work: Path, args) -> dict:
         "thermo %d" % max(out_every, steps // 20 or 1),
         "thermo_style custom step atoms ke cpu",
     ]
-    proto = m["protocol"]
-    layout = {"atom_of_grain": atom_of_grain, "periodic": periodic, "steps": steps, "box": box}
-    if proto is not None and law.get("model") == "hertz":
-        raise MappingError("the biaxial servo mapping sizes its steps on constant kn, kt: liggghts_hertz is mapped "
-                           "for particle-level scenes only")
-    if proto is not None:
-        if not periodic or proto["boundary"] != "periodic":
-            raise MappingError("setup a maps the periodic biaxial protocol; a wall box is setup b")
-        n = args.servo_interval
-        # The servo reads the mean of the stress sampled every `servo_sample` steps of its interval
-        # (each Love-stress evaluation costs ~3 x n_bodies fix rigid array terms: at every step it
-        # doubled the run time of the assembly shear).
-        k = max(1, min(n, args.servo_sample))
-        if n % k:
-            raise MappingError("--servo-sample %d must divide --servo-interval %d" % (k, n))
-        lines += ["fix avs all ave/time %d %d %d %s" % (k, n // k, n, STRESS_VALUES),
-                  "variable sxx equal f_avs[1]", "variable syy equal f_avs[2]", "variable sxy equal f_avs[3]",
-                  "fix servo all print %d \"SERVO ${st} ${sxx} ${syy} ${sxy} ${lx} ${ly}\" screen yes" % n]
-        (work / "in.header").write_text("\n".join(lines) + "\n")
-        layout["servo"] = {"interval": n, "E": affine_stiffness(ex, law), "proto": proto}
-    else:
-        lines += ["run %d" % steps]
-        (work / "in.liggghts").write_text("\n".join(lines) + "\n")
-    return layout
+    return lines
 
 
 # The stress LIGGGHTS reports to the series and the servo: xx, yy, xy (Pa), variables of stress_lines.

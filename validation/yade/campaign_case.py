@@ -109,22 +109,12 @@ def native_run(binary, scene, out, state=None, accept_invalid=False):
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--case", default="high_p1", help="campaign case (cases/paper/<case>.toml)")
-    ap.add_argument("--grains", type=int, default=150)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--clump2d", default=str(REPO / "build" / "bin" / "clump2d"))
-    ap.add_argument("--replicas", type=int, default=ensemble_check.REPLICAS)
-    ap.add_argument("--no-yade", action="store_true", help="the native part only")
-    ap.add_argument("--no-plot", action="store_true")
-    args = ap.parse_args()
-    out = Path(args.out).resolve()
-    sc = out / "scenes"
-    sc.mkdir(parents=True, exist_ok=True)
+def native_scenes(args, out, sc):
+    """Natively, as the campaign: the assembly, the preparation (stages 1-2) and the consolidation
+    (stage 3); then the shear scene (stage 4 at a fixed dt) and its YADE twin (the twin's law, no
+    dashpot). Returns both scene files, the consolidated state and the dt."""
     series = args.case.split("_")[0]
     tag = "%s_n%d" % (args.case, args.grains)
-
     # 1. assembly, preparation (stages 1-2) and consolidation (stage 3) natively, as the campaign.
     csv = out / "assembly.csv"
     t = (CASES / ("assembly_%s.toml" % series)).read_text()
@@ -168,6 +158,47 @@ def main():
                         'type = "yade_cundall_strack"   # the law run_case.py maps linear_spring to\n'
                         'avoid_granular_ratcheting = false', "the law")
     bare.write_text(twin)
+    return full, bare, state, dt
+
+
+def run_yade(ydir, full, state):
+    """The YADE shear of the full scene from the consolidated state (the dashpot left out), once."""
+    if not (ydir / "summary.json").exists():
+        env = dict(os.environ, CLUMP2D_PYTHON=MODULE_DIR)
+        cmd = ["yade", "-n", "-j1", "-x", str(HERE / "run_case.py"), str(full), "--state", str(state),
+               "--out", str(ydir), "--omit", "contact_dashpot"]
+        t0 = time.time()
+        with open(str(ydir) + ".log", "w") as f:
+            r = subprocess.run(cmd, env=env, stdout=f, stderr=subprocess.STDOUT)
+        if r.returncode != 0 or not (ydir / "summary.json").exists():
+            raise SystemExit("campaign_case: the YADE shear failed (exit %d, log %s.log, %.0f s)"
+                             % (r.returncode, ydir, time.time() - t0))
+
+
+def print_summary(res):
+    for ens, st in res["member_statistics"].items():
+        print("campaign_case %s members: " % ens + ", ".join("%s %.4g +- %.2g" % (k, v["mean"], v["sd"]) for k, v in st.items()))
+    for k in ("yade_vs_twin", "yade_vs_full"):
+        if k in res:
+            print("campaign_case %s: %s" % (k, ensemble_check.report_line(res[k])))
+    for s in res["twin_vs_full"]:
+        print("campaign_case twin_vs_full: " + ensemble_check.report_line(s))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--case", default="high_p1", help="campaign case (cases/paper/<case>.toml)")
+    ap.add_argument("--grains", type=int, default=150)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--clump2d", default=str(REPO / "build" / "bin" / "clump2d"))
+    ap.add_argument("--replicas", type=int, default=ensemble_check.REPLICAS)
+    ap.add_argument("--no-yade", action="store_true", help="the native part only")
+    ap.add_argument("--no-plot", action="store_true")
+    args = ap.parse_args()
+    out = Path(args.out).resolve()
+    sc = out / "scenes"
+    sc.mkdir(parents=True, exist_ok=True)
+    full, bare, state, dt = native_scenes(args, out, sc)
 
     def ensemble(scene, label):
         ovs = [ensemble_check.replica_overrides(scene, k) for k in range(args.replicas)]
@@ -205,16 +236,7 @@ def main():
     res["twin_vs_full"] = [judged("twin%d_vs_full" % k, ens_full, ("twin%d" % k, d)) for k, d in enumerate(ens_bare)]
     if not args.no_yade:
         ydir = out / "yade"
-        if not (ydir / "summary.json").exists():
-            env = dict(os.environ, CLUMP2D_PYTHON=MODULE_DIR)
-            cmd = ["yade", "-n", "-j1", "-x", str(HERE / "run_case.py"), str(full), "--state", str(state),
-                   "--out", str(ydir), "--omit", "contact_dashpot"]
-            t0 = time.time()
-            with open(str(ydir) + ".log", "w") as f:
-                r = subprocess.run(cmd, env=env, stdout=f, stderr=subprocess.STDOUT)
-            if r.returncode != 0 or not (ydir / "summary.json").exists():
-                raise SystemExit("campaign_case: the YADE shear failed (exit %d, log %s.log, %.0f s)"
-                                 % (r.returncode, ydir, time.time() - t0))
+        run_yade(ydir, full, state)
         from validation.yade import compare_assembly  # without_step0: YADE's row 0 carries its set-up forces
         rows = compare_assembly.without_step0(str(ydir), str(out / "yade_rows"))
         ysum = json.loads((ydir / "summary.json").read_text())
@@ -239,13 +261,7 @@ def main():
             ens: {k: (res["yade"][k] - st[k]["mean"]) / st[k]["sd"] if st[k]["sd"] > 0 else None for k in st}
             for ens, st in res["member_statistics"].items()}
     (out / "comparison.json").write_text(json.dumps(res, indent=2))
-    for ens, st in res["member_statistics"].items():
-        print("campaign_case %s members: " % ens + ", ".join("%s %.4g +- %.2g" % (k, v["mean"], v["sd"]) for k, v in st.items()))
-    for k in ("yade_vs_twin", "yade_vs_full"):
-        if k in res:
-            print("campaign_case %s: %s" % (k, ensemble_check.report_line(res[k])))
-    for s in res["twin_vs_full"]:
-        print("campaign_case twin_vs_full: " + ensemble_check.report_line(s))
+    print_summary(res)
     if not args.no_plot:
         plot(out, ens_full, ens_bare, out / "yade" if "yade" in res else None, res)
 

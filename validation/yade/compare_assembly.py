@@ -72,6 +72,88 @@ def default_clump2d():
     return shutil.which("clump2d") or "clump2d"
 
 
+def lateral_errors(curves, sigma0):
+    """Per run: the lateral stress's max and rms relative error past eps_a 0.5 %, the end strain, the peak."""
+    lateral = {}
+    for name, c in curves.items():
+        m = c["eps_a"] >= 0.005
+        lateral[name] = {"max_rel_error": float(np.max(np.abs(c["sxx"][m] / sigma0 - 1.0))),
+                         "rms_rel_error": float(np.sqrt(np.mean((c["sxx"][m] / sigma0 - 1.0) ** 2))),
+                         "eps_a_end": float(c["eps_a"][-1]), "sin_phi_peak": float(c["sin_phi"].max())}
+    return lateral
+
+
+def plot_curves(out, curves, replicas, negative, negative_mu, sigma0):
+    """curves.png: sin phi, eps_v and the lateral stress against eps_a, replicas, YADE and the control."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+        for name, c in curves.items():
+            style = dict(color="C1", lw=1.6, label="YADE 2023.02a") if name == "yade" else dict(
+                color="C0", lw=0.8, alpha=0.7, label="clump2d replicas" if name == os.path.basename(replicas[0]) else None)
+            ax[0].plot(100 * c["eps_a"], c["sin_phi"], **style)
+            ax[1].plot(100 * c["eps_a"], 100 * c["eps_v"], **style)
+            ax[2].plot(100 * c["eps_a"], c["sxx"] / sigma0, **style)
+        if negative:
+            c = shear_curve(read_series(os.path.join(negative, "series.csv")))
+            ax[0].plot(100 * c["eps_a"], c["sin_phi"], color="C3", lw=0.8, ls="--", label="native mu=%g" % negative_mu)
+            ax[1].plot(100 * c["eps_a"], 100 * c["eps_v"], color="C3", lw=0.8, ls="--")
+        for a, yl in zip(ax, ("sin phi = q/p", "eps_v (%)", "sigma_xx / sigma0")):
+            a.set_xlabel("eps_a (%)")
+            a.set_ylabel(yl)
+            a.grid(alpha=0.3)
+        ax[0].legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "curves.png"), dpi=110)
+    except ImportError:
+        pass
+
+
+def prepare(out, prep_scene, shear_scene):
+    """The native consolidation, and the shear's dt checked against the consolidated contacts."""
+    code, msg = clump2d.run_to_dir(prep_scene, os.path.join(out, "prepare"))
+    if code != 0:
+        raise SystemExit("native consolidation failed: " + msg)
+    state = os.path.join(out, "prepare", "state_2_consolidate.state")
+    # The shear's fixed dt must stay a safe step on the consolidated contacts: at most what the
+    # preparation's critical_timestep (safety 0.5) gives when it re-estimates on them.
+    sim = clump2d.Simulation(prep_scene, state, False)
+    sim.setup()
+    dt_safe = float(sim.state()["dt"])
+    dt_shear = float(clump2d.read_scene(shear_scene)["dt"])
+    if dt_shear > dt_safe:
+        raise SystemExit("assembly_shear.toml dt %g s exceeds %g s, critical_timestep's value on the consolidated state"
+                         % (dt_shear, dt_safe))
+    return state, dt_safe, dt_shear
+
+
+def run_yade(out, shear_scene, state):
+    """The YADE shear from the consolidated state; its rows without step 0."""
+    env = dict(os.environ, CLUMP2D_PYTHON=MODULE_DIR)
+    cmd = ["yade", "-n", "-j1", "-x", os.path.join(HERE, "run_case.py"), shear_scene, "--state", state,
+           "--out", os.path.join(out, "yade")]
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    if r.returncode != 0 or not os.path.exists(os.path.join(out, "yade", "series.csv")):
+        sys.stderr.write(r.stdout[-3000:] + r.stderr[-3000:])
+        raise SystemExit("YADE shear failed")
+    yade_rows = without_step0(os.path.join(out, "yade"), os.path.join(out, "yade_rows"))
+    return yade_rows
+
+
+def print_report(res, separation, crit, negative):
+    print(json.dumps({k: v for k, v in res.items() if k != "yade_mapping"}, indent=1))
+    print("compare_assembly: native replicas separate (|d sin_phi| > %g) from eps_a = %s, max |d sin_phi| %.4f" % (
+        separation["separated_at_d_sin_phi"], "%.4f" % separation["separation_eps_a"]
+        if separation["separation_eps_a"] is not None else "never", separation["max_abs_d_sin_phi"]))
+    print("compare_assembly: " + ensemble_check.report_line(res["yade"]))
+    if negative:
+        print("compare_assembly: negative control " + ensemble_check.report_line(res["negative_control"]))
+    print("compare_assembly: %s (%s)" % ("PASS" if res["pass"] else "FAIL",
+                                         ", ".join("%s %s" % (k, "ok" if v else "FAILED") for k, v in crit.items())))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--out", default=os.path.join(os.getcwd(), "yade_assembly"))
@@ -87,19 +169,7 @@ def main():
     prep_scene = os.path.join(CASES, "assembly_prepare.toml")
     shear_scene = os.path.join(CASES, "assembly_shear.toml")
 
-    code, msg = clump2d.run_to_dir(prep_scene, os.path.join(out, "prepare"))
-    if code != 0:
-        raise SystemExit("native consolidation failed: " + msg)
-    state = os.path.join(out, "prepare", "state_2_consolidate.state")
-    # The shear's fixed dt must stay a safe step on the consolidated contacts: at most what the
-    # preparation's critical_timestep (safety 0.5) gives when it re-estimates on them.
-    sim = clump2d.Simulation(prep_scene, state, False)
-    sim.setup()
-    dt_safe = float(sim.state()["dt"])
-    dt_shear = float(clump2d.read_scene(shear_scene)["dt"])
-    if dt_shear > dt_safe:
-        raise SystemExit("assembly_shear.toml dt %g s exceeds %g s, critical_timestep's value on the consolidated state"
-                         % (dt_shear, dt_safe))
+    state, dt_safe, dt_shear = prepare(out, prep_scene, shear_scene)
 
     def native(name, overrides):
         # A shear from the common state with engine parameters set (validation/ensemble_check.py).
@@ -117,14 +187,7 @@ def main():
     if args.negative_mu > 0:
         negative = native("negative_mu%g" % args.negative_mu, {"yade_cundall_strack": {"mu": args.negative_mu}})
 
-    env = dict(os.environ, CLUMP2D_PYTHON=MODULE_DIR)
-    cmd = ["yade", "-n", "-j1", "-x", os.path.join(HERE, "run_case.py"), shear_scene, "--state", state,
-           "--out", os.path.join(out, "yade")]
-    r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
-    if r.returncode != 0 or not os.path.exists(os.path.join(out, "yade", "series.csv")):
-        sys.stderr.write(r.stdout[-3000:] + r.stderr[-3000:])
-        raise SystemExit("YADE shear failed")
-    yade_rows = without_step0(os.path.join(out, "yade"), os.path.join(out, "yade_rows"))
+    yade_rows = run_yade(out, shear_scene, state)
 
     code_y, cj_y = ensemble_check.compare(args.clump2d, Path(out) / "compare", [Path(d) for d in replicas],
                                           ("yade", Path(yade_rows)), "/usr/bin/python3.11", plot=not args.no_plot)
@@ -141,12 +204,7 @@ def main():
     res["sigma0_Pa"] = sigma0
     curves = {os.path.basename(d): shear_curve(read_series(os.path.join(d, "series.csv"))) for d in replicas}
     curves["yade"] = shear_curve(read_series(os.path.join(out, "yade", "series.csv")))
-    lateral = {}
-    for name, c in curves.items():
-        m = c["eps_a"] >= 0.005
-        lateral[name] = {"max_rel_error": float(np.max(np.abs(c["sxx"][m] / sigma0 - 1.0))),
-                         "rms_rel_error": float(np.sqrt(np.mean((c["sxx"][m] / sigma0 - 1.0) ** 2))),
-                         "eps_a_end": float(c["eps_a"][-1]), "sin_phi_peak": float(c["sin_phi"].max())}
+    lateral = lateral_errors(curves, sigma0)
     res["runs"] = lateral
     ysum = json.load(open(os.path.join(out, "yade", "summary.json")))
     res["yade_mapping"] = ysum.get("yade_mapping", {})
@@ -169,39 +227,8 @@ def main():
     with open(os.path.join(out, "comparison.json"), "w") as f:
         json.dump(res, f, indent=2)
     if not args.no_plot:
-        try:
-            import matplotlib
-            matplotlib.use("Agg")
-            import matplotlib.pyplot as plt
-            fig, ax = plt.subplots(1, 3, figsize=(13, 4))
-            for name, c in curves.items():
-                style = dict(color="C1", lw=1.6, label="YADE 2023.02a") if name == "yade" else dict(
-                    color="C0", lw=0.8, alpha=0.7, label="clump2d replicas" if name == os.path.basename(replicas[0]) else None)
-                ax[0].plot(100 * c["eps_a"], c["sin_phi"], **style)
-                ax[1].plot(100 * c["eps_a"], 100 * c["eps_v"], **style)
-                ax[2].plot(100 * c["eps_a"], c["sxx"] / sigma0, **style)
-            if negative:
-                c = shear_curve(read_series(os.path.join(negative, "series.csv")))
-                ax[0].plot(100 * c["eps_a"], c["sin_phi"], color="C3", lw=0.8, ls="--", label="native mu=%g" % args.negative_mu)
-                ax[1].plot(100 * c["eps_a"], 100 * c["eps_v"], color="C3", lw=0.8, ls="--")
-            for a, yl in zip(ax, ("sin phi = q/p", "eps_v (%)", "sigma_xx / sigma0")):
-                a.set_xlabel("eps_a (%)")
-                a.set_ylabel(yl)
-                a.grid(alpha=0.3)
-            ax[0].legend()
-            fig.tight_layout()
-            fig.savefig(os.path.join(out, "curves.png"), dpi=110)
-        except ImportError:
-            pass
-    print(json.dumps({k: v for k, v in res.items() if k != "yade_mapping"}, indent=1))
-    print("compare_assembly: native replicas separate (|d sin_phi| > %g) from eps_a = %s, max |d sin_phi| %.4f" % (
-        separation["separated_at_d_sin_phi"], "%.4f" % separation["separation_eps_a"]
-        if separation["separation_eps_a"] is not None else "never", separation["max_abs_d_sin_phi"]))
-    print("compare_assembly: " + ensemble_check.report_line(res["yade"]))
-    if negative:
-        print("compare_assembly: negative control " + ensemble_check.report_line(res["negative_control"]))
-    print("compare_assembly: %s (%s)" % ("PASS" if res["pass"] else "FAIL",
-                                         ", ".join("%s %s" % (k, "ok" if v else "FAILED") for k, v in crit.items())))
+        plot_curves(out, curves, replicas, negative, args.negative_mu, sigma0)
+    print_report(res, separation, crit, negative)
     sys.exit(0 if (res["pass"] or args.no_check) else 1)
 
 

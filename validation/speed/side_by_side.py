@@ -136,6 +136,86 @@ def run(cmd, env=None, log=None, accept=None):
     return time.time() - t0, children_cpu() - c0
 
 
+def prepared_state(a, clump2d) -> Path:
+    """The prepared dense state (cached by `clump2d bench speed`; prepared here if absent)."""
+    # The prepared dense state (cached by `clump2d bench speed`; prepared here if absent).
+    decomp = "_rmin0.03_mc0" if a.decomposition == "greedy" else "_rmin0.015_mc0_dcorners"
+    pattern = os.path.join(a.cache, f"{a.series}_n{a.grains}_seed1_f0.02{decomp}_s*_paper_*", "consolidated.state")
+    found = sorted(glob.glob(pattern))
+    if not found:
+        print("side_by_side: preparing the state with clump2d bench speed (minutes)", flush=True)
+        run([clump2d, "bench", "speed", "--series", a.series, "--grains", str(a.grains), "--tiles", "1", "--steps", "10",
+             "--warmup", "0", "--cache", a.cache, "--decomposition", a.decomposition])
+        found = sorted(glob.glob(pattern))
+    state = Path(found[0]).resolve()
+    return state
+
+
+def print_table(res, prep):
+    """Per engine: wall and CPU time per step and per element-step, and the ratios to native (into res)."""
+    el = prep["elements"]
+    base = res["engines"]["native"]["stepping_s"] / res["engines"]["native"]["steps"]
+    base_cpu = res["engines"]["native"]["cpu_per_step_s"]
+    print(f"\n{'engine':9s} {'steps':>6s} {'ms/step wall':>13s} {'ns/el-step wall':>16s} {'vs native':>10s}"
+          f" {'ms/step CPU':>12s} {'ns/el-step CPU':>15s} {'vs native':>10s}")
+    for name, e in res["engines"].items():
+        per = e["stepping_s"] / max(1, e["steps"])
+        e["ns_per_step_wall"] = 1e9 * per
+        e["ns_per_element_step_wall"] = 1e9 * per / el
+        e["ratio_to_native_wall"] = per / base
+        e["ns_per_element_step_cpu"] = 1e9 * e["cpu_per_step_s"] / el
+        e["ratio_to_native_cpu"] = e["cpu_per_step_s"] / base_cpu
+        print(f"{name:9s} {e['steps']:6d} {1e3 * per:13.3f} {e['ns_per_element_step_wall']:16.1f} "
+              f"{e['ratio_to_native_wall']:9.2f}x {1e3 * e['cpu_per_step_s']:12.3f} {e['ns_per_element_step_cpu']:15.1f} "
+              f"{e['ratio_to_native_cpu']:9.2f}x")
+
+
+# Each engine runs twice, for --steps and --steps/4 steps: the difference of the process CPU
+# times over the difference of the steps is CPU per step with every setup cost removed (robust
+# on a shared machine, where wall time is not); the stepping wall time of the long run is the
+# drivers' own (native and YADE: their loop only; LIGGGHTS: the "Loop time of" lines). ctx is
+# (clump2d binary, work directory, prepared state, dt).
+def native(ctx, steps, tag):
+    clump2d, work, state, dt = ctx
+    out = work / ("native" + tag)
+    scene_n = work / ("scene%s.toml" % tag)
+    scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+    wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet", "--threads", "1"],
+                    accept=lambda rc: rc == 4 and timing_only(out))
+    t = json.loads((out / "timing.json").read_text())
+    # summary.json's steps is the state's step counter (the preparation's steps included):
+    # the steps this run took are timing.json's.
+    return t["wall_time_s"], t["steps_this_process"], wall, cpu
+
+
+def yade(ctx, steps, tag):
+    clump2d, work, state, dt = ctx
+    out = work / ("yade" + tag)
+    scene_n = work / ("scene%s.toml" % tag)
+    scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+    env = dict(os.environ, CLUMP2D_PYTHON=module_dir(clump2d))
+    wall, cpu = run(["yade", "-n", "-j1", "-x", REPO / "validation" / "yade" / "run_case.py", scene_n, "--state", state,
+                     "--out", out, "--interval", str(max(1, steps // 10))], env=env, log=work / ("yade%s.log" % tag))
+    s = json.loads((out / "summary.json").read_text())
+    return s["wall_time_s"], s["steps"], wall, cpu
+
+
+def liggghts(ctx, steps, tag):
+    clump2d, work, state, dt = ctx
+    out = work / ("liggghts" + tag)
+    scene_n = work / ("scene%s.toml" % tag)
+    scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
+    wall, cpu = run([REPO / "validation" / "liggghts" / "run_case", scene_n, "--from", state,
+                     "--out", out, "--clump2d", clump2d, "--steps", str(steps), "--approximate"],
+                    log=work / ("liggghts%s.log" % tag))
+    loop_s, loop_steps = 0.0, 0
+    for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps",
+                         (out / "liggghts" / "log.liggghts").read_text()):
+        loop_s += float(m.group(1))
+        loop_steps += int(m.group(2))
+    return loop_s, loop_steps, wall, cpu
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--clump2d")
@@ -157,16 +237,7 @@ def main() -> int:
     work.mkdir(parents=True, exist_ok=True)
     skip = set(x for x in a.skip.split(",") if x)
 
-    # The prepared dense state (cached by `clump2d bench speed`; prepared here if absent).
-    decomp = "_rmin0.03_mc0" if a.decomposition == "greedy" else "_rmin0.015_mc0_dcorners"
-    pattern = os.path.join(a.cache, f"{a.series}_n{a.grains}_seed1_f0.02{decomp}_s*_paper_*", "consolidated.state")
-    found = sorted(glob.glob(pattern))
-    if not found:
-        print("side_by_side: preparing the state with clump2d bench speed (minutes)", flush=True)
-        run([clump2d, "bench", "speed", "--series", a.series, "--grains", str(a.grains), "--tiles", "1", "--steps", "10",
-             "--warmup", "0", "--cache", a.cache, "--decomposition", a.decomposition])
-        found = sorted(glob.glob(pattern))
-    state = Path(found[0]).resolve()
+    state = prepared_state(a, clump2d)
     prep = json.loads((state.parent / "prepared.json").read_text())
     dt = float(prep["dt_s"])
     print(f"side_by_side: state {state} ({prep['grains']} grains, {prep['elements']} elements), dt {dt:.4g} s, "
@@ -181,46 +252,6 @@ def main() -> int:
     except OSError:
         pass
 
-    # Each engine runs twice, for --steps and --steps/4 steps: the difference of the process CPU
-    # times over the difference of the steps is CPU per step with every setup cost removed (robust
-    # on a shared machine, where wall time is not); the stepping wall time of the long run is the
-    # drivers' own (native and YADE: their loop only; LIGGGHTS: the "Loop time of" lines).
-    def native(steps, tag):
-        out = work / ("native" + tag)
-        scene_n = work / ("scene%s.toml" % tag)
-        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        wall, cpu = run([clump2d, "run", scene_n, "--from", state, "--out", out, "--quiet", "--threads", "1"],
-                        accept=lambda rc: rc == 4 and timing_only(out))
-        s = json.loads((out / "summary.json").read_text())
-        t = json.loads((out / "timing.json").read_text())
-        # summary.json's steps is the state's step counter (the preparation's steps included):
-        # the steps this run took are timing.json's.
-        return t["wall_time_s"], t["steps_this_process"], wall, cpu
-
-    def yade(steps, tag):
-        out = work / ("yade" + tag)
-        scene_n = work / ("scene%s.toml" % tag)
-        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        env = dict(os.environ, CLUMP2D_PYTHON=module_dir(clump2d))
-        wall, cpu = run(["yade", "-n", "-j1", "-x", REPO / "validation" / "yade" / "run_case.py", scene_n, "--state", state,
-                         "--out", out, "--interval", str(max(1, steps // 10))], env=env, log=work / ("yade%s.log" % tag))
-        s = json.loads((out / "summary.json").read_text())
-        return s["wall_time_s"], s["steps"], wall, cpu
-
-    def liggghts(steps, tag):
-        out = work / ("liggghts" + tag)
-        scene_n = work / ("scene%s.toml" % tag)
-        scene_n.write_text(shear_scene(dt, steps, max(1, steps // 10)))
-        wall, cpu = run([REPO / "validation" / "liggghts" / "run_case", scene_n, "--from", state,
-                         "--out", out, "--clump2d", clump2d, "--steps", str(steps), "--approximate"],
-                        log=work / ("liggghts%s.log" % tag))
-        loop_s, loop_steps = 0.0, 0
-        for m in re.finditer(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps",
-                             (out / "liggghts" / "log.liggghts").read_text()):
-            loop_s += float(m.group(1))
-            loop_steps += int(m.group(2))
-        return loop_s, loop_steps, wall, cpu
-
     engines = [("native", native)]
     if "yade" not in skip and shutil.which("yade"):
         engines.append(("yade", yade))
@@ -228,27 +259,13 @@ def main() -> int:
         engines.append(("liggghts", liggghts))
     for name, fn in engines:
         print(f"side_by_side: {name} ...", flush=True)
-        st, n, wall, cpu = fn(a.steps, "")
-        st_s, n_s, wall_s, cpu_s = fn(max(1, a.steps // 4), "_short")
+        st, n, wall, cpu = fn((clump2d, work, state, dt), a.steps, "")
+        st_s, n_s, wall_s, cpu_s = fn((clump2d, work, state, dt), max(1, a.steps // 4), "_short")
         res["engines"][name] = {"stepping_s": st, "steps": n, "process_wall_s": wall, "process_cpu_s": cpu,
                                 "short_steps": n_s, "short_process_cpu_s": cpu_s,
                                 "cpu_per_step_s": (cpu - cpu_s) / max(1, n - n_s)}
 
-    el = prep["elements"]
-    base = res["engines"]["native"]["stepping_s"] / res["engines"]["native"]["steps"]
-    base_cpu = res["engines"]["native"]["cpu_per_step_s"]
-    print(f"\n{'engine':9s} {'steps':>6s} {'ms/step wall':>13s} {'ns/el-step wall':>16s} {'vs native':>10s}"
-          f" {'ms/step CPU':>12s} {'ns/el-step CPU':>15s} {'vs native':>10s}")
-    for name, e in res["engines"].items():
-        per = e["stepping_s"] / max(1, e["steps"])
-        e["ns_per_step_wall"] = 1e9 * per
-        e["ns_per_element_step_wall"] = 1e9 * per / el
-        e["ratio_to_native_wall"] = per / base
-        e["ns_per_element_step_cpu"] = 1e9 * e["cpu_per_step_s"] / el
-        e["ratio_to_native_cpu"] = e["cpu_per_step_s"] / base_cpu
-        print(f"{name:9s} {e['steps']:6d} {1e3 * per:13.3f} {e['ns_per_element_step_wall']:16.1f} "
-              f"{e['ratio_to_native_wall']:9.2f}x {1e3 * e['cpu_per_step_s']:12.3f} {e['ns_per_element_step_cpu']:15.1f} "
-              f"{e['ratio_to_native_cpu']:9.2f}x")
+    print_table(res, prep)
     if a.out:
         Path(a.out).write_text(json.dumps(res, indent=2) + "\n")
         print("side_by_side: wrote", a.out)

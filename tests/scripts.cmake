@@ -357,8 +357,9 @@ endif()
 
 # Layers (issue 17; README.md, Layout): cmake/check_layers.py, which the build runs before any layer
 # library, passes on the tree and fails on a planted wrong-direction include (a core file including
-# protocols/, an effect including run/, the Python module including cli/), naming file:line and both
-# layers. ~1 s.
+# protocols/, an effect including run/, the Python module including cli/, and across the diamond: an
+# effect including shapes/, a protocol including plugin/ or shapes/, a shape including protocols/),
+# naming file:line and both layers. ~1 s.
 add_test(NAME check_layers
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/check_layers_test.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(check_layers PROPERTIES LABELS unit)

@@ -38,8 +38,8 @@ find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the scene file 
 find_package(pugixml 1.11 CONFIG REQUIRED)  # SVG outline files (shapes/outline_svg.cpp; Debian libpugixml-dev)
 
 # The codebase in layers (issue 17; README.md, Layout), one static library each, linking only the
-# layer below it (PUBLIC, so a user of one gets the lower ones too):
-#   geometry < core < shapes < effects (plugin/) < protocols < run < bench_state (bench/prepared_state)
+# layers below it (PUBLIC, so a user of one gets the lower ones too):
+#   geometry < core < {shapes | effects (plugin/) | protocols} < run < bench_state (bench/prepared_state)
 # The CLI, the tests and the Python module link them, so they all run the same code (the rule of
 # the codebases in ../shared/STYLE.md). Sources are globbed so that adding an effect is one file
 # pair plus one row in plugin/registry.cpp.

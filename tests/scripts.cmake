@@ -238,10 +238,12 @@ set_tests_properties(accuracy_fidelity_ensemble_smoke PROPERTIES LABELS cli TIME
 # step(n) equal to `clump2d run` byte for byte, callbacks, numpy views, forces, InputError's parts
 # (tests/python/test_python_api.py), and the worked example of docs/python.md as it is written.
 if(TARGET clump2d_py)
+  # The module's own tests import it from the build's module directory, given on PYTHONPATH.
+  set(CLUMP2D_MODULE_PATH_ENV "PYTHONPATH=$<TARGET_FILE_DIR:clump2d_py>")
   add_test(NAME python_api
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_api.py
                    $<TARGET_FILE_DIR:clump2d_py> $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/python_api)
-  set_tests_properties(python_api PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
+  set_tests_properties(python_api PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV};${CLUMP2D_MODULE_PATH_ENV}"
                        PASS_REGULAR_EXPRESSION "python_api: ok")
   add_test(NAME python_docs_example
            COMMAND bash -c "cd ${CMAKE_BINARY_DIR} && rm -rf python_example && mkdir python_example && cd python_example && PYTHONPATH=$<TARGET_FILE_DIR:clump2d_py> /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/docs/examples/python_biaxial.py && test -s biaxial_python.png && echo python_docs_example: ok")
@@ -264,7 +266,7 @@ if(TARGET clump2d_py)
   add_test(NAME python_module_guards
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_module_guards.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_module_guards)
-  set_tests_properties(python_module_guards PROPERTIES LABELS stability ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+  set_tests_properties(python_module_guards PROPERTIES LABELS stability ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_MODULE_PATH_ENV}"
                        PASS_REGULAR_EXPRESSION "python_module_guards: ok")
   # The module's hostile corpus (issue 30; tests/python/test_python_hostile.py, one interpreter per
   # row so that a crash is that row's failure): cyclic and 1e5-deep dicts and lists, integers past
@@ -273,13 +275,13 @@ if(TARGET clump2d_py)
   add_test(NAME python_hostile
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_python_hostile.py
                    $<TARGET_FILE_DIR:clump2d_py> ${CMAKE_BINARY_DIR}/python_hostile)
-  set_tests_properties(python_hostile PROPERTIES LABELS stability TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+  set_tests_properties(python_hostile PROPERTIES LABELS stability TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_MODULE_PATH_ENV}"
                        PASS_REGULAR_EXPRESSION "python_hostile: ok")
   # Simulation.save_state(path) replaces only a regular file: device nodes, pipes and links made in
   # a temporary directory are refused with InputError and left as they were.
   add_test(NAME python_save_state_targets
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_save_state_targets.py $<TARGET_FILE_DIR:clump2d_py>)
-  set_tests_properties(python_save_state_targets PROPERTIES LABELS cli TIMEOUT 60 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}" PASS_REGULAR_EXPRESSION "save_state_targets: ok")
+  set_tests_properties(python_save_state_targets PROPERTIES LABELS cli TIMEOUT 60 ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_MODULE_PATH_ENV}" PASS_REGULAR_EXPRESSION "save_state_targets: ok")
   # The result schema the YADE and LIGGGHTS drivers take from the module (run/result_schema.cpp):
   # columns, units and shear metrics equal to the native runner's (tests/python/test_result_schema.py).
   add_test(NAME python_result_schema

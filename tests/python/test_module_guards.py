@@ -9,8 +9,7 @@ import math
 import pathlib
 import sys
 
-sys.path.insert(0, sys.argv[1])
-import clump2d  # noqa: E402
+import clump2d  # the module's directory (argv[1]) on PYTHONPATH: tests/scripts.cmake
 
 scratch = pathlib.Path(sys.argv[2])
 scratch.mkdir(parents=True, exist_ok=True)

@@ -21,8 +21,7 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, sys.argv[1])
-import clump2d  # noqa: E402
+import clump2d  # the module's directory (argv[1]) on PYTHONPATH: tests/scripts.cmake
 
 binary, scratch = sys.argv[2], pathlib.Path(sys.argv[3])
 scratch.mkdir(parents=True, exist_ok=True)

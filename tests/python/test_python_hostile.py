@@ -329,8 +329,7 @@ ROWS = {name[4:]: fn for name, fn in sorted(globals().items()) if name.startswit
 
 def main():
     if len(sys.argv) > 3:  # one row, in this interpreter
-        sys.path.insert(0, MODULE_DIR)
-        import clump2d
+        import clump2d  # MODULE_DIR on PYTHONPATH (tests/scripts.cmake), inherited by the rows
         detail = ROWS[sys.argv[3]](clump2d)
         print("row ok:", str(detail)[:300])
         return 0

@@ -12,8 +12,7 @@ import stat
 import sys
 import tempfile
 
-sys.path.insert(0, sys.argv[1])
-import clump2d  # noqa: E402
+import clump2d  # the module's directory (argv[1]) on PYTHONPATH: tests/scripts.cmake
 
 SCENE = """[scene]
 steps = 10

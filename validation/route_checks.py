@@ -24,7 +24,7 @@ liggghts_route_checks; issue 16, part 6). On a small four-stage scene of each en
                        and that alone moves sin(phi) by ~0.03 here, which is why it is refused by
                        default.
 
-  /usr/bin/python3.11 validation/route_checks.py --engine yade|liggghts --clump2d build/bin/clump2d --work DIR
+  /usr/bin/python3.11 -m validation.route_checks --engine yade|liggghts --clump2d build/bin/clump2d --work DIR
 """
 from __future__ import annotations
 
@@ -38,8 +38,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import ensemble_check  # noqa: E402  (shear_sin_phi, interp)
+from validation import ensemble_check  # shear_sin_phi, interp
 
 ROUTES = {"yade": ["yade", "-n", "-j1", "-x", str(HERE / "yade" / "run_case.py")],
           "liggghts": [str(HERE / "liggghts" / "run_case")]}
@@ -58,6 +57,16 @@ def split_compare(eng, text, run, w):
     code, _ = run(shlex.split(printed[-1]) + ["--no-plot"], "split_compare.log")
     ok = code == 0 and "--allow-invalid" not in printed[-1] if eng == "yade" else code in (0, 1)
     return ok, "exit %d of `%s`; see %s" % (code, printed[-1], w / "split_compare.log")
+
+
+def write_results(eng, w, results, info):
+    """The checks printed one a line and written to route_checks.json."""
+    for k, (ok, why) in results.items():
+        print("route_checks %s: %s %s (%s)" % (eng, k, "ok" if ok else "FAILED", why))
+    for k, v in info.items():
+        print("route_checks %s: %s: %s (information)" % (eng, k, v))
+    (w / "route_checks.json").write_text(json.dumps({k: {"pass": bool(v[0]), "detail": v[1]} for k, v in
+                                                     results.items()}, indent=1) + "\n")
 
 
 def main() -> int:
@@ -135,12 +144,7 @@ def main() -> int:
             info["split_d_sin_phi_springs_dropped"] = detail
         else:
             results["split_agrees"] = (worst <= MAX_D_SIN_PHI, detail + " (<= %g)" % MAX_D_SIN_PHI)
-    for k, (ok, why) in results.items():
-        print("route_checks %s: %s %s (%s)" % (eng, k, "ok" if ok else "FAILED", why))
-    for k, v in info.items():
-        print("route_checks %s: %s: %s (information)" % (eng, k, v))
-    (w / "route_checks.json").write_text(json.dumps({k: {"pass": bool(v[0]), "detail": v[1]} for k, v in
-                                                     results.items()}, indent=1) + "\n")
+    write_results(eng, w, results, info)
     passed = all(v[0] for v in results.values())
     print("route_checks %s: %s" % (eng, "PASS" if passed else "FAIL"))
     return 0 if passed else 1

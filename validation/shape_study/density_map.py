@@ -4,7 +4,7 @@ shear start, one curve per series, the paper's 1 MPa values as horizontal lines;
 and e_max, the relative density of every run, where the paper's rows sit on the map, and the
 stiffness-level axis kappa = kn / sigma3.
 
-    /usr/bin/python3.11 validation/shape_study/density_map.py --work /work/study --seeds 1-3 \\
+    /usr/bin/python3.11 -m validation.shape_study.density_map --work /work/study --seeds 1-3 \\
         --points corners_densest,corners_cmu0.05,corners_cmu0.1,corners_cmu0.2,corners,corners_literal \\
         [--kappa-points corners_kappa600,corners,corners_kappa8000,corners_kappa24500] \\
         --out docs/shape_study/density_map
@@ -30,8 +30,7 @@ import statistics
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import study  # noqa: E402  (the runs' reader and the seeds' syntax)
+from validation.shape_study import study  # the runs' reader and the seeds' syntax
 
 # Tables 2 and 3 of the seed paper at sigma3 = 1 MPa, mu = 0.5 (shared/seed-paper.txt).
 PAPER = {"high": (41.5, 6.2), "medium": (36.8, 5.5), "round": (30.4, 3.9)}

@@ -4,13 +4,17 @@
 #include <string>
 
 #include "core/input_error.hpp"
+#include "protocols/compact_stage.hpp"
+#include "protocols/consolidate_stage.hpp"
+#include "protocols/equilibrate_stage.hpp"
+#include "protocols/shear_paths.hpp"
 
 namespace clump2d {
 
 namespace {
 int stage_of(const std::string& name) {
   for (int i = 0; i < 4; ++i)
-    if (name == BiaxialProtocol::kStageNames[i]) return i;
+    if (name == kBiaxialStageNames[i]) return i;
   return 0;
 }
 double optional_or(const ParamValues& p, const char* key, double fallback) {
@@ -20,36 +24,16 @@ double optional_or(const ParamValues& p, const char* key, double fallback) {
 
 BiaxialProtocol::BiaxialProtocol(ParamValues p)
     : Engine(std::move(p)),
-      periodic_(params_.string("boundary") == "periodic"),
       circular_(params_.string("boundary") == "circular"),
-      circ_layer_(params_.number("circular_layer")),
-      circ_margin_(params_.number("circular_margin")),
-      circ_servo_time_(params_.number("circular_servo_time")),
       start_stage_(stage_of(params_.string("start_stage"))),
-      end_stage_(stage_of(params_.string("end_stage"))),
       check_interval_(params_.integer("check_interval")),
       stiffness_interval_(params_.integer("stiffness_interval")),
-      compact_rate_(params_.number("compact_rate")),
-      compact_p_(optional_or(params_, "compact_p", -1.0)),
-      compact_sf_(optional_or(params_, "compact_solid_fraction", -1.0)),
-      compact_volume_(optional_or(params_, "compact_volume", -1.0)),
-      compact_p_max_(optional_or(params_, "compact_p_max", params_.number("sigma0"))),
-      compact_steps_(params_.integer("compact_steps")),
-      eq_unbalanced_(params_.number("equilibrate_unbalanced")),
-      eq_steps_(params_.integer("equilibrate_steps")),
-      sigma0_(params_.number("sigma0")),
-      cons_tol_(params_.number("consolidate_tolerance")),
-      cons_unbalanced_(params_.number("consolidate_unbalanced")),
-      cons_steps_(params_.integer("consolidate_steps")),
-      cons_hold_(params_.integer("consolidate_hold")),
-      cons_max_rate_(params_.number("consolidate_max_rate")),
-      shear_rate_(params_.number("shear_rate")),
-      shear_strain_(params_.number("shear_strain")),
-      kinetic_(params_.boolean("kinetic_stress")),
-      wall_control_(params_.string("wall_stress") == "wall_force"),
-      allow_unjammed_(params_.boolean("allow_unjammed_equilibrium")) {
-  const char* mu_keys[4] = {"compact_mu", "equilibrate_mu", "consolidate_mu", "shear_mu"};
-  for (int i = 0; i < 4; ++i) mu_[i] = optional_or(params_, mu_keys[i], -1.0);
+      shear_rate_(params_.number("shear_rate")) {
+  seq_.sigma0 = params_.number("sigma0");
+  seq_.end_stage = stage_of(params_.string("end_stage"));
+  seq_.boundary = make_biaxial_boundary(params_.string("boundary"), params_.boolean("kinetic_stress"),
+                                        params_.string("wall_stress") != "wall_force", params_.number("circular_layer"),
+                                        params_.number("circular_margin"), params_.number("circular_servo_time"));
   ServoSettings s;
   s.gain = params_.number("servo_gain");
   s.integral_gain = optional_or(params_, "servo_integral_gain", -1.0);
@@ -59,15 +43,37 @@ BiaxialProtocol::BiaxialProtocol(ParamValues p)
   // 20 degrees (-eps_lateral' = eps_a' (1 + sin psi) / (1 - sin psi) = 2.04 eps_a').
   s.max_rate = circular_ && !params_.given("servo_max_rate") ? kCircularRateLimitOverAxialRate * shear_rate_
                                                              : params_.number("servo_max_rate");
-  shear_max_rate_ = s.max_rate;
-  servo_x_ = StressServo(s);
-  servo_y_ = StressServo(s);
-  specimen_.layer = circ_layer_;
-  specimen_.margin = circ_margin_;
+  seq_.servos.x = StressServo(s);
+  seq_.servos.y = StressServo(s);
+  compact_ = std::make_unique<CompactStage>(params_);
+  equilibrate_ = std::make_unique<EquilibrateStage>(params_);
+  consolidate_ = std::make_unique<ConsolidateStage>(params_);
+  shear_ = shear_path(params_).make(params_, s.max_rate);
+  stages_[Compact] = compact_.get();
+  stages_[Equilibrate] = equilibrate_.get();
+  stages_[Consolidate] = consolidate_.get();
+  stages_[Shear] = shear_.get();
 }
 
-std::vector<ParamSpec> BiaxialProtocol::param_specs() {
-  const double inf = 1e300;
+void BiaxialProtocol::check_keys(const Scene& scene) const {
+  // A path's own keys mean nothing on another path: refuse them rather than run a test they do not
+  // describe.
+  const std::string path = shear_path(params_).name;
+  for (const ShearPath& other : shear_paths()) {
+    if (path == other.name) continue;
+    for (const ParamSpec& k : other.keys())
+      if (params_.given(k.name))
+        throw InputError(scene.scene_file, "biaxial_protocol." + k.name,
+                         "applies to shear_path = \"" + std::string(other.name) + "\" only (this run's path is \"" +
+                             path + "\"): set shear_path, or drop " + k.name);
+  }
+}
+
+namespace {
+constexpr double inf = 1e300;
+
+// The boundary, the stage window and stage compact.
+std::vector<ParamSpec> boundary_and_compact_keys() {
   return {
       choice("boundary", "periodic", {"periodic", "walls", "circular"},
              "periodic cell driven by its velocity gradient; the box of walls left/right/bottom/top; or circular: an "
@@ -94,6 +100,12 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
                       "stage 1 with compact_volume: the mean Love stress at which the series is taken to have jammed "
                       "looser than the target, which fails the stage with the volume it reached (absent = sigma0)"),
       optional_number("compact_mu", "-", 0.0, 100.0, "stage 1: inter-element friction (absent = the law's mu)"),
+  };
+}
+
+// Stages equilibrate, consolidate and shear.
+std::vector<ParamSpec> later_stage_keys() {
+  return {
       number("equilibrate_unbalanced", "-", 0.01, 0.0, 1.0,
              "stage 2: unbalanced-force ratio to reach; 0 = relax for equilibrate_steps (the count is the criterion)"),
       integer("equilibrate_steps", 50000, 0, 1e12, "stage 2: step cap"),
@@ -113,6 +125,12 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
       number("shear_strain", "-", 0.2, 0.0, 2.0, "stage 4: axial strain (log, from the start of shear) that ends the test",
              true),
       optional_number("shear_mu", "-", 0.0, 100.0, "stage 4: friction (absent = the law's mu)"),
+  };
+}
+
+// The servo, the stress reading and the circular specimen.
+std::vector<ParamSpec> servo_and_circular_keys() {
+  return {
       number("servo_gain", "-", 0.8, 0.0, 1.0, "servo: fraction of the stress error removed per step by the stiffness estimate",
              true),
       optional_number("servo_integral_gain", "-", 0.0, 1.0, "servo: per-step integral gain (absent = servo_gain^2/4)"),
@@ -133,6 +151,14 @@ std::vector<ParamSpec> BiaxialProtocol::param_specs() {
                "circular: time constant of the servo's outer loop (the interior stress, which answers the boundary "
                "only after the waves cross it) in units of the specimen's wave transit time R / sqrt(E / rho)"),
   };
+}
+}  // namespace
+
+std::vector<ParamSpec> BiaxialProtocol::param_specs() {
+  std::vector<ParamSpec> specs;
+  for (auto part : {&boundary_and_compact_keys, &later_stage_keys, &servo_and_circular_keys, &shear_path_specs})
+    for (ParamSpec& k : part()) specs.push_back(std::move(k));
+  return specs;
 }
 
 }  // namespace clump2d

@@ -1,5 +1,7 @@
 // BiaxialProtocol: its state in checkpoints and stage-end states, and what it reports (validity,
-// summary.json).
+// summary.json). The state's layout is a file format (state_io.hpp, version 7): the fields of the
+// sequence, the servos and the monotonic shear stay in this order, the circular boundary's after
+// them, and a shear path other than monotonic appends its own at the end.
 #include "protocols/biaxial_protocol.hpp"
 
 #include <cmath>
@@ -11,28 +13,28 @@
 #include <utility>
 
 #include "core/state_io.hpp"
+#include "protocols/compact_stage.hpp"
+#include "protocols/consolidate_stage.hpp"
 
 namespace clump2d {
 
 void BiaxialProtocol::save_state(StateWriter& w) const {
-  w.i64(stage_);
-  w.i64(pending_stage_);
-  w.str(pending_reason_);
-  w.f64(strain_reference_.x);
-  w.f64(strain_reference_.y);
-  w.i64(stage_steps_);
-  w.i64(hold_);
-  servo_x_.save(w);
-  servo_y_.save(w);
-  for (double v : {stiffness_.x, stiffness_.y, rate_x_, rate_y_, err_max_, err_max_settled_, err_sum_, err_sq_,
-                   last_unbalanced_, shear_start_solid_fraction_})
+  const LateralStressError& e = shear_->lateral;
+  w.i64(seq_.stage);
+  w.i64(seq_.pending_stage);
+  w.str(seq_.pending_reason);
+  w.f64(seq_.strain_reference.x);
+  w.f64(seq_.strain_reference.y);
+  w.i64(seq_.stage_steps);
+  w.i64(seq_.hold);
+  seq_.servos.x.save(w);
+  seq_.servos.y.save(w);
+  for (double v : {seq_.servos.stiffness.x, seq_.servos.stiffness.y, seq_.rates.x, seq_.rates.y, e.max, e.max_settled,
+                   e.sum, e.sum_sq, seq_.last_unbalanced, shear_->start_solid_fraction})
     w.f64(v);
-  if (circular_) {
-    specimen_.save(w);
-    circ_servo_.save(w);
-  }
-  w.i64(err_n_);
-  for (const StageRecord& r : records_) {
+  seq_.boundary->save(w);
+  w.i64(e.n);
+  for (const StageRecord& r : seq_.records) {
     w.i64(r.start_step);
     w.i64(r.end_step);
     w.str(r.end_reason);
@@ -41,34 +43,34 @@ void BiaxialProtocol::save_state(StateWriter& w) const {
     w.f64(r.unbalanced_end);
     w.str(r.failure);
   }
+  shear_->save(w);
 }
 
 void BiaxialProtocol::load_state(StateReader& r) {
-  // stage_ indexes records_ and kStageNames; the servo fields feed the step; the lateral error sums
-  // decide validity (a NaN mean would pass lateral_stress_reason's test).
+  // stage indexes the records and the stage names; the servo fields feed the step; the lateral error
+  // sums decide validity (a NaN mean would pass lateral_stress_reason's test).
   constexpr std::int64_t kNoUpperBound = std::numeric_limits<std::int64_t>::max();
-  stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.stage"));
-  pending_stage_ = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.pending_stage"));
-  pending_reason_ = r.str();
-  strain_reference_.x = r.finite_f64("biaxial_protocol.strain_reference.x");
-  strain_reference_.y = r.finite_f64("biaxial_protocol.strain_reference.y");
-  stage_steps_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.stage_steps");
-  hold_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.hold");
-  servo_x_.load(r, "biaxial_protocol.servo_x");
-  servo_y_.load(r, "biaxial_protocol.servo_y");
+  LateralStressError& e = shear_->lateral;
+  seq_.stage = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.stage"));
+  seq_.pending_stage = static_cast<int>(r.i64_in(-1, Shear, "biaxial_protocol.pending_stage"));
+  seq_.pending_reason = r.str();
+  seq_.strain_reference.x = r.finite_f64("biaxial_protocol.strain_reference.x");
+  seq_.strain_reference.y = r.finite_f64("biaxial_protocol.strain_reference.y");
+  seq_.stage_steps = r.i64_in(0, kNoUpperBound, "biaxial_protocol.stage_steps");
+  seq_.hold = r.i64_in(0, kNoUpperBound, "biaxial_protocol.hold");
+  seq_.servos.x.load(r, "biaxial_protocol.servo_x");
+  seq_.servos.y.load(r, "biaxial_protocol.servo_y");
   const std::pair<double*, const char*> fields[] = {  // Pa per unit strain, 1/s, relative errors
-      {&stiffness_.x, "stiffness.x"}, {&stiffness_.y, "stiffness.y"},         {&rate_x_, "rate_x"},
-      {&rate_y_, "rate_y"},           {&err_max_, "lateral_error_max"},        {&err_max_settled_, "lateral_error_max_settled"},
-      {&err_sum_, "lateral_error_sum"}, {&err_sq_, "lateral_error_sum_of_squares"}};
+      {&seq_.servos.stiffness.x, "stiffness.x"}, {&seq_.servos.stiffness.y, "stiffness.y"},
+      {&seq_.rates.x, "rate_x"},                 {&seq_.rates.y, "rate_y"},
+      {&e.max, "lateral_error_max"},             {&e.max_settled, "lateral_error_max_settled"},
+      {&e.sum, "lateral_error_sum"},             {&e.sum_sq, "lateral_error_sum_of_squares"}};
   for (const auto& [v, name] : fields) *v = r.finite_f64(std::string("biaxial_protocol.") + name);
-  last_unbalanced_ = r.f64();  // reported, and read afresh at the next check
-  shear_start_solid_fraction_ = r.f64();
-  if (circular_) {
-    specimen_.load(r);
-    circ_servo_.load(r);
-  }
-  err_n_ = r.i64_in(0, kNoUpperBound, "biaxial_protocol.lateral_error_count");
-  for (StageRecord& rec : records_) {
+  seq_.last_unbalanced = r.f64();  // reported, and read afresh at the next check
+  shear_->start_solid_fraction = r.f64();
+  seq_.boundary->load(r);
+  e.n = r.i64_in(0, kNoUpperBound, "biaxial_protocol.lateral_error_count");
+  for (StageRecord& rec : seq_.records) {
     // -1: not started / not ended; the step loop and the "did not finish" verdict read them.
     rec.start_step = r.i64_in(-1, kNoUpperBound, "biaxial_protocol.stage_record.start_step");
     rec.end_step = r.i64_in(-1, kNoUpperBound, "biaxial_protocol.stage_record.end_step");
@@ -78,61 +80,52 @@ void BiaxialProtocol::load_state(StateReader& r) {
     rec.unbalanced_end = r.f64();
     rec.failure = r.str();
   }
+  shear_->load(r);
   // The rate limit belongs to the stage, not to the checkpoint.
-  const double limit = stage_ == Consolidate ? cons_max_rate_ : shear_max_rate_;
-  servo_x_.set_max_rate(limit);
-  servo_y_.set_max_rate(limit);
-}
-
-std::string lateral_stress_reason(double mean_rel_error, double max_rel_error) {
-  if (!(mean_rel_error > kLateralStressTolerance)) return {};
-  char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "stage shear did not hold the lateral stress: mean |s_lateral/sigma0 - 1| = %.1f %% (max %.0f %%) "
-                "against a tolerance of %.0f %%: not a constant-sigma3 test",
-                100.0 * mean_rel_error, 100.0 * max_rel_error, 100.0 * kLateralStressTolerance);
-  return buf;
+  const double limit = seq_.stage == Consolidate ? consolidate_->max_rate() : shear_->lateral_max_rate();
+  seq_.servos.x.set_max_rate(limit);
+  seq_.servos.y.set_max_rate(limit);
 }
 
 std::vector<std::string> BiaxialProtocol::invalid_reasons() const {
   std::vector<std::string> out;
-  for (const StageRecord& r : records_)
+  for (const StageRecord& r : seq_.records)
     if (!r.failure.empty()) out.push_back(r.failure);
-  if (err_n_ > 0) {
-    const std::string why = lateral_stress_reason(err_sum_ / static_cast<double>(err_n_), err_max_);
-    if (!why.empty()) out.push_back(why);
-  }
-  if (stage_ >= 0 && records_[stage_].failure.empty() && records_[end_stage_].end_step < 0)
-    out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage_] + " (from step " +
-                  std::to_string(records_[stage_].start_step) + ") was still running when the run ended");
+  shear_->add_invalid_reasons(out);
+  const int stage = seq_.stage;
+  if (stage >= 0 && seq_.records[stage].failure.empty() && seq_.records[seq_.end_stage].end_step < 0)
+    out.push_back(std::string("the protocol did not finish: stage ") + kStageNames[stage] + " (from step " +
+                  std::to_string(seq_.records[stage].start_step) + ") was still running when the run ended");
   return out;
 }
 
 std::string BiaxialProtocol::summary_json() const {
   nlohmann::ordered_json j;
-  j["boundary"] = periodic_ ? "periodic" : (circular_ ? "circular" : "walls");
+  j["boundary"] = seq_.boundary->name();
   if (circular_) {
-    j["circular_radius_m"] = specimen_.radius;
-    j["circular_d_max_m"] = specimen_.d_max;
-    j["circular_layer_grains"] = specimen_.layer_grains;
-    j["circular_measure_radius_m"] = specimen_.measure_radius();
+    const CircularSpecimen& sp = specimen();
+    j["circular_radius_m"] = sp.radius;
+    j["circular_d_max_m"] = sp.d_max;
+    j["circular_layer_grains"] = sp.layer_grains;
+    j["circular_measure_radius_m"] = sp.measure_radius();
   }
-  j["sigma0_Pa"] = sigma0_;
+  j["sigma0_Pa"] = seq_.sigma0;
   j["shear_rate_per_s"] = shear_rate_;
   j["mean_grain_diameter_m"] = mean_diameter_;
   j["inertial_number"] = inertial_number_;
   j["inertial_number_ok"] = inertial_number_ <= 1e-3;
-  j["final_stage"] = kStageNames[stage_ < 0 ? 0 : stage_];
-  j["solid_fraction_at_shear_start"] = shear_start_solid_fraction_;
-  if (err_n_ > 0) {
-    j["servo_max_rel_error_shear"] = err_max_;
-    j["servo_max_rel_error_shear_after_1pct"] = err_max_settled_;
-    j["servo_mean_rel_error_shear"] = err_sum_ / static_cast<double>(err_n_);
-    j["servo_rms_rel_error_shear"] = std::sqrt(err_sq_ / static_cast<double>(err_n_));
+  j["final_stage"] = kStageNames[seq_.stage < 0 ? 0 : seq_.stage];
+  j["solid_fraction_at_shear_start"] = shear_->start_solid_fraction;
+  const LateralStressError& e = shear_->lateral;
+  if (e.n > 0) {
+    j["servo_max_rel_error_shear"] = e.max;
+    j["servo_max_rel_error_shear_after_1pct"] = e.max_settled;
+    j["servo_mean_rel_error_shear"] = e.mean();
+    j["servo_rms_rel_error_shear"] = std::sqrt(e.sum_sq / static_cast<double>(e.n));
   }
   nlohmann::ordered_json stages = nlohmann::ordered_json::array();
   for (int i = 0; i < 4; ++i) {
-    const StageRecord& r = records_[i];
+    const StageRecord& r = seq_.records[i];
     if (r.start_step < 0) continue;
     nlohmann::ordered_json s;
     s["name"] = kStageNames[i];
@@ -145,12 +138,14 @@ std::string BiaxialProtocol::summary_json() const {
       s["solid_fraction_end"] = r.solid_fraction_end;
       // The cell's or box's area at the stage's end (m^2 per unit thickness): the grains' total
       // area over the solid fraction; what an equal-volume preparation of another series targets.
-      if (!circular_ && r.solid_fraction_end > 0.0) s["volume_end_m2"] = solids_area_ / r.solid_fraction_end;
+      if (seq_.boundary->has_volume() && r.solid_fraction_end > 0.0)
+        s["volume_end_m2"] = compact_->solids_area() / r.solid_fraction_end;
       s["unbalanced_end"] = r.unbalanced_end;
     }
     stages.push_back(s);
   }
   j["stages"] = stages;
+  shear_->summarize(j);
   return j.dump();
 }
 

@@ -2,6 +2,9 @@
 // (a ShearStage subclass with a static keys() and make()) and add its row here.
 #include "protocols/shear_paths.hpp"
 
+#include "protocols/constant_volume_shear.hpp"
+#include "protocols/cyclic_shear.hpp"
+
 namespace clump2d {
 
 namespace {
@@ -15,6 +18,11 @@ const std::vector<ShearPath>& shear_paths() {
   static const std::vector<ShearPath> rows = {
       {"monotonic", "axial compression at shear_rate to shear_strain, the lateral stress held at sigma0", &no_keys,
        &make_monotonic},
+      {"constant_volume", "axial compression at shear_rate to shear_strain at constant cell or box area (the lateral "
+       "strain follows; periodic and walls), the stress path reported", &ConstantVolumeShear::keys,
+       &ConstantVolumeShear::make},
+      {"cyclic", "strain-controlled axial cycles 0 -> +cyclic_amplitude -> -cyclic_amplitude -> 0 at shear_rate, "
+       "cyclic_cycles times, the lateral stress held at sigma0", &CyclicShear::keys, &CyclicShear::make},
   };
   return rows;
 }

@@ -365,3 +365,13 @@ add_test(NAME reference_set
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/reference/refset.py check
                  --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/reference_set)
 set_tests_properties(reference_set PROPERTIES LABELS unit TIMEOUT 120)
+# The YADE mapping of biaxial_protocol's constant-volume and cyclic shear paths
+# (validation/yade/shear_paths.py): the engine setup text of each path, and with yade both paths run
+# through run_case.py from a native consolidated state (~10 s). Needs the Python module.
+if(TARGET clump2d_py)
+  add_test(NAME yade_shear_paths
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_yade_shear_paths.py
+                   $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/yade_shear_paths)
+  set_tests_properties(yade_shear_paths PROPERTIES LABELS yade TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+                       PASS_REGULAR_EXPRESSION "test_yade_shear_paths: ok")
+endif()

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "core/data_dir.hpp"
 #include "core/engine.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "run/runner.hpp"

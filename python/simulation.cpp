@@ -8,7 +8,7 @@
 #include <map>
 
 #include "core/engine.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"

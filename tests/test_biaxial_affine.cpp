@@ -15,7 +15,7 @@
 #include <string>
 
 #include "core/engine.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "protocols/circular_specimen.hpp"
 #include "run/runner.hpp"

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <string>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"

@@ -3,8 +3,12 @@
 // axial strain runs and reports the stress path; cyclic runs strain-controlled axial cycles at
 // constant lateral stress. Each starts --from the consolidated state of a 40-grain prep (the
 // reference set's scenes, end_stage = "consolidate"), a second or less each. Their validity
-// criteria are tested by making them fail; their keys are refused where they do not apply.
+// criteria are tested by making them fail; their keys are refused where they do not apply; a run
+// killed inside each path's shear resumes to the uninterrupted run's series and summary, byte for
+// byte (their state is saved and read back whole).
 #include <gtest/gtest.h>
+
+#include <cstdlib>
 
 #include <cmath>
 #include <filesystem>
@@ -92,7 +96,9 @@ fs::path consolidated(const std::string& scene) {
 }
 
 // A shear-only run of `scene` --from its consolidated state.
-Outcome shear(const std::string& name, const std::string& scene, std::vector<std::pair<std::string, std::string>> keys) {
+using Keys = std::vector<std::pair<std::string, std::string>>;
+
+Outcome shear(const std::string& name, const std::string& scene, Keys keys) {
   keys.push_back({"start_stage", "\"shear\""});
   return run_text(name, edited(scene, keys), consolidated(scene));
 }
@@ -147,7 +153,8 @@ TEST(BiaxialShearPaths, ConstantVolumeHoldsTheWallBoxArea) { expect_constant_are
 TEST(BiaxialShearPaths, AnAreaBeyondTheToleranceIsInvalid) {
   // The round-off of the driving (~1e-16) is above a tolerance of 1e-20: the criterion must say so.
   const Outcome o = shear("cv_tight", "biaxial_periodic",
-                          {{"shear_path", "\"constant_volume\""}, {"shear_strain", "0.002"}, {"constant_volume_tolerance", "1e-20"}});
+                          {{"shear_path", "\"constant_volume\""}, {"shear_strain", "0.002"},
+                           {"constant_volume_tolerance", "1e-20"}});
   EXPECT_EQ(o.exit_code, 4) << o.message;
   EXPECT_TRUE(has_reason(o, "did not hold the area")) << o.summary.dump();
 }
@@ -209,6 +216,44 @@ TEST(BiaxialShearPaths, APathsKeysAreRefusedOnAnotherPath) {
   const Outcome c = run_text("key_bad_path", edited("biaxial_periodic", {{"shear_path", "\"undrained\""}}));
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.message.find("shear_path"), std::string::npos) << c.message;
+}
+
+// The full reference scene with `path` in stage 4, checkpoints every 500 steps: killed (the
+// runner's test hook, kill -9 of itself) 300 steps into the shear, then --resume.
+void expect_exact_resume(const std::string& path, Keys keys) {
+  const fs::path bin = fs::path(CLUMP2D_BINARY_DIR) / "bin" / "clump2d";
+  keys.push_back({"shear_path", "\"" + path + "\""});
+  std::string text = edited("biaxial_periodic", keys);
+  text.replace(text.find("[scene]\n"), 8, "[scene]\ncheckpoint_interval = 500\n");
+  const fs::path file = kRoot / ("resume_" + path + ".toml");
+  fs::create_directories(kRoot);
+  std::ofstream(file) << text;
+  const fs::path whole = kRoot / ("resume_" + path + "_whole"), cut = kRoot / ("resume_" + path + "_cut");
+  fs::remove_all(whole);
+  fs::remove_all(cut);
+  auto run = [&](const std::string& env, const fs::path& out, const std::string& extra) {
+    const std::string cmd = env + " '" + bin.string() + "' run '" + file.string() + "' --out '" + out.string() +
+                            "' --quiet" + extra + " 2>>'" + (kRoot / "resume.err").string() + "'";
+    return std::system(cmd.c_str());
+  };
+  run("", whole, "");
+  const nlohmann::json summary = nlohmann::json::parse(slurp(whole / "summary.json"));
+  const long long shear_start = summary["stages"][3]["start_step"].get<long long>();
+  run("CLUMP2D_TEST_INTERRUPT=kill@" + std::to_string(shear_start + 300), cut, "");
+  ASSERT_TRUE(fs::exists(cut / "checkpoint.state")) << "the kill left no checkpoint";
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));
+  run("", cut, " --resume");
+  EXPECT_EQ(slurp(cut / "series.csv"), slurp(whole / "series.csv"));
+  EXPECT_EQ(slurp(cut / "summary.json"), slurp(whole / "summary.json"));
+  EXPECT_EQ(slurp(cut / "state_3_shear.state"), slurp(whole / "state_3_shear.state"));
+}
+
+TEST(BiaxialShearPaths, ConstantVolumeResumesExactly) {
+  expect_exact_resume("constant_volume", {{"shear_strain", "0.005"}});
+}
+
+TEST(BiaxialShearPaths, CyclicResumesExactly) {
+  expect_exact_resume("cyclic", {{"cyclic_amplitude", "0.002"}, {"cyclic_cycles", "2"}});
 }
 
 }  // namespace

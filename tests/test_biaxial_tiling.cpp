@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bench/prepared_state.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "engine_test_util.hpp"
 #include "run/runner.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "engine_test_util.hpp"
 
 namespace {

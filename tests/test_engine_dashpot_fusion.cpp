@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/state_io.hpp"
 #include "engine_test_util.hpp"
 #include "plugin/contact_dashpot.hpp"

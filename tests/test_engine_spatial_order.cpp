@@ -14,7 +14,7 @@
 
 #include "bench/prepared_state.hpp"
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
 #include "engine_test_util.hpp"

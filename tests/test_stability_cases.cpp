@@ -64,7 +64,7 @@
 #include <vector>
 
 #include "core/contact_kinematics.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "protocols/biaxial_protocol.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"

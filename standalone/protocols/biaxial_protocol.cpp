@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/scene.hpp"
 #include "protocols/circular_boundary.hpp"
 #include "protocols/compact_stage.hpp"

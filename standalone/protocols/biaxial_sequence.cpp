@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "protocols/biaxial_stage.hpp"
 
 namespace clump2d {

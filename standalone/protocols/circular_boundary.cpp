@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 
 namespace clump2d {
 

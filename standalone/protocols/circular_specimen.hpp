@@ -67,7 +67,7 @@ void init_specimen(const Scene& s, CircularSpecimen& sp);
 // Selects the outer layer in the current configuration (radius := outer radius now, sel := F):
 // blocks x and y of the layer grains and marks them kNoMutualContacts (no contacts among them from the
 // next collider rebuild, which it forces), frees x and y of every other grain; rotation is left
-// free for all (see protocols/biaxial_protocol.cpp). Returns the number of layer grains.
+// free for all (see protocols/circular_boundary.cpp). Returns the number of layer grains.
 // book_energy: mid-run, the energy that leaves with the layer (its grains' kinetic energy, its inner
 // contacts' springs) is booked as negative boundary work; false before the first step, whose
 // ledger starts from the state as it is then.

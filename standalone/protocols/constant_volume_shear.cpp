@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/state_io.hpp"
 
 namespace clump2d {

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <vector>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 
 namespace clump2d {
 

@@ -11,7 +11,7 @@
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "run/vtk_frames.hpp"

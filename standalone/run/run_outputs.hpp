@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/scene.hpp"
 #include "run/result_schema.hpp"  // the columns and SeriesRow
 

@@ -17,7 +17,7 @@
 #include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/parallel.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"

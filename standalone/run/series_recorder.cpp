@@ -1,6 +1,6 @@
 #include "run/series_recorder.hpp"
 
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "run/run_guards.hpp"
 
 namespace clump2d {

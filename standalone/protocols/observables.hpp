@@ -1,5 +1,6 @@
-// Macroscopic measures of the current state: Love-Weber stress, strains, coordination, unbalanced
-// force, solid fraction; the columns of series.csv.
+// The biaxial test's observables, in the protocols layer (eps_a, sin phi and the wall box found by
+// name are the test's vocabulary, not the core's): Love-Weber stress, strains, coordination,
+// unbalanced force, solid fraction; the columns of series.csv.
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 
 #include <algorithm>
 #include <cmath>

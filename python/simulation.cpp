@@ -9,7 +9,7 @@
 
 #include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
-#include "core/observables.hpp"
+#include "protocols/observables.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"

@@ -408,6 +408,7 @@ if(TARGET clump2d_py)
   add_test(NAME yade_shear_paths
            COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_yade_shear_paths.py
                    $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/yade_shear_paths)
-  set_tests_properties(yade_shear_paths PROPERTIES LABELS yade TIMEOUT 300 ENVIRONMENT "${CLUMP2D_PYTHON_ENV}"
+  set_tests_properties(yade_shear_paths PROPERTIES LABELS yade TIMEOUT 300
+                       ENVIRONMENT "${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}"
                        PASS_REGULAR_EXPRESSION "test_yade_shear_paths: ok")
 endif()

@@ -15,9 +15,9 @@ import subprocess
 import sys
 from pathlib import Path
 
+from validation.yade import shear_paths  # PYTHONPATH = the repository (ctest's CLUMP2D_VALIDATION_ENV)
+
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "validation" / "yade"))
-import shear_paths  # noqa: E402
 
 clump2d, scratch = sys.argv[1], Path(sys.argv[2])
 shutil.rmtree(scratch, ignore_errors=True)

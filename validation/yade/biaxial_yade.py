@@ -107,6 +107,6 @@ class PeriodicShear:
 
 def make_protocol(case, prm):
     if (prm.get("shear_path") or "monotonic") != "monotonic":
-        from shear_paths import make_path  # validation/yade/shear_paths.py: the other shear paths
+        from validation.yade.shear_paths import make_path  # the other shear paths
         return make_path(case, prm, PeriodicShear)
     return PeriodicShear(case, prm)

@@ -159,7 +159,7 @@ if(CLUMP2D_BUILD_TESTS)
   set(CLUMP2D_TEST_LABEL_stability test_stability_blowup test_stability_cases test_stability_guards)
   set(CLUMP2D_TEST_LABEL_biaxial test_biaxial_affine test_biaxial_checkpoint test_biaxial_circular
       test_biaxial_circular_servo test_biaxial_equal_volume test_biaxial_run test_biaxial_servo test_biaxial_stress
-      test_biaxial_stress_servo test_biaxial_tiling test_biaxial_validity)
+      test_biaxial_shear_paths test_biaxial_stress_servo test_biaxial_tiling test_biaxial_validity)
   set(CLUMP2D_TEST_LABEL_shapes test_shapes_campaign_descriptors test_shapes_decompose_cost test_shapes_library
       test_shapes_mixture test_shapes_svg_outline)
   set(CLUMP2D_TEST_LABEL_cli test_cli_bad_input test_cli_compare test_cli_compare_hostile test_cli_engine

@@ -26,6 +26,7 @@
 #include "run/result_schema.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
+#include "image_binding.hpp"
 #include "scene_dict.hpp"
 #include "scene_source.hpp"
 #include "simulation.hpp"
@@ -65,6 +66,7 @@ PYBIND11_MODULE(clump2d, m) {
 
   register_input_error(m);
   py::register_exception<NumericalError>(m, "NumericalError", PyExc_RuntimeError);
+  register_image_functions(m);  // shapes_from_image (image_binding.cpp)
 
   m.def(
       "read_scene",

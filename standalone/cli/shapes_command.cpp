@@ -1,6 +1,7 @@
 #include "cli/shapes_command.hpp"
 
 #include "cli/cli_errors.hpp"
+#include "cli/from_image_command.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -239,6 +240,8 @@ void register_shapes_command(CLI::App& app) {
   CLI::App* mea = shapes->add_subcommand("measure", "shape metrics of outlines (area, d_eq, elongation, convexity, roundness, angularity)");
   add_inputs(mea);
   mea->callback([args] { guarded([&] { run_decompose(*args, false); }); });
+
+  register_from_image_command(*shapes);
 
   CLI::App* asmb = shapes->add_subcommand("assembly", "build the assembly of a scene's [assembly] table; save CSV and SVG");
   asmb->add_option("scene", args->scene, "scene file (TOML) with an [assembly] table")->required();

@@ -66,7 +66,7 @@ py::dict shapes_from_image(const std::string& image, const std::string& pixel_si
 
 void register_image_functions(py::module_& m) {
   m.def("shapes_from_image", &shapes_from_image, py::arg("image"), py::arg("pixel_size"), py::arg("out"),
-        py::arg("threshold") = py::none(), py::arg("grain") = "auto", py::arg("split_depth") = 0.3,
+        py::arg("threshold") = py::none(), py::arg("grain") = "auto", py::arg("split_depth") = 0.5,
         py::arg("min_area_px") = 30,
         "Grain outlines traced from an image, as `clump2d shapes from-image` (docs/image.md): pixel_size with "
         "its unit ('0.05mm', '50um'); threshold None = Otsu's, or a grey level; grain 'auto', 'dark' or 'bright'. "

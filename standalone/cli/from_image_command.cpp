@@ -21,7 +21,7 @@ struct FromImageArgs {
   std::string out;
   std::string threshold = "otsu";
   std::string grain = "auto";
-  double split_depth = 0.3;
+  double split_depth = 0.5;
   int min_area_px = 30;
   std::string python = "/usr/bin/python3.11";
 };

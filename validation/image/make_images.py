@@ -5,6 +5,8 @@
                                      at 0.05 mm per pixel: a disc of radius 40 px, a square of side
                                      70 px, an ellipse 50 x 25 px, and two discs of radius 30 px
                                      whose centres are 54 px apart (touching, to be separated)
+  make_images.py scene TRACE_DIR OUT.toml   cases/biaxial/from_image.toml: a biaxial test of the
+                                     outlines traced into TRACE_DIR, one [[assembly.shape]] each
   make_images.py sand OUT.png        the shipped example (cases/image/sand.png): ~40 irregular
                                      sand-like grains, some touching, on a lit background, with
                                      blur and noise as a microscope photograph has them
@@ -71,12 +73,13 @@ def sand():
         tries += 1
         radius = rng.uniform(18, 36)
         centre = np.array([rng.uniform(radius + 6, w - radius - 6), rng.uniform(radius + 6, h - radius - 6)])
-        # Most grains apart, one in four allowed to touch a neighbour (overlap of a few px).
+        # Most grains apart (a 6 px gap), one in four allowed to touch a neighbour: its bounding
+        # circle may reach 8 % of the smaller radius into the other's, so the outlines meet in a neck.
         touching = rng.uniform() < 0.25
         ok = True
         for c, rr in placed:
             gap = np.linalg.norm(centre - c) - (radius + rr)
-            if gap < (-0.12 * min(radius, rr) if touching else 6.0):
+            if gap < (-0.08 * min(radius, rr) if touching else 6.0):
                 ok = False
                 break
         if not ok:
@@ -91,7 +94,92 @@ def sand():
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
+SCENE_HEAD = """# Biaxial test of grains traced from an image: every outline of {trace}/ (traced from
+# {image} by `clump2d shapes from-image {image} --pixel-size {pixel:g}mm --out {trace}`,
+# docs/image.md) is one [[assembly.shape]] entry, in equal numbers; sizes from the default gsd (10-40 mm,
+# the image's own sizes would be sizing = "native"); otherwise cases/biaxial/default.toml (periodic cell,
+# the seed paper's Table 1 contact parameters, sigma0 = 1 MPa, mu = 0.5), {count} grains, shear to {shear:g} %.
+# Written by: validation/image/make_images.py scene {trace} cases/biaxial/from_image.toml
+#   clump2d run cases/biaxial/from_image.toml --out runs/from-image && clump2d plot runs/from-image
+[scene]
+name = "biaxial-from-image"
+seed = 1
+density = 2000.0
+steps = 2000000          # cap; the protocol stops at shear_strain
+output_interval = 500
+
+[assembly]
+count = {count}
+solid_fraction = 0.6
+fidelity = 0.05          # coarse decompositions (<= 6 circles, r >= 0.1 d_eq) keep dt and the run short
+min_radius = 0.1
+max_circles = 6
+seed = 1
+"""
+
+SCENE_TAIL = """
+[cell]
+periodic = true
+
+[[engine]]
+type = "verlet_collider"
+
+[[engine]]
+type = "linear_spring"
+kn = 2.45e9              # N/m per m of thickness (paper Table 1)
+ks = 2.45e9
+mu = 0.5
+
+[[engine]]
+type = "biaxial_protocol"
+boundary = "periodic"
+compact_rate = 10.0      # 1/s
+compact_p = 2e5          # Pa
+compact_mu = 0.0         # frictionless compaction for a dense packing
+equilibrate_unbalanced = 0.01
+allow_unjammed_equilibrium = true
+sigma0 = 1e6             # Pa
+consolidate_tolerance = 0.01
+shear_rate = 0.5         # 1/s
+shear_strain = {strain:g}
+
+[[engine]]
+type = "local_damping"
+lambda = 0.3
+
+[[engine]]
+type = "leapfrog"
+
+[[engine]]
+type = "critical_timestep"
+safety = 0.5
+interval = 1000
+"""
+
+
+def scene(trace_dir, count=120, shear=0.1):
+    import json
+    import os
+    m = json.load(open(os.path.join(trace_dir, "trace.json")))
+    text = SCENE_HEAD.format(trace=trace_dir, image=m["image"], pixel=m["pixel_size_mm"], count=count, shear=shear * 100)
+    n = len(m["grains"])
+    for k, g in enumerate(m["grains"]):
+        # Fractions that sum to 1 exactly enough (1e-9): the last entry takes the remainder.
+        fraction = 1.0 - (n - 1) * round(1.0 / n, 12) if k == n - 1 else round(1.0 / n, 12)
+        text += f"""
+[[assembly.shape]]
+outline = "{os.path.join(trace_dir, g['file'])}"
+units = "mm"
+fraction = {fraction:.12g}
+"""
+    return text + SCENE_TAIL.format(strain=shear)
+
+
 def main(argv):
+    if len(argv) == 4 and argv[1] == "scene":
+        with open(argv[3], "w") as f:
+            f.write(scene(argv[2]))
+        return 0
     if len(argv) != 3 or argv[1] not in ("synthetic", "sand"):
         print(__doc__, file=sys.stderr)
         return 2

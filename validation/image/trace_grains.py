@@ -15,8 +15,9 @@ Method (scikit-image 0.19 and OpenCV 4.6, Debian python3-skimage / python3-openc
   3. touching grains are separated by a watershed (skimage.segmentation.watershed) of the negated
      Euclidean distance transform, seeded by its h-maxima: a component is split where its distance
      map has two maxima, each deeper than --split-depth x the component's largest inscribed radius
-     above the saddle between them (two discs of radius R are split while their neck's half-width
-     is below (1 - split_depth) R);
+     above the saddle between them (default 0.5: two discs of radius R are split while their neck's
+     half-width is below R / 2, centres more than 1.73 R apart; lower values also split single
+     grains at a waist, which on the shipped example made 41 grains of 40);
   4. each grain's outline is the 0.5 iso-line of its mask (marching squares,
      skimage.measure.find_contours; sub-pixel, so a disc of radius R px keeps its area within a few
      px), smoothed (Gaussian sigma 1 px) and simplified within 0.1 px (skimage.measure.approximate_polygon); grains cut by the image
@@ -101,6 +102,9 @@ def write_atomic(path, data):
         raise TraceError(path, "--out", f"output {refusal}: an output replaces only a regular file")
     fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp_", suffix=os.path.basename(path))
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it 0600; an output gets the usual mode
         with os.fdopen(fd, "wb") as f:
             f.write(data if isinstance(data, bytes) else data.encode())
         os.replace(tmp, path)
@@ -167,7 +171,9 @@ def split_grains(mask, split_depth):
     for k, box in enumerate(ndimage.find_objects(components), start=1):
         sub = np.where(components[box] == k, dist[box], 0.0)
         h = max(1.0, split_depth * float(sub.max()))
-        peaks, m = ndimage.label(h_maxima(sub, h) & (sub > 0))
+        # 8-connected: h_maxima marks a plateau of equal distance that may run diagonally, and
+        # 4-connected labels made two seeds of it (one grain of the example split in two).
+        peaks, m = ndimage.label(h_maxima(sub, h) & (sub > 0), structure=np.ones((3, 3)))
         region = markers[box]
         region[peaks > 0] = peaks[peaks > 0] + next_label - 1
         next_label += m
@@ -205,7 +211,7 @@ def overlay_png(img, grains, height):
     grey = img.astype(np.float64)
     span = grey.max() - grey.min()
     grey = ((grey - grey.min()) / span * 255.0 if span > 0 else grey * 0).astype(np.uint8)
-    scale = max(1, int(math.ceil(800 / max(img.shape))))  # small images are drawn larger
+    scale = max(1, 800 // max(img.shape))  # small images are drawn larger
     pic = cv2.cvtColor(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST), cv2.COLOR_GRAY2BGR)
     for g in grains:
         pts = np.round(np.column_stack([g["ring_px"][:, 1], g["ring_px"][:, 0]]) * scale + (scale - 1) / 2).astype(np.int32)
@@ -213,7 +219,7 @@ def overlay_png(img, grains, height):
         cy, cx = g["centroid_px"]
         cv2.putText(pic, str(g["id"]), (int(cx * scale) - 6, int(cy * scale) + 5), cv2.FONT_HERSHEY_SIMPLEX,
                     0.4, (0, 160, 0), 1, cv2.LINE_AA)
-    ok, data = cv2.imencode(".png", pic)
+    ok, data = cv2.imencode(".png", pic, [cv2.IMWRITE_PNG_COMPRESSION, 9])
     if not ok:
         raise RuntimeError("cv2.imencode failed")
     return data.tobytes()
@@ -230,7 +236,7 @@ def check_options(pixel_size_mm, split_depth, min_area_px, grain):
         raise TraceError("", "--grain", f"'{grain}' is not one of auto, dark, bright")
 
 
-def trace(image, out, pixel_size_mm, threshold=None, grain="auto", split_depth=0.3, min_area_px=30, prefix="grain"):
+def trace(image, out, pixel_size_mm, threshold=None, grain="auto", split_depth=0.5, min_area_px=30, prefix="grain"):
     """Traces IMAGE into OUT (outlines <prefix>_NNN.csv in mm, trace.json, overlay.png) and returns
     the manifest (a dict). Raises TraceError on bad input before anything is written."""
     import numpy as np
@@ -294,7 +300,7 @@ def trace(image, out, pixel_size_mm, threshold=None, grain="auto", split_depth=0
         text += [f"{x:.6f},{y:.6f}" for x, y in xy]
         write_atomic(os.path.join(out, g["file"]), "\n".join(text) + "\n")
     manifest = {
-        "image": os.path.abspath(image), "width_px": width, "height_px": height,
+        "image": image, "width_px": width, "height_px": height,
         "pixel_size_mm": pixel_size_mm, "units": "mm", "threshold": t, "threshold_method": how,
         "grain_phase": phase, "split_depth": split_depth, "min_area_px": min_area_px,
         "grains_cut_by_border": cut, "grains_below_min_area": small,
@@ -315,7 +321,7 @@ def main(argv):
     p.add_argument("--pixel-size-mm", type=float, required=True)
     p.add_argument("--threshold", type=float, default=None)
     p.add_argument("--grain", default="auto")
-    p.add_argument("--split-depth", type=float, default=0.3)
+    p.add_argument("--split-depth", type=float, default=0.5)
     p.add_argument("--min-area-px", type=int, default=30)
     a = p.parse_args(argv[1:])
     try:

@@ -365,3 +365,27 @@ add_test(NAME reference_set
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/reference/refset.py check
                  --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/reference_set)
 set_tests_properties(reference_set PROPERTIES LABELS unit TIMEOUT 120)
+
+# Grains from images (issue 33 item 1; docs/image.md): `clump2d shapes from-image` on a synthetic
+# image of known shapes (disc, square, ellipse, two touching discs that must be separated; areas and
+# roundness within the tolerances stated in tests/python/test_from_image.py), its hostile rows
+# (empty, all-white, cut grain, pixel sizes huge/zero/negative/NaN/inf, a non-image, a FIFO as the
+# image, as --out and inside it, dangling links, the OpenCV module missing: exit 2, nothing written)
+# and clump2d.shapes_from_image giving the CLI's rows. Needs python3-opencv and python3-skimage.
+# ~6 s CPU.
+add_test(NAME shapes_from_image
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_from_image.py $<TARGET_FILE:clump2d>
+                 ${CMAKE_BINARY_DIR}/shapes_from_image $<$<TARGET_EXISTS:clump2d_py>:$<TARGET_FILE_DIR:clump2d_py>>)
+set_tests_properties(shapes_from_image PROPERTIES LABELS shapes TIMEOUT 300
+                     ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV}"
+                     PASS_REGULAR_EXPRESSION "test_from_image: ok")
+# The shipped image example (cases/image/sand.png, traced into cases/image/sand/) still traces to
+# the shipped 40 outlines, and the biaxial scene built from them (cases/biaxial/from_image.toml)
+# runs to a valid result (~5 s CPU).
+add_test(NAME shapes_from_image_example
+         COMMAND bash -c "set -e; rm -rf ${CMAKE_BINARY_DIR}/from_image_example; $<TARGET_FILE:clump2d> shapes from-image ${CMAKE_SOURCE_DIR}/cases/image/sand.png --pixel-size 0.05mm --out ${CMAKE_BINARY_DIR}/from_image_example/trace | grep -q '^40 grains measured'; for f in ${CMAKE_SOURCE_DIR}/cases/image/sand/grain_*.csv; do cmp $f ${CMAKE_BINARY_DIR}/from_image_example/trace/$(basename $f); done; cd ${CMAKE_SOURCE_DIR} && $<TARGET_FILE:clump2d> run cases/biaxial/from_image.toml --out ${CMAKE_BINARY_DIR}/from_image_example/run --quiet && grep -q '\"valid\": true' ${CMAKE_BINARY_DIR}/from_image_example/run/summary.json && echo from_image_example: ok")
+set_tests_properties(shapes_from_image_example PROPERTIES LABELS shapes TIMEOUT 300 PASS_REGULAR_EXPRESSION "from_image_example: ok")
+# `clump2d shapes measure FILE` takes outline files as arguments, as --outline (issue 33 item 6).
+add_test(NAME cli_shapes_measure_positional
+         COMMAND $<TARGET_FILE:clump2d> shapes measure ${CMAKE_SOURCE_DIR}/cases/outlines/flake.csv)
+set_tests_properties(cli_shapes_measure_positional PROPERTIES LABELS shapes PASS_REGULAR_EXPRESSION "flake.csv,286.25,19.091")

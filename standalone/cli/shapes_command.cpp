@@ -26,6 +26,7 @@ struct ShapesArgs {
   std::string preset = "default";
   std::string out_dir = "cases/shapes";
   std::vector<std::string> outlines;
+  std::vector<std::string> outline_files;  // positional: `shapes measure FILE...` (same as --outline)
   std::string library;
   std::string series = "all";
   DecompositionOptions decomposition;
@@ -39,13 +40,14 @@ struct ShapesArgs {
 
 std::vector<std::filesystem::path> outline_list(const ShapesArgs& a) {
   std::vector<std::filesystem::path> files;
+  for (const std::string& f : a.outline_files) files.emplace_back(f);
   for (const std::string& f : a.outlines) files.emplace_back(f);
   if (!a.library.empty()) {
     std::vector<std::string> series = a.series == "all" ? kSeries : std::vector<std::string>{a.series};
     for (int i = 0; i < kLibraryTypes; ++i)
       for (const std::string& s : series) files.push_back(std::filesystem::path(a.library) / library_file(i, s));
   }
-  if (files.empty()) throw InputError("", "--outline", "give --outline FILE... or --library DIR");
+  if (files.empty()) throw InputError("", "--outline", "give outline files (FILE... or --outline FILE...) or --library DIR");
   return files;
 }
 
@@ -205,6 +207,7 @@ void register_shapes_command(CLI::App& app) {
   });
 
   auto add_inputs = [args](CLI::App* sub) {
+    sub->add_option("files", args->outline_files, "outline files, as --outline");
     sub->add_option("--outline", args->outlines, "outline files (.csv/.txt vertex lists, .svg paths)");
     sub->add_option("--library", args->library, "outline library directory (all 16 grains)");
     sub->add_option("--series", args->series, "with --library: high, medium, round or all")

@@ -389,3 +389,12 @@ set_tests_properties(shapes_from_image_example PROPERTIES LABELS shapes TIMEOUT 
 add_test(NAME cli_shapes_measure_positional
          COMMAND $<TARGET_FILE:clump2d> shapes measure ${CMAKE_SOURCE_DIR}/cases/outlines/flake.csv)
 set_tests_properties(cli_shapes_measure_positional PROPERTIES LABELS shapes PASS_REGULAR_EXPRESSION "flake.csv,286.25,19.091")
+# Examples that work as shipped (issue 33 item 6; tests/check_examples.py): every cases/*.toml that
+# README.md or docs/*.md names runs to a valid result, or its first line says
+# "# INVALID by design (exit 4): REASON" and the run does end invalid. default.toml and
+# from_image.toml are run by their own ctests. ~40 s CPU, two runs at a time.
+add_test(NAME cli_examples_as_shipped
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/check_examples.py $<TARGET_FILE:clump2d> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/examples_as_shipped)
+set_tests_properties(cli_examples_as_shipped PROPERTIES LABELS cli TIMEOUT 900 PROCESSORS 2
+                     PASS_REGULAR_EXPRESSION "check_examples: ok")

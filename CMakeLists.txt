@@ -213,3 +213,6 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/cases ${CMAKE_SOURCE_DIR}/validation DESTI
         USE_SOURCE_PERMISSIONS PATTERN __pycache__ EXCLUDE PATTERN .snakemake EXCLUDE)
 install(FILES ${CMAKE_SOURCE_DIR}/LICENSE ${CMAKE_SOURCE_DIR}/CITATION.cff ${CMAKE_SOURCE_DIR}/README.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# docs/ beside README.md, so that the README's links (docs/exit-codes.md, docs/image.md, ...) resolve
+# in the installed copy too (P/share/doc/clump2d/docs).
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs DESTINATION ${CMAKE_INSTALL_DOCDIR})

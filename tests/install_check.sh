@@ -105,6 +105,10 @@ for f in validation/plot_run.py validation/plot_compare.py validation/campaign/r
   [ -e "$W/prefix/share/clump2d/$f" ] || fail "share/clump2d/$f not installed"
 done
 [ -f "$W/prefix/share/doc/clump2d/LICENSE" ] && [ -f "$W/prefix/share/doc/clump2d/CITATION.cff" ] || fail "LICENSE / CITATION.cff not installed"
+for f in README.md docs/exit-codes.md docs/scene-format.md docs/python.md docs/image.md; do
+  [ -f "$W/prefix/share/doc/clump2d/$f" ] || fail "share/doc/clump2d/$f not installed (the README's links)"
+done
+[ -f "$W/prefix/share/clump2d/validation/image/trace_grains.py" ] || fail "validation/image/trace_grains.py not installed"
 
 # No path of the source or build tree in any installed file (binaries through strings).
 for f in "$W/prefix/bin/clump2d" "$W"/prefix/lib/python3*/*-packages/clump2d*.so; do

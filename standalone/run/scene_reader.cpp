@@ -1,4 +1,5 @@
 #include "run/scene_reader.hpp"
+#include "run/wall_box.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -56,6 +57,10 @@ std::vector<ParamSpec> wall_section_specs() {
       vector2("point", "m", std::nullopt, "a point on the wall line"),
       vector2("normal", "-", std::nullopt, "normal pointing into the grains (normalised on reading)"),
       vector2("velocity", "m/s", Vec2{0.0, 0.0}, "prescribed wall velocity (a servo may change it)"),
+      // Documented here for `clump2d help scene`; an entry with box is read by wall_box_specs().
+      optional_number("box", "m", 0.0, kMaxCoordinate,
+                      "instead of the keys above: four walls left, right, bottom, top this far outside the grains' "
+                      "bounding box (run/wall_box.hpp; not in a periodic cell)"),
   };
 }
 
@@ -387,17 +392,29 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
     const ParamValues cp = parse_params(*ct, cell_section_specs(), file, "cell.");
     s.cell.periodic = cp.boolean("periodic");
     Vec2 size = cp.has("size") ? cp.vector2("size") : assembly_cell;
-    if (!(size.x > 0.0) || !(size.y > 0.0))
-      throw InputError(file, "cell.size", "cell size must be positive (give [Lx, Ly] in metres, or an [assembly] that sets it)");
-    if (size.x > kMaxCoordinate || size.y > kMaxCoordinate) throw InputError(file, "cell.size", "cell edge beyond 1e6 m");
-    s.cell.h = {size.x, 0.0, 0.0, size.y};
-    s.cell.h_initial = s.cell.h;
+    // periodic = false with no size from anywhere is the open domain, as no [cell] at all (a dict
+    // scene's "cell": {"periodic": False} read "cell size must be positive").
+    const bool open_domain = !s.cell.periodic && !cp.has("size") && !(size.x > 0.0 && size.y > 0.0);
+    if (!open_domain) {
+      if (!(size.x > 0.0) || !(size.y > 0.0))
+        throw InputError(file, "cell.size",
+                         "cell size must be positive (give [Lx, Ly] in metres, or an [assembly] that sets it; for an "
+                         "open domain without periodic boundaries leave [cell] out or set periodic = false)");
+      if (size.x > kMaxCoordinate || size.y > kMaxCoordinate) throw InputError(file, "cell.size", "cell edge beyond 1e6 m");
+      s.cell.h = {size.x, 0.0, 0.0, size.y};
+      s.cell.h_initial = s.cell.h;
+    }
   }
 
   // Walls.
   if (const toml::array* walls = sub_array(root, "wall", file)) {
     for (std::size_t i = 0; i < walls->size(); ++i) {
       const std::string prefix = "wall[" + std::to_string(i) + "].";
+      if (walls->get(i)->as_table()->contains("box")) {  // four walls around the grains (run/wall_box.hpp)
+        const ParamValues bp = parse_params(*walls->get(i)->as_table(), wall_box_specs(), file, prefix);
+        for (Wall& w : wall_box_around_grains(s, bp.number("box"), file, prefix + "box")) s.walls.push_back(std::move(w));
+        continue;
+      }
       const ParamValues wp = parse_params(*walls->get(i)->as_table(), wall_section_specs(), file, prefix);
       Wall w;
       w.name = wp.string("name").empty() ? "wall" + std::to_string(i) : wp.string("name");

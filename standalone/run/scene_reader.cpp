@@ -288,6 +288,59 @@ void check_engine_list(const Scene& s, const std::string& file, bool dt_given) {
     throw InputError(file, "scene.dt", "both scene.dt and a critical_timestep engine set the timestep: keep one");
 }
 
+// [cell] (periodic, or the open domain) and [[wall]] (lines, or a box around the grains placed
+// so far: call after the grains are read).
+void read_cell_and_walls(const toml::table& root, Scene& s, Vec2 assembly_cell, const std::string& file) {
+  // Periodic cell.
+  if (const toml::table* ct = sub_table(root, "cell", file)) {
+    const ParamValues cp = parse_params(*ct, cell_section_specs(), file, "cell.");
+    s.cell.periodic = cp.boolean("periodic");
+    Vec2 size = cp.has("size") ? cp.vector2("size") : assembly_cell;
+    // periodic = false with no size from anywhere is the open domain, as no [cell] at all (a dict
+    // scene's "cell": {"periodic": False} read "cell size must be positive").
+    const bool open_domain = !s.cell.periodic && !cp.has("size") && !(size.x > 0.0 && size.y > 0.0);
+    if (!open_domain) {
+      if (!(size.x > 0.0) || !(size.y > 0.0))
+        throw InputError(file, "cell.size",
+                         "cell size must be positive (give [Lx, Ly] in metres, or an [assembly] that sets it; for an "
+                         "open domain without periodic boundaries leave [cell] out or set periodic = false)");
+      if (size.x > kMaxCoordinate || size.y > kMaxCoordinate) throw InputError(file, "cell.size", "cell edge beyond 1e6 m");
+      s.cell.h = {size.x, 0.0, 0.0, size.y};
+      s.cell.h_initial = s.cell.h;
+    }
+  }
+
+  // Walls.
+  if (const toml::array* walls = sub_array(root, "wall", file)) {
+    for (std::size_t i = 0; i < walls->size(); ++i) {
+      const std::string prefix = "wall[" + std::to_string(i) + "].";
+      if (walls->get(i)->as_table()->contains("box")) {  // four walls around the grains (run/wall_box.hpp)
+        const ParamValues bp = parse_params(*walls->get(i)->as_table(), wall_box_specs(), file, prefix);
+        for (Wall& w : wall_box_around_grains(s, bp.number("box"), file, prefix + "box")) s.walls.push_back(std::move(w));
+        continue;
+      }
+      const ParamValues wp = parse_params(*walls->get(i)->as_table(), wall_section_specs(), file, prefix);
+      Wall w;
+      w.name = wp.string("name").empty() ? "wall" + std::to_string(i) : wp.string("name");
+      w.point = wp.vector2("point");
+      if (std::fabs(w.point.x) > kMaxCoordinate || std::fabs(w.point.y) > kMaxCoordinate)
+        throw InputError(file, prefix + "point", "coordinate beyond 1e6 m");
+      // Where the squared length overflows ([1e200, 1e200]) or underflows ([1e-170, 0]), the
+      // normal is scaled by its largest component first; only a zero vector has no direction.
+      const Vec2 n = wp.vector2("normal");
+      const double big = std::max(std::fabs(n.x), std::fabs(n.y));
+      if (!(big > 0.0)) throw InputError(file, prefix + "normal", "wall normal [0, 0] has no direction: give a non-zero vector");
+      auto unit = [](Vec2 v) { return (1.0 / norm(v)) * v; };
+      auto is_unit = [](Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::fabs(norm(v) - 1.0) <= 1e-12; };
+      w.normal = unit(n);
+      if (!is_unit(w.normal)) w.normal = unit(Vec2{n.x / big, n.y / big});
+      if (!is_unit(w.normal)) throw InputError(file, prefix + "normal", "wall normal cannot be normalised");
+      w.velocity = wp.vector2("velocity");
+      s.walls.push_back(w);
+    }
+  }
+}
+
 }  // namespace
 
 LoadedScene read_scene_text(const std::string& text, const std::string& origin,
@@ -387,54 +440,7 @@ LoadedScene read_scene_text(const std::string& text, const std::string& origin,
   }
   if (s.grains.size() == 0) throw InputError(file, "grain", "the scene has no grains: give [[grain]] entries or an [assembly]");
 
-  // Periodic cell.
-  if (const toml::table* ct = sub_table(root, "cell", file)) {
-    const ParamValues cp = parse_params(*ct, cell_section_specs(), file, "cell.");
-    s.cell.periodic = cp.boolean("periodic");
-    Vec2 size = cp.has("size") ? cp.vector2("size") : assembly_cell;
-    // periodic = false with no size from anywhere is the open domain, as no [cell] at all (a dict
-    // scene's "cell": {"periodic": False} read "cell size must be positive").
-    const bool open_domain = !s.cell.periodic && !cp.has("size") && !(size.x > 0.0 && size.y > 0.0);
-    if (!open_domain) {
-      if (!(size.x > 0.0) || !(size.y > 0.0))
-        throw InputError(file, "cell.size",
-                         "cell size must be positive (give [Lx, Ly] in metres, or an [assembly] that sets it; for an "
-                         "open domain without periodic boundaries leave [cell] out or set periodic = false)");
-      if (size.x > kMaxCoordinate || size.y > kMaxCoordinate) throw InputError(file, "cell.size", "cell edge beyond 1e6 m");
-      s.cell.h = {size.x, 0.0, 0.0, size.y};
-      s.cell.h_initial = s.cell.h;
-    }
-  }
-
-  // Walls.
-  if (const toml::array* walls = sub_array(root, "wall", file)) {
-    for (std::size_t i = 0; i < walls->size(); ++i) {
-      const std::string prefix = "wall[" + std::to_string(i) + "].";
-      if (walls->get(i)->as_table()->contains("box")) {  // four walls around the grains (run/wall_box.hpp)
-        const ParamValues bp = parse_params(*walls->get(i)->as_table(), wall_box_specs(), file, prefix);
-        for (Wall& w : wall_box_around_grains(s, bp.number("box"), file, prefix + "box")) s.walls.push_back(std::move(w));
-        continue;
-      }
-      const ParamValues wp = parse_params(*walls->get(i)->as_table(), wall_section_specs(), file, prefix);
-      Wall w;
-      w.name = wp.string("name").empty() ? "wall" + std::to_string(i) : wp.string("name");
-      w.point = wp.vector2("point");
-      if (std::fabs(w.point.x) > kMaxCoordinate || std::fabs(w.point.y) > kMaxCoordinate)
-        throw InputError(file, prefix + "point", "coordinate beyond 1e6 m");
-      // Where the squared length overflows ([1e200, 1e200]) or underflows ([1e-170, 0]), the
-      // normal is scaled by its largest component first; only a zero vector has no direction.
-      const Vec2 n = wp.vector2("normal");
-      const double big = std::max(std::fabs(n.x), std::fabs(n.y));
-      if (!(big > 0.0)) throw InputError(file, prefix + "normal", "wall normal [0, 0] has no direction: give a non-zero vector");
-      auto unit = [](Vec2 v) { return (1.0 / norm(v)) * v; };
-      auto is_unit = [](Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::fabs(norm(v) - 1.0) <= 1e-12; };
-      w.normal = unit(n);
-      if (!is_unit(w.normal)) w.normal = unit(Vec2{n.x / big, n.y / big});
-      if (!is_unit(w.normal)) throw InputError(file, prefix + "normal", "wall normal cannot be normalised");
-      w.velocity = wp.vector2("velocity");
-      s.walls.push_back(w);
-    }
-  }
+  read_cell_and_walls(root, s, assembly_cell, file);
 
   if (sp.string("grain_order") == "spatial") order_grains_spatially(s);  // no engines or pairs yet
   s.update_all_element_positions();

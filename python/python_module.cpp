@@ -26,6 +26,7 @@
 #include "run/result_schema.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
+#include "image_binding.hpp"
 #include "scene_dict.hpp"
 #include "scene_source.hpp"
 #include "control_bindings.hpp"
@@ -222,6 +223,7 @@ PYBIND11_MODULE(clump2d, m) {
   // A failed write (disk full, permissions): where `clump2d run` exits 5.
   py::register_exception<OutputError>(m, "OutputError", PyExc_OSError);
 
+  register_image_functions(m);  // shapes_from_image (image_binding.cpp)
   bind_scene_functions(m);
   bind_cli_functions(m);
 

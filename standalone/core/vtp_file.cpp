@@ -87,10 +87,12 @@ std::string PolyData::file_text() const {
 
   std::ostringstream head;
   std::string block;
+  // tuples > 0: a FieldData array, which VTK sizes by NumberOfTuples (it has no points to count).
   auto array_xml = [&](const std::string& indent, const std::string& type, const std::string& name, int components,
-                       const std::string& bytes) {
+                       const std::string& bytes, std::size_t tuples = 0) {
     head << indent << "<DataArray type=\"" << type << "\"";
     if (!name.empty()) head << " Name=\"" << xml_escape(name) << "\"";
+    if (tuples > 0) head << " NumberOfTuples=\"" << tuples << "\"";
     head << " NumberOfComponents=\"" << components << "\" format=\"appended\" offset=\"" << block.size() << "\"/>\n";
     const std::uint64_t size = bytes.size();
     block.append(reinterpret_cast<const char*>(&size), sizeof size);
@@ -99,8 +101,13 @@ std::string PolyData::file_text() const {
   const char* kind = cells_ == Cells::vertices ? "Verts" : "Lines";
   head << "<?xml version=\"1.0\"?>\n"
        << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-       << "  <PolyData>\n"
-       << "    <Piece NumberOfPoints=\"" << n_points << "\" NumberOfVerts=\"" << (cells_ == Cells::vertices ? n_cells : 0)
+       << "  <PolyData>\n";
+  if (has_time_) {
+    head << "    <FieldData>\n";
+    array_xml("      ", "Float64", "TimeValue", 1, raw_bytes(&time_, 1), 1);
+    head << "    </FieldData>\n";
+  }
+  head << "    <Piece NumberOfPoints=\"" << n_points << "\" NumberOfVerts=\"" << (cells_ == Cells::vertices ? n_cells : 0)
        << "\" NumberOfLines=\"" << (cells_ == Cells::lines ? n_cells : 0)
        << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
   head << "      <PointData>\n";

@@ -35,6 +35,11 @@ class PolyData {
   void cell_ints(const std::string& name, const std::vector<std::int32_t>& v) { add(cell_data_, name, v); }
   void cell_flags(const std::string& name, const std::vector<std::uint8_t>& v) { add(cell_data_, name, v); }
 
+  // The simulated time (s) of the dataset, written as the FieldData array TimeValue (one Float64):
+  // VTK's XML readers report it as the dataset's time, so a plain file series of .vtp files (no
+  // .pvd) keeps the times in ParaView. Unset: no FieldData.
+  void time_value(double seconds) { time_ = seconds; has_time_ = true; }
+
   std::size_t points() const { return xyz_.size() / 3; }
   std::size_t cell_count() const { return cells_ == Cells::vertices ? points() : line_offsets_.size(); }
   // The whole file: XML header and the appended block.
@@ -53,6 +58,8 @@ class PolyData {
   static void add(std::vector<Array>& to, const std::string& name, const std::vector<std::uint8_t>& v);
 
   Cells cells_;
+  double time_ = 0.0;
+  bool has_time_ = false;
   std::vector<double> xyz_;
   std::vector<std::int64_t> line_points_, line_offsets_;
   std::vector<Array> point_data_, cell_data_;

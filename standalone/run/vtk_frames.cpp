@@ -148,6 +148,7 @@ void GrainDisplacement::load(StateReader& r, const Scene& s) {
 PolyData elements_dataset(const Scene& s) {
   const auto& el = s.elements;
   PolyData d(PolyData::Cells::vertices);
+  d.time_value(s.time);
   std::vector<std::int32_t> grain(el.size());
   for (std::size_t e = 0; e < el.size(); ++e) {
     d.add_point({el.wx[e], el.wy[e]});
@@ -162,6 +163,7 @@ PolyData grains_dataset(const Scene& s, const std::vector<Vec2>& displacement) {
   const auto& gr = s.grains;
   const std::size_t n = gr.size();
   PolyData d(PolyData::Cells::vertices);
+  d.time_value(s.time);
   std::vector<Vec2> velocity(n), fluctuation(n), force(n), disp(n);
   std::vector<std::int32_t> id(n), elements(n), type(n), blocked(n);
   for (std::size_t g = 0; g < n; ++g) {
@@ -196,6 +198,7 @@ PolyData grains_dataset(const Scene& s, const std::vector<Vec2>& displacement) {
 PolyData contacts_dataset(const Scene& s) {
   const ContactNetwork c = contact_network(s);
   PolyData d(PolyData::Cells::lines);
+  d.time_value(s.time);
   std::vector<Vec2> fn_vec(c.size()), fs_vec(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) {
     d.add_line({d.add_point(c.from[i]), d.add_point(c.to[i])});
@@ -221,6 +224,7 @@ PolyData contacts_dataset(const Scene& s) {
 
 PolyData boundary_dataset(const Scene& s) {
   PolyData d(PolyData::Cells::lines);
+  d.time_value(s.time);
   std::vector<std::int32_t> wall;
   std::vector<Vec2> force, velocity;
   // A wall is an infinite line: drawn across the elements' bounding box, enlarged by its half

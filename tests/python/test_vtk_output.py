@@ -188,6 +188,21 @@ def collections(run, summary, label):
             return []
         frames.append(f)
     check("%s: %d frames read by vtkXMLPolyDataReader, no error or warning" % (label, len(frames)), bool(frames))
+    # Each .vtp carries its own time (FieldData TimeValue, s), the .pvd's timestep bit for bit, and
+    # the reader reports it as the dataset's time: a plain file series (no .pvd) keeps the times.
+    worst = []
+    for (t, step), f in zip(steps, frames):
+        for n in EXPECTED:
+            fd = f[n][0].GetFieldData().GetArray("TimeValue")
+            if fd is None or fd.GetNumberOfTuples() != 1 or fd.GetValue(0) != t:
+                worst.append("%s_%s: %s" % (n, step, None if fd is None else fd.GetValue(0)))
+        reader = vtk.vtkXMLPolyDataReader()
+        reader.SetFileName(str(run / "vtk" / ("grains_%s" % step)))
+        reader.UpdateInformation()
+        told = reader.GetOutputInformation(0).Get(vtk.vtkStreamingDemandDrivenPipeline.TIME_STEPS())
+        if told != (t,):
+            worst.append("grains_%s: reader time %s" % (step, told))
+    check("%s: every frame's FieldData TimeValue is its .pvd time" % label, bool(frames) and not worst, "; ".join(worst[:3]))
     return frames
 
 

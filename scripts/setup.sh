@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libboost-dev libssl-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev
   python3.11 python3.11-dev python3-numpy python3-matplotlib python3-vtk9
+  paraview python3-paraview xvfb xauth ffmpeg librsvg2-bin
   python3-pip python3.11-venv python3-setuptools python3-wheel
   yade liggghts snakemake
   munge slurmctld slurmd slurm-client

@@ -365,3 +365,14 @@ add_test(NAME reference_set
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/reference/refset.py check
                  --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/reference_set)
 set_tests_properties(reference_set PROPERTIES LABELS unit TIMEOUT 120)
+
+# ParaView, tested in ParaView (issue 33 item 3; tests/paraview/check_paraview.py, under pvpython and
+# xvfb-run): a 40-grain periodic biaxial run with VTK frames; every .pvd loads with ParaView's reader
+# with its arrays and times, the plain .vtp file series keeps the times (FieldData TimeValue), a
+# frame renders to a non-empty PNG, and the shipped macro validation/paraview/clump2d_view.py builds
+# and renders its pipeline (tubes coloured by fn, velocity arrows). Skipped (77) with its reason
+# where ParaView cannot start. ~25 s (ParaView starts twice).
+add_test(NAME paraview_pvd
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tests/paraview/paraview_check.sh $<TARGET_FILE:clump2d> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/paraview_pvd)
+set_tests_properties(paraview_pvd PROPERTIES LABELS vtk TIMEOUT 300 SKIP_RETURN_CODE 77)

@@ -376,3 +376,12 @@ add_test(NAME paraview_pvd
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/paraview/paraview_check.sh $<TARGET_FILE:clump2d> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/paraview_pvd)
 set_tests_properties(paraview_pvd PROPERTIES LABELS vtk TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# `clump2d render` looked at pixel by pixel (issue 33 item 4; tests/python/test_render.py): a stack
+# of discs and a dimer drawn where the frame's .vtp says in each grain's colour (by grain, by spin),
+# white elsewhere, each contact line as wide as its force; a periodic biaxial run's frames (--all)
+# and its MP4 (ffprobe: H.264, one frame per PNG) when ffmpeg is installed. ~15 s.
+add_test(NAME cli_render
+         COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_render.py $<TARGET_FILE:clump2d>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/cli_render)
+set_tests_properties(cli_render PROPERTIES LABELS "cli;vtk" TIMEOUT 300 PASS_REGULAR_EXPRESSION "render: ok")

@@ -19,6 +19,7 @@
 #include "compare_command.hpp"
 #include "export_command.hpp"
 #include "plot_command.hpp"
+#include "render_command.hpp"
 #include "report_command.hpp"
 #include "shapes_command.hpp"
 
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   register_export_command(app);
   register_compare_command(app);
   register_plot_command(app);
+  register_render_command(app);
   register_report_command(app);
   register_bench_command(app);
 

@@ -1,7 +1,9 @@
 // `clump2d plot` (validation/plot_run.py) on synthetic run directories of the three engines: the
 // four figures (q, eps_v, sin(phi) against eps_a; the p-q stress path) as PNG at 300 dpi and SVG,
 // legends naming each run's series, sigma3 and engine (read from summary.json), the failure line
-// on the stress path, the INVALID watermark and warning for an invalid run.
+// on the stress path, the INVALID watermark and warning for an invalid run. Issue 33 item 5: the
+// time series of a run without a shear stage, line styles per run, a mixture's legend, the shear
+// stage on p-q, --label, --panels, --smooth, --format pdf.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -140,6 +142,102 @@ TEST(CliPlot, SeriesFromTheSceneNameWhenNoGrainTypes) {
   write_run(d / "round_p0.5", 5e5, "round", {{"grain_types", nlohmann::json::array()}, {"scene", "round_p0.5"}});
   ASSERT_EQ(plot(quote(d / "round_p0.5"), d / "log"), 0) << slurp(d / "log");
   EXPECT_NE(slurp(d / "round_p0.5" / "sin_phi.svg").find("round, σ3 = 0.5 MPa"), std::string::npos);
+}
+
+// A run without a shear stage (a box of grains under gravity, say): time, stage and the
+// observables of series.csv; `nan_rows` rows of kinetic written as nan (another engine's gaps).
+void write_time_run(const fs::path& dir, int nan_rows = 0) {
+  fs::create_directories(dir);
+  std::ofstream f(dir / "series.csv");
+  f << "step,time,stage,sxx,syy,sxy,p,q,coordination,unbalanced,kinetic,elastic,boundary_work,gravity_work,"
+       "friction_dissipation,energy_error\n";
+  for (int i = 0; i <= 40; ++i) {
+    const double t = 0.001 * i, k = 2.0 * std::exp(-t / 0.01);
+    f << i * 100 << "," << t << "," << (i < 20 ? "settle" : "rest") << "," << 1e5 * t << "," << 2e5 * t << ",0,"
+      << 1.5e5 * t << "," << 0.5e5 * t << "," << 3.0 * (1 - std::exp(-t / 0.005)) << "," << 0.5 * std::exp(-t / 0.008) << ",";
+    if (i >= 10 && i < 10 + nan_rows) f << "nan";
+    else f << k;
+    f << "," << 0.1 * t << ",0," << 4.7 * t << "," << 2.0 - k << ",1e-15\n";
+  }
+  std::ofstream(dir / "summary.json") << nlohmann::json({{"scene", dir.filename().string()}, {"version", "0.1.0"},
+                                                         {"valid", true}}).dump(2);
+}
+
+TEST(CliPlot, TimeSeriesOfARunWithoutAShearStage) {
+  const fs::path d = scratch("time");
+  write_time_run(d / "pile");
+  ASSERT_EQ(plot(quote(d / "pile"), d / "log"), 0) << slurp(d / "log");
+  for (const char* f : {"energy", "coordination", "stress", "unbalanced"}) {
+    const std::string svg = slurp(d / "pile" / (std::string(f) + ".svg"));
+    ASSERT_FALSE(svg.empty()) << f;
+    EXPECT_TRUE(fs::exists(d / "pile" / (std::string(f) + ".png"))) << f;
+    EXPECT_NE(svg.find("time (s)"), std::string::npos) << f;
+    EXPECT_NE(svg.find("settle"), std::string::npos) << f << ": the stage change is marked";
+  }
+  const std::string energy = slurp(d / "pile" / "energy.svg");
+  for (const char* term : {"kinetic", "elastic", "gravity work", "friction dissipation", "ledger error"})
+    EXPECT_NE(energy.find(term), std::string::npos) << term;
+  EXPECT_EQ(energy.find("boundary work"), std::string::npos) << "a ledger term that is 0 throughout is left out";
+  EXPECT_NE(slurp(d / "pile" / "stress.svg").find("(MPa)"), std::string::npos);
+  EXPECT_NE(slurp(d / "pile" / "coordination.svg").find("clump2d 0.1.0 — pile"), std::string::npos)
+      << "the legend names the run";
+}
+
+TEST(CliPlot, RunsDifferByLineStyleAndTheShearStageIsMarkedOnPq) {
+  const fs::path d = scratch("styles");
+  write_run(d / "a", 1e6, "high", {});
+  write_run(d / "b", 1e6, "round", {});
+  ASSERT_EQ(plot(quote(d / "a") + " " + quote(d / "b") + " --out " + quote(d / "out"), d / "log"), 0) << slurp(d / "log");
+  // The second run's curve is dashed: a stroke-dasharray in the SVG (the first is solid).
+  EXPECT_NE(slurp(d / "out" / "sin_phi.svg").find("stroke-dasharray"), std::string::npos);
+  const std::string pq = slurp(d / "out" / "pq.svg");
+  EXPECT_NE(pq.find("shear start"), std::string::npos) << "the shear stage is marked on p-q";
+  EXPECT_NE(pq.find("consolidation (dashed)"), std::string::npos);
+}
+
+TEST(CliPlot, AMixtureLegendNamesItsEntries) {
+  const fs::path d = scratch("mixture");
+  write_run(d / "mix", 1e6, "x", {{"grain_types", {"flake_c0.06_d17.96mm", "disc_d19.8mm"}}, {"scene", "mixture"}});
+  std::ofstream(d / "mix" / "assembly.csv")
+      << "# clump2d assembly v2: one row per grain\n# cell_x_m=0.1 cell_y_m=0.1 boundary=periodic series=mixture\n"
+         "# types and circles: assembly.types.csv\n# mixture fraction_by=mass shapes=2 (per entry)\n"
+         "# shape 0 name=flake outline=cases/outlines/flake.csv units=mm fraction=0.7 grains=20\n"
+         "# shape 1 name=disc disc=true fraction=0.3 grains=15\ngrain,type,shape,series,x_m,y_m,angle_rad,scale,d_eq_m\n";
+  ASSERT_EQ(plot(quote(d / "mix"), d / "log"), 0) << slurp(d / "log");
+  const std::string svg = slurp(d / "mix" / "sin_phi.svg");
+  EXPECT_NE(svg.find("mixture (flake 70 %, disc 30 % by mass), σ3 = 1 MPa"), std::string::npos) << "legend";
+  EXPECT_EQ(svg.find("series ?"), std::string::npos);
+}
+
+TEST(CliPlot, LabelPanelsSmoothAndPdf) {
+  const fs::path d = scratch("options");
+  write_run(d / "a", 1e6, "high", {});
+  write_run(d / "b", 2e6, "high", {{"valid", false}, {"invalid_reasons", {"stage shear ended on its step cap"}}});
+  ASSERT_EQ(plot(quote(d / "a") + " " + quote(d / "b") + " --out " + quote(d / "out") +
+                     " --label 'dense, run 1' --label 'loose, run 2' --panels pq,sin_phi,energy --smooth 5 --format pdf,svg",
+                 d / "log"),
+            0)
+      << slurp(d / "log");
+  for (const char* f : {"pq", "sin_phi", "energy", "panels"}) {
+    const std::string pdf = slurp(d / "out" / (std::string(f) + ".pdf"));
+    EXPECT_EQ(pdf.rfind("%PDF", 0), 0u) << f;
+    const std::string svg = slurp(d / "out" / (std::string(f) + ".svg"));
+    EXPECT_NE(svg.find("dense, run 1"), std::string::npos) << f;
+    EXPECT_NE(svg.find("loose, run 2 [INVALID]"), std::string::npos) << f << ": a label cannot hide [INVALID]";
+    EXPECT_NE(svg.find("smoothed over 5 rows"), std::string::npos) << f;
+    EXPECT_FALSE(fs::exists(d / "out" / (std::string(f) + ".png"))) << f;
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "q.svg")) << "only the panels asked for";
+  const std::string panels = slurp(d / "out" / "panels.svg");
+  EXPECT_NE(panels.find("(c)"), std::string::npos) << "three panels, labelled (a) (b) (c)";
+}
+
+TEST(CliPlot, NonFiniteValuesAreGapsAndCounted) {
+  const fs::path d = scratch("nan");
+  write_time_run(d / "pile", 3);
+  ASSERT_EQ(plot(quote(d / "pile") + " --panels energy", d / "log"), 0) << slurp(d / "log");
+  EXPECT_NE(slurp(d / "log").find("not finite numbers, drawn as gaps: kinetic (3 rows)"), std::string::npos) << slurp(d / "log");
+  EXPECT_NE(slurp(d / "pile" / "energy.svg").find("kinetic"), std::string::npos);
 }
 
 }  // namespace

@@ -23,9 +23,8 @@ std::string repository_script(const std::string& relative, const char* env_overr
   return script;
 }
 
-void run_python_script(const std::string& python, const std::string& script, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s = {python, script};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
+int run_program(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s = args;
   std::vector<char*> argv;
   for (std::string& s : argv_s) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -36,10 +35,17 @@ void run_python_script(const std::string& python, const std::string& script, con
     ::_exit(127);
   }
   int status = 0;
-  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) throw CLI::RuntimeError(1);
+  if (pid < 0 || ::waitpid(pid, &status, 0) < 0 || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+void run_python_script(const std::string& python, const std::string& script, const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s = {python, script};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const int code = run_program(argv_s);
   // A script that exits 2 refused its input (it named the file on stderr): bad input, as ours.
-  if (WEXITSTATUS(status) == 2) throw CLI::RuntimeError(2);
-  if (WEXITSTATUS(status) != 0) throw CLI::RuntimeError(1);
+  if (code == 2) throw CLI::RuntimeError(2);
+  if (code != 0) throw CLI::RuntimeError(1);
 }
 
 }  // namespace clump2d

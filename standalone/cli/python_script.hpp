@@ -13,8 +13,12 @@ namespace clump2d {
 // CLI::RuntimeError(1) with a message when the script is missing.
 std::string repository_script(const std::string& relative, const char* env_override);
 
-// fork/exec (no shell, so paths need no quoting); throws CLI::RuntimeError(1) unless the script
-// exits 0.
+// fork/exec of argv[0] (a path; no shell, so arguments need no quoting) and wait: its exit code,
+// 127 when it cannot be run, -1 when it did not exit normally.
+int run_program(const std::vector<std::string>& argv);
+
+// run_program(python, script, args...); throws CLI::RuntimeError(2) when the script exits 2 (it
+// refused its input) and CLI::RuntimeError(1) for any other code but 0.
 void run_python_script(const std::string& python, const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace clump2d

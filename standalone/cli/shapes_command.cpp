@@ -16,6 +16,7 @@
 #include "shapes/shape_library.hpp"
 #include "shapes/shape_metrics.hpp"
 #include "shapes/svg_picture.hpp"
+#include "svg_png.hpp"
 
 namespace clump2d {
 namespace {
@@ -30,6 +31,7 @@ struct ShapesArgs {
   DecompositionOptions decomposition;
   std::string table;
   std::string svg;
+  std::string png;  // the assembly picture as PNG (svg_png.hpp)
   int columns = 3;
   std::string scene;
   std::string assembly_out;
@@ -53,6 +55,7 @@ std::vector<std::filesystem::path> outline_list(const ShapesArgs& a) {
 void check_shapes_outputs(const ShapesArgs& a, const std::string& out_option = "") {
   if (!a.table.empty()) check_output_target(a.table, "", "--table");
   if (!a.svg.empty()) check_output_target(a.svg, "", "--svg");
+  if (!a.png.empty()) check_output_target(a.png, "", "--png");
   if (!a.assembly_out.empty())
     for (const std::filesystem::path& f : {std::filesystem::path(a.assembly_out), types_file_for(a.assembly_out)})
       check_output_target(f, "", "--out");
@@ -64,6 +67,14 @@ void check_shapes_outputs(const ShapesArgs& a, const std::string& out_option = "
   for (int i = 0; i < kLibraryTypes; ++i)
     for (const std::string& s : kSeries) check_output_target(dir / library_file(i, s), "", out_option);
   for (const char* f : {"metrics.csv", "README.md"}) check_output_target(dir / f, "", out_option);
+}
+
+// The assembly picture as SVG and/or PNG (one drawing, shapes/svg_picture.hpp).
+void write_assembly_pictures(const Assembly& as, const ShapesArgs& a) {
+  if (a.svg.empty() && a.png.empty()) return;
+  const std::string text = assembly_svg_text(as);
+  if (!a.svg.empty()) write_file_atomic(a.svg, text);
+  if (!a.png.empty()) write_png_from_svg(text, a.png, 200.0, "--png");
 }
 
 void metrics_columns(std::ostream& o, const ShapeMetrics& m) {
@@ -243,7 +254,8 @@ void register_shapes_command(CLI::App& app) {
   CLI::App* asmb = shapes->add_subcommand("assembly", "build the assembly of a scene's [assembly] table; save CSV and SVG");
   asmb->add_option("scene", args->scene, "scene file (TOML) with an [assembly] table")->required();
   asmb->add_option("--out", args->assembly_out, "grains CSV to write (types go to <stem>.types.csv)");
-  asmb->add_option("--svg", args->svg, "SVG picture of the assembly");
+  asmb->add_option("--svg", args->svg, "SVG picture of the assembly (scale bar, a legend per shape entry)");
+  asmb->add_option("--png", args->png, "the same picture as PNG (200 dpi; needs rsvg-convert)");
   asmb->callback([args] {
     guarded([&] {
       check_shapes_outputs(*args);
@@ -253,18 +265,20 @@ void register_shapes_command(CLI::App& app) {
       print_assembly(as);
       if (!args->assembly_out.empty()) write_assembly_csv(as, args->assembly_out);
       if (!as.save_to.empty()) write_assembly_csv(as, as.save_to);
-      if (!args->svg.empty()) write_assembly_svg(as, args->svg);
+      write_assembly_pictures(as, *args);
     });
   });
 
   CLI::App* pic = shapes->add_subcommand("picture", "SVG of a saved assembly (grains CSV + .types.csv)");
   pic->add_option("assembly", args->assembly_in, "saved grains CSV")->required();
-  pic->add_option("--svg", args->svg, "SVG to write")->required();
+  pic->add_option("--svg", args->svg, "SVG to write");
+  pic->add_option("--png", args->png, "PNG to write (the same picture, 200 dpi; needs rsvg-convert)");
   pic->callback([args] {
     guarded([&] {
+      if (args->svg.empty() && args->png.empty()) throw InputError("", "--svg", "give --svg FILE and/or --png FILE");
       check_shapes_outputs(*args);
       Assembly as = read_assembly_csv(args->assembly_in, "");
-      write_assembly_svg(as, args->svg);
+      write_assembly_pictures(as, *args);
     });
   });
 

@@ -50,13 +50,90 @@ void write_shapes_svg(const std::vector<ShapePanel>& panels, int columns, const 
   write_file_atomic(file, o.str());
 }
 
-void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, double width_px) {
+namespace {
+
+// A legend entry per shape: the [[assembly.shape]] entry of a mixture, else the library shape
+// (g01 ... g16); colours in order of first appearance for a mixture, by shape number otherwise.
+struct LegendEntry {
+  std::string name;
+  int colour = 0;
+  std::size_t grains = 0;
+};
+
+int shape_colour(const Assembly& a, const GrainType& t, std::map<std::string, int>& entry_colour) {
+  if (a.series == "mixture") return entry_colour.emplace(t.shape, static_cast<int>(entry_colour.size()) % 16).first->second;
+  return t.shape.size() > 1 ? (std::atoi(t.shape.c_str() + 1) + 15) % 16 : 0;
+}
+
+// The longest 1, 2 or 5 x 10^k m not above `at_most` (m), and its text in m, mm or um.
+double scale_bar_length(double at_most) {
+  const double decade = std::pow(10.0, std::floor(std::log10(at_most)));
+  for (double f : {5.0, 2.0, 1.0})
+    if (f * decade <= at_most) return f * decade;
+  return decade;
+}
+
+std::string length_text(double m) {
+  std::ostringstream o;
+  o.precision(3);
+  if (m >= 1.0) o << m << " m";
+  else if (m >= 1e-3) o << m * 1e3 << " mm";
+  else o << m * 1e6 << " \u00b5m";
+  return o.str();
+}
+
+// Scale bar under the cell (the longest 1/2/5 x 10^k m within a fifth of its width, at `top` px)
+// and, right of the cell, a swatch per shape entry with its grain count.
+void scale_bar_and_legend(std::ostringstream& o, const Assembly& a, const std::vector<LegendEntry>& legend, double s,
+                          double width_px, double top) {
+  const double margin = 10.0, row = 16.0;
+  const std::size_t kMaxLegend = 30;
+  const double bar = scale_bar_length(0.2 * a.cell_x), bar_y = top + 12.0;
+  o << "<g id=\"scale-bar\"><rect x=\"" << margin << "\" y=\"" << bar_y << "\" width=\"" << bar * s
+    << "\" height=\"5\" fill=\"black\"/><text x=\"" << margin + bar * s + 8 << "\" y=\"" << bar_y + 6 << "\">"
+    << length_text(bar) << "</text></g>\n";
+  const double lx = width_px + 4.0;
+  o << "<g id=\"legend\"><text x=\"" << lx << "\" y=\"" << margin + 12 << "\" font-weight=\"bold\">"
+    << (a.series == "mixture" ? "shape entries" : "shapes (" + a.series + ")") << "</text>\n";
+  for (std::size_t k = 0; k < std::min(legend.size(), kMaxLegend); ++k) {
+    const double y = margin + row * static_cast<double>(k + 1);
+    o << "<rect x=\"" << lx << "\" y=\"" << y + 2 << "\" width=\"12\" height=\"12\" fill=\"" << kPalette[legend[k].colour]
+      << "\" fill-opacity=\"0.75\"/><text x=\"" << lx + 18 << "\" y=\"" << y + 12 << "\">" << legend[k].name << " ("
+      << legend[k].grains << (legend[k].grains == 1 ? " grain" : " grains") << ")</text>\n";
+  }
+  if (legend.size() > kMaxLegend)
+    o << "<text x=\"" << lx << "\" y=\"" << margin + row * static_cast<double>(kMaxLegend + 1) + 12 << "\">... "
+      << legend.size() - kMaxLegend << " more</text>\n";
+  o << "</g>\n";
+}
+
+}  // namespace
+
+std::string assembly_svg_text(const Assembly& a, double width_px) {
   const double margin = 10.0;
   const double s = (width_px - 2 * margin) / std::max(a.cell_x, 1e-12);
-  const double h = a.cell_y * s + 2 * margin;
+  std::map<std::string, int> entry_colour;
+  std::vector<LegendEntry> legend;
+  for (const PlacedGrain& g : a.grains) {
+    const GrainType& t = a.types[g.type];
+    auto it = std::find_if(legend.begin(), legend.end(), [&](const LegendEntry& e) { return e.name == t.shape; });
+    if (it == legend.end()) {
+      legend.push_back({t.shape, shape_colour(a, t, entry_colour), 0});
+      it = legend.end() - 1;
+    }
+    ++it->grains;
+  }
+  if (a.series != "mixture")  // library shapes in their own order (g01, g02, ...)
+    std::sort(legend.begin(), legend.end(), [](const LegendEntry& x, const LegendEntry& y) { return x.name < y.name; });
+  const std::size_t kMaxLegend = 30;
+  const double row = 16.0, legend_w = 190.0, bar_band = 34.0;
+  const double cell_h = a.cell_y * s + 2 * margin;
+  const double legend_h = margin + row * static_cast<double>(std::min(legend.size(), kMaxLegend) + 2);
+  const double h = std::max(cell_h, legend_h) + bar_band;
   std::ostringstream o;
   o.precision(6);
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_px << "\" height=\"" << h << "\">\n"
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_px + legend_w << "\" height=\"" << h
+    << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
     << "<rect x=\"" << margin << "\" y=\"" << margin << "\" width=\"" << a.cell_x * s << "\" height=\"" << a.cell_y * s
     << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"" << (a.boundary == "periodic" ? " stroke-dasharray=\"4 3\"" : "")
@@ -66,16 +143,14 @@ void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, do
     o << "<circle cx=\"" << margin + 0.5 * a.cell_x * s << "\" cy=\"" << margin + 0.5 * a.cell_y * s << "\" r=\""
       << 0.5 * a.cell_x * s << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1\"/>\n";
   const double oy = margin + a.cell_y * s;
-  // A mixture's entries have names of their own: a colour per entry, in order of first appearance.
-  std::map<std::string, int> entry_colour;
-  if (a.series == "mixture")
-    for (const GrainType& t : a.types) entry_colour.emplace(t.shape, static_cast<int>(entry_colour.size()) % 16);
+  // A periodic cell's images stop at its edges (not over the legend or the scale bar).
+  if (a.boundary == "periodic")
+    o << "<clipPath id=\"cell\"><rect x=\"" << margin << "\" y=\"" << margin << "\" width=\"" << a.cell_x * s
+      << "\" height=\"" << a.cell_y * s << "\"/></clipPath>\n<g clip-path=\"url(#cell)\">\n";
   for (std::size_t i = 0; i < a.grains.size(); ++i) {
     const PlacedGrain& g = a.grains[i];
     const GrainType& t = a.types[g.type];
-    int colour = 0;
-    if (a.series == "mixture") colour = entry_colour[t.shape];
-    else if (t.shape.size() > 1) colour = (std::atoi(t.shape.c_str() + 1) + 15) % 16;
+    const int colour = shape_colour(a, t, entry_colour);
     // Periodic images: draw the grain again across each edge it straddles.
     for (int ix = -1; ix <= 1; ++ix)
       for (int iy = -1; iy <= 1; ++iy) {
@@ -93,8 +168,14 @@ void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, do
         o << "</g>\n";
       }
   }
+  if (a.boundary == "periodic") o << "</g>\n";
+  scale_bar_and_legend(o, a, legend, s, width_px, std::max(cell_h, legend_h));
   o << "</svg>\n";
-  write_file_atomic(file, o.str());
+  return o.str();
+}
+
+void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, double width_px) {
+  write_file_atomic(file, assembly_svg_text(a, width_px));
 }
 
 }  // namespace clump2d

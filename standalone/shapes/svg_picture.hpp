@@ -22,8 +22,10 @@ struct ShapePanel {
 // Panels in a grid of `columns`, each scaled to the same pixels per metre (true relative size).
 void write_shapes_svg(const std::vector<ShapePanel>& panels, int columns, const std::filesystem::path& file);
 
-// The whole assembly: cell outline, every grain's circles (filled, colour by type shape) and,
-// when known, its outline.
+// The whole assembly: cell outline, every grain's circles (filled, colour by type shape), a
+// scale bar, and a legend with a swatch per shape entry (mixture) or library shape and its grain
+// count. The text of the SVG, and the same written to `file` (atomically).
+std::string assembly_svg_text(const Assembly& a, double width_px = 900.0);
 void write_assembly_svg(const Assembly& a, const std::filesystem::path& file, double width_px = 900.0);
 
 }  // namespace clump2d

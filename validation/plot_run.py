@@ -220,8 +220,10 @@ def check_output_dir(out):
     except FileNotFoundError:
         return
     if not stat.S_ISDIR(mode):
-        kind = "a symbolic link" if stat.S_ISLNK(mode) else "not a directory"
-        refuse(out, "--out", f"output directory is {kind} (give --out a real directory)")
+        kind = next((name for test, name in ((stat.S_ISLNK, "a symbolic link"), (stat.S_ISFIFO, "a named pipe"),
+                                             (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                                             (stat.S_ISSOCK, "a socket")) if test(mode)), "a file")
+        refuse(out, "--out", f"output directory is {kind}, not a directory")
 
 
 def smoothed(values, n):

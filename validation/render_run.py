@@ -255,8 +255,8 @@ def extent(frame):
 
 def draw(frame, view, scale, out_png, verdict):
     """One frame into out_png; returns the pixel transform the picture was drawn with."""
-    (x0, x1, y0, y1), field, (lo, hi), f_max, force_width, width = (view["box"], view["field"], view["range"],
-                                                                   view["f_max"], view["force_width"], view["width"])
+    (x0, x1, y0, y1), field = view["box"], view["field"]
+    f_max, force_width, width = view["f_max"], view["force_width"], view["width"]
     aspect = (y1 - y0) / max(x1 - x0, 1e-300)
     bar = FIELDS[field][0] is not None and field not in CATEGORICAL
     ax_w = 0.84 if bar else 0.62 if field == "type" else 0.96  # room for the colour bar or the types' legend

@@ -53,29 +53,7 @@ def data_range(source, where, array, component=-1):
     return arr.GetComponentRange(component) if arr is not None else (0.0, 0.0)
 
 
-def open_run(run_dir, view=None, time=None):
-    """Builds the pipeline in `view` (default: the active render view) at `time` (s; default the
-    view's time; "last" for the series' last frame). Returns its parts by name."""
-    run_dir = os.path.abspath(run_dir)
-    files = run_files(run_dir)
-    view = view or pv.GetActiveViewOrCreate("RenderView")
-    src = {d: reader(files[d], "clump2d %s" % d) for d in DATASETS}
-    times = list(src["grains"].TimestepValues or [])
-    if time == "last":
-        time = times[-1] if times else 0.0
-    if time is not None:
-        scene = pv.GetAnimationScene()
-        scene.UpdateAnimationUsingDataTimeSteps()
-        scene.AnimationTime = time
-        view.ViewTime = time
-    t_now = view.ViewTime
-    for s in src.values():
-        s.UpdatePipeline(t_now)
-    parts = {"view": view, "sources": src, "files": files, "time": t_now, "times": times}
-    # The scale of the picture: the mean element radius (m) sets tube and arrow sizes.
-    r_lo, r_hi = data_range(src["elements"], "POINTS", "radius", 0)
-    r_mean = 0.5 * (r_lo + r_hi) if r_hi > 0 else 1e-3
-
+def show_discs(src, view, parts, r_mean, r_hi):
     # Elements: a disc per element, radius = the element's (a sphere of radius 0.5 at scale 1 seen
     # from +z, hence the factor 2 on the radius array), lit flat.
     discs = pv.Glyph(registrationName="grains (discs)", Input=src["elements"], GlyphType="Sphere")
@@ -96,6 +74,8 @@ def open_run(run_dir, view=None, time=None):
     d.Ambient, d.Diffuse = 1.0, 0.0
     parts["discs"] = discs
 
+
+def show_contacts(src, view, parts, r_mean, r_hi):
     # Contact network: lines (a's centre to b's, or to the wall's foot) as tubes, coloured by fn
     # (N/m, compression positive), radius from 1 to 6 x 0.06 mean element radii over the frame's
     # range of |fn|. Tube varies its radius by point scalars, hence |fn| to point data.
@@ -126,6 +106,8 @@ def open_run(run_dir, view=None, time=None):
     parts["tubes"] = tubes
     parts["fn_range"] = (fn_lo, fn_hi)
 
+
+def show_velocities(src, view, parts, r_mean, r_hi):
     # Velocities: an arrow per grain centroid, length ∝ |v|; the fastest grain's arrow is three
     # mean element radii long.
     arrows = pv.Glyph(registrationName="velocity (arrows)", Input=src["grains"], GlyphType="Arrow")
@@ -139,6 +121,8 @@ def open_run(run_dir, view=None, time=None):
     a.AmbientColor = a.DiffuseColor = [0.10, 0.35, 0.80]
     parts["arrows"] = arrows
 
+
+def show_boundary(src, view, parts, r_mean, r_hi):
     # Walls (lines across the assembly) and the periodic cell (its outline), black.
     b = pv.Show(src["boundary"], view)
     b.ColorArrayName = ["POINTS", ""]
@@ -146,12 +130,41 @@ def open_run(run_dir, view=None, time=None):
     b.LineWidth = 2.0
     parts["boundary"] = src["boundary"]
 
+
+def open_run(run_dir, view=None, time=None):
+    """Builds the pipeline in `view` (default: the active render view) at `time` (s; default the
+    view's time; "last" for the series' last frame). Returns its parts by name."""
+    run_dir = os.path.abspath(run_dir)
+    files = run_files(run_dir)
+    view = view or pv.GetActiveViewOrCreate("RenderView")
+    src = {d: reader(files[d], "clump2d %s" % d) for d in DATASETS}
+    times = list(src["grains"].TimestepValues or [])
+    if time == "last":
+        time = times[-1] if times else 0.0
+    if time is not None:
+        scene = pv.GetAnimationScene()
+        scene.UpdateAnimationUsingDataTimeSteps()
+        scene.AnimationTime = time
+        view.ViewTime = time
+    t_now = view.ViewTime
+    for s in src.values():
+        s.UpdatePipeline(t_now)
+    parts = {"view": view, "sources": src, "files": files, "time": t_now, "times": times}
+    # The scale of the picture: the mean element radius (m) sets tube and arrow sizes.
+    r_lo, r_hi = data_range(src["elements"], "POINTS", "radius", 0)
+    r_mean = 0.5 * (r_lo + r_hi) if r_hi > 0 else 1e-3
+
+    show_discs(src, view, parts, r_mean, r_hi)
+    show_contacts(src, view, parts, r_mean, r_hi)
+    show_velocities(src, view, parts, r_mean, r_hi)
+    show_boundary(src, view, parts, r_mean, r_hi)
+
     view.UseColorPaletteForBackground = 0
     view.Background = [1.0, 1.0, 1.0]
     view.InteractionMode = "2D"
     view.OrientationAxesVisibility = 0
     view.ResetCamera()
-    pv.SetActiveSource(tubes)
+    pv.SetActiveSource(parts["tubes"])
     pv.Render(view)
     return parts
 

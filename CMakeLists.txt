@@ -161,10 +161,10 @@ if(CLUMP2D_BUILD_TESTS)
       test_biaxial_circular_servo test_biaxial_equal_volume test_biaxial_run test_biaxial_servo test_biaxial_stress
       test_biaxial_shear_paths test_biaxial_stress_servo test_biaxial_tiling test_biaxial_validity)
   set(CLUMP2D_TEST_LABEL_shapes test_shapes_campaign_descriptors test_shapes_decompose_cost test_shapes_library
-      test_shapes_mixture test_shapes_svg_outline)
+      test_shapes_assembly_picture test_shapes_mixture test_shapes_svg_outline)
   set(CLUMP2D_TEST_LABEL_cli test_cli_bad_input test_cli_compare test_cli_compare_hostile test_cli_engine
       test_cli_from_first_row test_cli_hostile test_cli_hostile_outputs test_cli_hostile_state
-      test_cli_output_integrity test_cli_plot test_cli_restart test_cli_resume)
+      test_cli_hostile_render test_cli_output_integrity test_cli_plot test_cli_restart test_cli_resume)
   # Every GoogleTest case gets a TIMEOUT (seconds, each case on its own): the longest cases take
   # ~20 s on one core, so 300 s is a hung case, not a slow machine; the suites that start an
   # external engine or run to a blow-up get 900 s.

@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev
   python3.11 python3.11-dev python3-numpy python3-matplotlib python3-vtk9
   python3-opencv python3-skimage
+  paraview python3-paraview xvfb xauth ffmpeg librsvg2-bin
   python3-pip python3.11-venv python3-setuptools python3-wheel
   yade liggghts snakemake
   munge slurmctld slurmd slurm-client

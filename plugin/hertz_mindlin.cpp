@@ -10,23 +10,25 @@ HertzMindlinKernel::HertzMindlinKernel(const ParamValues& p)
     : e_star_(p.number("young") / (2.0 * (1.0 - p.number("poisson") * p.number("poisson")))),
       g_(p.number("young") / (2.0 * (1.0 + p.number("poisson")))),
       nu_(p.number("poisson")),
-      mu_(p.number("mu")),
-      wall_mu_(p.given("wall_mu") ? p.number("wall_mu") : p.number("mu")),
+      friction_(p, CoulombFriction::Cohesion::none),
       reference_overlap_(p.number("reference_overlap")),
       avoid_ratcheting_(p.boolean("avoid_granular_ratcheting")) {}
 
 std::vector<ParamSpec> HertzMindlinKernel::param_specs() {
-  return {
+  std::vector<ParamSpec> specs{
       positive("young", "Pa", std::nullopt, "Young's modulus E of the grains' material (YADE FrictMat.young)"),
       number("poisson", "-", 0.25, 0.0, 0.49, "Poisson's ratio nu (YADE FrictMat.poisson)"),
-      number("mu", "-", std::nullopt, 0.0, 100.0, "friction coefficient tan(frictionAngle)"),
-      optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
-      number("reference_overlap", "-", 0.01, 1e-6, 0.5,
-             "overlap / radius at which the tangent stiffness of the largest elements sets the critical timestep and "
-             "the servo's stiffness estimate (a run's max_overlap_ratio column shows the overlaps reached)"),
-      boolean("avoid_granular_ratcheting", true,
-              "relative velocity as Law2_ScGeom_MindlinPhys_Mindlin.preventGranularRatcheting (YADE's default True)"),
   };
+  for (ParamSpec& s : CoulombFriction::param_specs("friction coefficient tan(frictionAngle)", CoulombFriction::Cohesion::none))
+    specs.push_back(std::move(s));
+  specs.push_back(number("reference_overlap", "-", 0.01, 1e-6, 0.5,
+                         "overlap / radius at which the tangent stiffness of the largest elements sets the critical "
+                         "timestep and the servo's stiffness estimate (a run's max_overlap_ratio column shows the "
+                         "overlaps reached)"));
+  specs.push_back(boolean("avoid_granular_ratcheting", true,
+                          "relative velocity as Law2_ScGeom_MindlinPhys_Mindlin.preventGranularRatcheting (YADE's "
+                          "default True)"));
+  return specs;
 }
 
 void HertzMindlinKernel::setup(const Scene& scene) {
@@ -40,10 +42,7 @@ void HertzMindlinKernel::setup(const Scene& scene) {
 }
 
 HertzMindlinKernel::Step HertzMindlinKernel::prepare(const Scene& scene, double friction_override) const {
-  // A protocol stage may override friction (e.g. a frictionless compaction), as for the other laws.
-  const bool over = friction_override >= 0.0;
-  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_,
-          1.0 / scene.thickness};
+  return {scene.dt, friction_.in_force(friction_override), 1.0 / scene.thickness};
 }
 
 }  // namespace clump2d

@@ -20,8 +20,9 @@
 //               (preventGranularRatcheting: as yade_cundall_strack's avoid_granular_ratcheting)
 //   Coulomb     |S| <= mu Fn by rescaling the vector
 //   force       Fn n + S on b at the contact point (r - delta/2 from each centre), the opposite on a
-// Walls: the same law with a fixed normal and R = r / 2 (YADE takes both radii from the sphere
-// when the other body has none: refR1 <= 0); not cross-checked against YADE.
+// Walls: the same law with a fixed normal, R = r / 2 (YADE takes both radii from the sphere when
+// the other body has none: refR1 <= 0) and wall_mu (plugin/coulomb_friction.hpp: a stage's
+// friction override leaves it); not cross-checked against YADE.
 // Energy: elastic 2/5 kno delta^(5/2) / t + |S|^2 / (2 ks). The shear part is exact for a
 // constant overlap only (ks changes with delta, as in YADE's incremental shear); the slip work is
 // YADE's (force carried x slip).
@@ -35,6 +36,7 @@
 
 #include "core/params.hpp"
 #include "plugin/contact_law.hpp"
+#include "plugin/coulomb_friction.hpp"
 #include "plugin/yade_cundall_strack.hpp"
 
 namespace clump2d {
@@ -52,12 +54,13 @@ struct HertzMindlinKernel : YadeContactRules {
   double ks() const { return ks_ref_; }
 
   struct Step {
-    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
-    double inv_thickness;    // 1/m: sphere forces (N) to forces per unit thickness (N/m)
+    double dt;                 // s
+    FrictionInForce friction;  // this step's (a protocol stage may override the element pairs' mu)
+    double inv_thickness;      // 1/m: sphere forces (N) to forces per unit thickness (N/m)
   };
   Step prepare(const Scene& scene, double friction_override) const;
   double slip_limit(const Step& step, double fn, bool wall) const {
-    return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
+    return step.friction.limit(fn > 0.0 ? fn : 0.0, wall);
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;
@@ -77,9 +80,12 @@ struct HertzMindlinKernel : YadeContactRules {
     const double fn = kno * delta * sqrt_d;                      // kno delta^1.5
     return {fn * inv_t, kso * sqrt_d * inv_t, 0.4 * fn * delta * inv_t};
   }
-  CLUMP2D_HOT_INLINE ContactForce finish(const Hertz& hz, Vec2 shear, double mu, Vec2 n, Vec2 t, double* h) const;
+  CLUMP2D_HOT_INLINE ContactForce finish(const Hertz& hz, Vec2 shear, const FrictionInForce& friction, bool wall, Vec2 n, Vec2 t,
+                                         double* h) const;
 
-  double e_star_, g_, nu_, mu_, wall_mu_, reference_overlap_;
+  double e_star_, g_, nu_;
+  CoulombFriction friction_;
+  double reference_overlap_;
   bool avoid_ratcheting_;
   double kn_ref_ = 0.0, ks_ref_ = 0.0;
 };
@@ -96,7 +102,7 @@ CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::pair(V, const Step& step, co
   const Vec2 shear = g.shear - (hz.ks * step.dt) * g.vt;
   h[2] = f.n.x;
   h[3] = f.n.y;
-  return finish(hz, shear, step.mu, f.n, f.t, h);
+  return finish(hz, shear, step.friction, false, f.n, f.t, h);
 }
 
 template <class V>
@@ -106,14 +112,14 @@ CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::wall(V, const Step& step, co
   const Hertz hz = hertz(0.5 * scene.elements.radius[p.element], std::max(f.overlap, 0.0), step.inv_thickness);
   const Vec2 vt = f.v_rel - dot(f.v_rel, f.n) * f.n;
   shear = shear - (hz.ks * step.dt) * vt;
-  return finish(hz, shear, step.wall_mu, f.n, f.t, h);
+  return finish(hz, shear, step.friction, true, f.n, f.t, h);
 }
 
-CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::finish(const Hertz& hz, Vec2 shear, double mu, Vec2 n, Vec2 t,
-                                                           double* h) const {
+CLUMP2D_HOT_INLINE ContactForce HertzMindlinKernel::finish(const Hertz& hz, Vec2 shear, const FrictionInForce& friction, bool wall,
+                                                           Vec2 n, Vec2 t, double* h) const {
   ContactForce r;
   // At delta = 0 the shear stiffness is 0: no slip work can be booked as force x slip / ks.
-  r.dissipated = hz.ks > 0.0 ? detail::coulomb_rescale(shear, mu * hz.fn, hz.ks) : 0.0;
+  r.dissipated = hz.ks > 0.0 ? detail::coulomb_rescale(shear, friction.limit(hz.fn, wall), hz.ks) : 0.0;
   if (!(hz.ks > 0.0)) shear = {0.0, 0.0};
   h[0] = shear.x;
   h[1] = shear.y;

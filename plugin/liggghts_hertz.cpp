@@ -10,25 +10,26 @@ LiggghtsHertzKernel::LiggghtsHertzKernel(const ParamValues& p)
     : y_star_(1.0 / (2.0 * (1.0 - p.number("poisson") * p.number("poisson")) / p.number("young"))),
       g_star_(1.0 / (4.0 * (2.0 - p.number("poisson")) * (1.0 + p.number("poisson")) / p.number("young"))),
       beta_(std::log(p.number("restitution")) / std::sqrt(std::log(p.number("restitution")) * std::log(p.number("restitution")) + M_PI * M_PI)),
-      mu_(p.number("mu")),
-      wall_mu_(p.given("wall_mu") ? p.number("wall_mu") : p.number("mu")),
+      friction_(p, CoulombFriction::Cohesion::none),
       reference_overlap_(p.number("reference_overlap")),
       affine_velocity_(p.boolean("affine_velocity")) {}
 
 std::vector<ParamSpec> LiggghtsHertzKernel::param_specs() {
-  return {
+  std::vector<ParamSpec> specs{
       positive("young", "Pa", std::nullopt, "Young's modulus Y (LIGGGHTS youngsModulus x thickness)"),
       number("poisson", "-", 0.25, 0.0, 0.49, "Poisson's ratio (LIGGGHTS poissonsRatio)"),
       number("restitution", "-", 1.0, 1e-6, 1.0, "coefficient of restitution e (LIGGGHTS coefficientRestitution; 1: no damping)"),
-      number("mu", "-", std::nullopt, 0.0, 100.0, "friction coefficient (LIGGGHTS coefficientFriction)"),
-      optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
-      number("reference_overlap", "-", 0.01, 1e-6, 0.5,
-             "overlap / radius at which the tangent stiffness of the largest elements sets the critical timestep and "
-             "the servo's stiffness estimate"),
-      boolean("affine_velocity", false,
-              "add the periodic cell's affine field L*branch to the contact velocity (LIGGGHTS' fix deform remap x "
-              "does not)"),
   };
+  for (ParamSpec& s :
+       CoulombFriction::param_specs("friction coefficient (LIGGGHTS coefficientFriction)", CoulombFriction::Cohesion::none))
+    specs.push_back(std::move(s));
+  specs.push_back(number("reference_overlap", "-", 0.01, 1e-6, 0.5,
+                         "overlap / radius at which the tangent stiffness of the largest elements sets the critical "
+                         "timestep and the servo's stiffness estimate"));
+  specs.push_back(boolean("affine_velocity", false,
+                          "add the periodic cell's affine field L*branch to the contact velocity (LIGGGHTS' fix deform "
+                          "remap x does not)"));
+  return specs;
 }
 
 void LiggghtsHertzKernel::setup(const Scene& scene) {
@@ -41,9 +42,7 @@ void LiggghtsHertzKernel::setup(const Scene& scene) {
 }
 
 LiggghtsHertzKernel::Step LiggghtsHertzKernel::prepare(const Scene& scene, double friction_override) const {
-  const bool over = friction_override >= 0.0;
-  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_,
-          scene.cell.periodic && !affine_velocity_, y_star_ / scene.thickness, g_star_ / scene.thickness};
+  return {scene.dt, friction_.in_force(friction_override), scene.cell.periodic && !affine_velocity_, y_star_ / scene.thickness, g_star_ / scene.thickness};
 }
 
 }  // namespace clump2d

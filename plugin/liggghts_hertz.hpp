@@ -30,6 +30,7 @@
 
 #include "core/params.hpp"
 #include "plugin/contact_law.hpp"
+#include "plugin/coulomb_friction.hpp"
 #include "plugin/liggghts_hooke_stiffness.hpp"
 
 namespace clump2d {
@@ -45,39 +46,42 @@ struct LiggghtsHertzKernel : LiggghtsContactRules {
   double ks() const { return kt_ref_; }
 
   struct Step {
-    double dt, mu, wall_mu;
+    double dt;                 // s
+    FrictionInForce friction;  // this step's (a protocol stage may override the element pairs' mu; walls keep wall_mu)
     bool remove_affine;
     double y_star, g_star;  // Pa / m: the moduli per unit thickness (Y* / t, G* / t)
   };
   Step prepare(const Scene& scene, double friction_override) const;
-  double slip_limit(const Step& step, double fn, bool wall) const { return (wall ? step.wall_mu : step.mu) * std::fabs(fn); }
+  double slip_limit(const Step& step, double fn, bool wall) const { return step.friction.limit(std::fabs(fn), wall); }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const {
     Vec2 v_rel = f.v_rel;
     if (step.remove_affine) v_rel = v_rel - scene.cell.velocity_gradient * f.branch;
     const double ma = scene.grains.mass[f.grain_a], mb = scene.grains.mass[f.grain_b];
     const double ra = scene.elements.radius[key.a], rb = scene.elements.radius[key.b];
-    return contact(step, f.n, f.overlap, v_rel, ra * rb / (ra + rb), ma * mb / (ma + mb), step.mu, h);
+    return contact(step, f.n, f.overlap, v_rel, ra * rb / (ra + rb), ma * mb / (ma + mb), false, h);
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair& p, double* h) const {
-    return contact(step, f.n, f.overlap, f.v_rel, scene.elements.radius[p.element], scene.grains.mass[f.grain],
-                   step.wall_mu, h);
+    return contact(step, f.n, f.overlap, f.v_rel, scene.elements.radius[p.element], scene.grains.mass[f.grain], true, h);
   }
 
  private:
   CLUMP2D_HOT_INLINE ContactForce contact(const Step& step, Vec2 n, double overlap, Vec2 v_rel, double reff, double m_eff,
-                                          double mu, double* h) const {
+                                          bool wall, double* h) const {
     const double sqrtval = std::sqrt(reff * overlap);
     const double sn = 2.0 * step.y_star * sqrtval;
     const double kn = 4.0 / 3.0 * step.y_star * sqrtval;
     const double kt = 8.0 * step.g_star * sqrtval;
     constexpr double kSqrtFiveOverSix = 0.91287092917527685576161630466800355658790782499663875;
     const double gamma_n = -2.0 * kSqrtFiveOverSix * beta_ * std::sqrt(sn * m_eff);
-    return detail::liggghts_contact(n, overlap, v_rel, kn, kt, gamma_n, true, mu, step.dt, 0.4 * kn * overlap * overlap, h);
+    return detail::liggghts_contact(n, overlap, v_rel, kn, kt, gamma_n, true, step.friction, wall, step.dt,
+                                    0.4 * kn * overlap * overlap, h);
   }
 
-  double y_star_, g_star_, beta_, mu_, wall_mu_, reference_overlap_;
+  double y_star_, g_star_, beta_;
+  CoulombFriction friction_;
+  double reference_overlap_;
   bool affine_velocity_;
   double kn_ref_ = 0.0, kt_ref_ = 0.0;
 };

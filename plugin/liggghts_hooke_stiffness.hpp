@@ -20,7 +20,9 @@
 //               then Ft *= mu |Fn| / (kt |s|) and s = -Ft / kt. No tangential damping.
 //   force       Fn n + Ft on b at the contact point (r - delta/2 from each centre), the opposite on
 //               a; history is zeroed as soon as the elements separate (surfacesClose).
-// Walls: the same law with n = the wall normal, m_eff = the grain mass and wall_mu.
+// Walls: the same law with n = the wall normal, m_eff = the grain mass and wall_mu, which a stage's
+// friction override leaves (plugin/coulomb_friction.hpp; the LIGGGHTS driver's grain-wall
+// coefficientFriction).
 // Energy: elastic (kn delta^2 + kt |s|^2)/2; slip dissipates mu|Fn| (kt |s_trial| - mu|Fn|) / kt;
 // the normal dashpot's work (including the limitForce clip) is counted as dashpot dissipation.
 #pragma once
@@ -31,6 +33,7 @@
 
 #include "core/params.hpp"
 #include "plugin/contact_law.hpp"
+#include "plugin/coulomb_friction.hpp"
 
 namespace clump2d {
 
@@ -72,33 +75,36 @@ struct LiggghtsHookeStiffnessKernel : LiggghtsContactRules {
   double ks() const { return kt_; }
 
   struct Step {
-    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
-    bool remove_affine;      // periodic cell, affine_velocity = false: LIGGGHTS' remap x velocities
+    double dt;                 // s
+    FrictionInForce friction;  // this step's (a protocol stage may override the element pairs' mu)
+    bool remove_affine;        // periodic cell, affine_velocity = false: LIGGGHTS' remap x velocities
   };
   Step prepare(const Scene& scene, double friction_override) const;
   // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {
-    return (wall ? step.wall_mu : step.mu) * std::fabs(fn);
+    return step.friction.limit(std::fabs(fn), wall);
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey&, double* h) const {
     Vec2 v_rel = f.v_rel;
     if (step.remove_affine) v_rel = v_rel - scene.cell.velocity_gradient * f.branch;
     const double ma = scene.grains.mass[f.grain_a], mb = scene.grains.mass[f.grain_b];
-    return contact(f.n, f.overlap, v_rel, ma * mb / (ma + mb), step.mu, step.dt, h);
+    return contact(f.n, f.overlap, v_rel, ma * mb / (ma + mb), step, false, h);
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair&, double* h) const {
-    return contact(f.n, f.overlap, f.v_rel, scene.grains.mass[f.grain], step.wall_mu, step.dt, h);
+    return contact(f.n, f.overlap, f.v_rel, scene.grains.mass[f.grain], step, true, h);
   }
 
  private:
   // One contact in LIGGGHTS' order (normal model, then tangential history model); h: the spring
   // displacement (m), updated in place. m_eff in kg/m.
-  CLUMP2D_HOT_INLINE ContactForce contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu, double dt, double* h) const;
+  CLUMP2D_HOT_INLINE ContactForce contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, const Step& step, bool wall,
+                                          double* h) const;
 
-  double kn_, kt_, gamma_n_, mu_, wall_mu_;
+  double kn_, kt_, gamma_n_;
+  CoulombFriction friction_;
   bool limit_force_, affine_velocity_;
 };
 
@@ -107,11 +113,13 @@ using LiggghtsHookeStiffness = ContactLaw<LiggghtsHookeStiffnessKernel>;
 namespace detail {
 // One LIGGGHTS contact in its order: the normal model's force Fn = kn overlap - gamma vn (limitForce:
 // never attractive), then the tangential history model (s += vt dt, projected onto the tangent
-// plane; Ft = -kt s, truncated at mu |Fn|). kn, kt: this contact's stiffness (N/m per m), gamma its
-// normal dashpot (N s/m per m), normal_elastic the normal spring's energy (J/m); h: the spring
-// displacement (m), updated in place. Shared by the hooke/stiffness and hertz normal models.
+// plane; Ft = -kt s, truncated at mu |Fn|, mu the pair's or, `wall`, the wall's). kn, kt: this
+// contact's stiffness (N/m per m), gamma its normal dashpot (N s/m per m), normal_elastic the normal
+// spring's energy (J/m); h: the spring displacement (m), updated in place. Shared by the
+// hooke/stiffness and hertz normal models.
 CLUMP2D_HOT_INLINE ContactForce liggghts_contact(Vec2 n, double overlap, Vec2 v_rel, double kn, double kt, double gamma,
-                                                 bool limit_force, double mu, double dt, double normal_elastic, double* h) {
+                                                 bool limit_force, const FrictionInForce& friction, bool wall, double dt,
+                                                 double normal_elastic, double* h) {
   ContactForce r;
   const double vn = dot(v_rel, n);
   const Vec2 vt = v_rel - vn * n;
@@ -125,7 +133,7 @@ CLUMP2D_HOT_INLINE ContactForce liggghts_contact(Vec2 n, double overlap, Vec2 v_
   const double shrmag = norm(shear);
   Vec2 ft = -kt * shear;
   const double ft_shear = kt * shrmag;
-  const double ft_friction = mu * std::fabs(fn);
+  const double ft_friction = friction.limit(std::fabs(fn), wall);
   if (ft_shear > ft_friction) {
     if (shrmag != 0.0) {
       ft = (ft_friction / ft_shear) * ft;
@@ -151,9 +159,9 @@ CLUMP2D_HOT_INLINE ContactForce liggghts_contact(Vec2 n, double overlap, Vec2 v_
 }
 }  // namespace detail
 
-CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff, double mu,
-                                                   double dt, double* h) const {
-  return detail::liggghts_contact(n, overlap, v_rel, kn_, kt_, gamma_n_ * m_eff, limit_force_, mu, dt,
+CLUMP2D_HOT_INLINE ContactForce LiggghtsHookeStiffnessKernel::contact(Vec2 n, double overlap, Vec2 v_rel, double m_eff,
+                                                                       const Step& step, bool wall, double* h) const {
+  return detail::liggghts_contact(n, overlap, v_rel, kn_, kt_, gamma_n_ * m_eff, limit_force_, step.friction, wall, step.dt,
                                   0.5 * kn_ * overlap * overlap, h);
 }
 

@@ -19,6 +19,8 @@
 //   cohesion    (only when the key is given) a contact once formed carries tension up to
 //               `cohesion` N/m and then breaks; a broken contact re-forms only on overlap.
 //   walls       the same law with wall_mu (default mu); walls have infinite mass.
+//   friction    mu, wall_mu and cohesion are plugin/coulomb_friction.hpp's: a protocol stage's
+//               friction replaces mu for element pairs, never wall_mu.
 #pragma once
 
 #include <cmath>
@@ -27,6 +29,7 @@
 
 #include "core/params.hpp"
 #include "plugin/contact_law.hpp"
+#include "plugin/coulomb_friction.hpp"
 
 namespace clump2d {
 
@@ -42,19 +45,20 @@ struct LinearSpringKernel {
   double ks() const { return ks_; }
 
   struct Step {
-    double dt, mu;  // s; the friction in force this step (a protocol stage may override it)
+    double dt;                 // s
+    FrictionInForce friction;  // this step's (a protocol stage may override the element pairs' mu)
   };
   Step prepare(const Scene& scene, double friction_override) const;
   // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {
-    // As contact(): cohesion is 0 unless given; the walls keep wall_mu whatever a stage overrides.
-    return (wall ? wall_mu_ : step.mu) * (fn > 0.0 ? fn : 0.0) + cohesion_;
+    // As contact(): cohesion is 0 unless given.
+    return step.friction.limit(fn > 0.0 ? fn : 0.0, wall);
   }
   // The pass in two variants: with and without cohesion (a bond outlives the overlap).
   template <class F>
   void dispatch(F&& f) const {
-    if (cohesive_) f(std::true_type{});
+    if (friction_.cohesive()) f(std::true_type{});
     else f(std::false_type{});
   }
   template <class V>
@@ -81,12 +85,13 @@ struct LinearSpringKernel {
 
  private:
   // The spring's contact: normal kn delta, the scalar shear spring incremented and capped; a bond
-  // that breaks releases both springs' energy. mu: the pair's or the wall's friction.
+  // that breaks releases both springs' energy. wall: the wall's friction (else the pair's).
   template <class V>
-  CLUMP2D_HOT_INLINE ContactForce contact(V cohesive, double dt, double overlap, Vec2 n, Vec2 t, Vec2 v_rel, double mu, double* h) const;
+  CLUMP2D_HOT_INLINE ContactForce contact(V cohesive, const Step& step, double overlap, Vec2 n, Vec2 t, Vec2 v_rel, bool wall,
+                                          double* h) const;
 
-  double kn_, ks_, mu_, wall_mu_, cohesion_;
-  bool cohesive_;
+  double kn_, ks_;
+  CoulombFriction friction_;
 };
 
 using LinearSpring = ContactLaw<LinearSpringKernel>;
@@ -107,20 +112,20 @@ inline double coulomb_cap(double& fs, double previous, double limit, double ks) 
 }  // namespace detail
 
 template <class V>
-CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::contact(V, double dt, double overlap, Vec2 n, Vec2 t, Vec2 v_rel, double mu,
-                                         double* h) const {
+CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::contact(V, const Step& step, double overlap, Vec2 n, Vec2 t, Vec2 v_rel,
+                                                            bool wall, double* h) const {
   ContactForce r;
   double& shear = h[0];
   const double fn = kn_ * overlap;
-  if (V::value && fn < -cohesion_) {  // the bond breaks: no force from now until it re-forms
+  if (V::value && fn < -step.friction.cohesion) {  // the bond breaks: no force from now until it re-forms
     // The springs' energy at this separation (>= c^2 / 2 kn) is released without work: dissipated.
     r.dissipated = 0.5 * fn * fn / kn_ + 0.5 * shear * shear / ks_;
     r.broken = true;
     shear = 0.0;
     return r;
   }
-  double fs = shear - ks_ * dot(v_rel, t) * dt;
-  const double limit = mu * std::max(fn, 0.0) + cohesion_;
+  double fs = shear - ks_ * dot(v_rel, t) * step.dt;
+  const double limit = step.friction.limit(std::max(fn, 0.0), wall);
   r.dissipated = detail::coulomb_cap(fs, shear, limit, ks_);
   shear = fs;
   r.normal_force = fn;
@@ -134,7 +139,7 @@ CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::contact(V, double dt, double
 template <class V>
 CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::pair(V cohesive, const Step& step, const Scene&, const PairFrame& f, const PairKey&,
                                       double* h) const {
-  return contact(cohesive, step.dt, f.overlap, f.n, f.t, f.v_rel, step.mu, h);
+  return contact(cohesive, step, f.overlap, f.n, f.t, f.v_rel, false, h);
 }
 
 template <class V>
@@ -142,7 +147,7 @@ CLUMP2D_HOT_INLINE ContactForce LinearSpringKernel::wall(V cohesive, const Step&
                                       double* h) const {
   // The wall is body "a": the element's material point moves by v_rel relative to it, and the
   // tangential force on the element opposes that motion.
-  return contact(cohesive, step.dt, f.overlap, f.n, f.t, f.v_rel, wall_mu_, h);
+  return contact(cohesive, step, f.overlap, f.n, f.t, f.v_rel, true, h);
 }
 
 }  // namespace clump2d

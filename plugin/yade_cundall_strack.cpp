@@ -7,26 +7,24 @@ namespace clump2d {
 YadeCundallStrackKernel::YadeCundallStrackKernel(const ParamValues& p)
     : kn_(p.number("kn")),
       ks_(p.number("ks")),
-      mu_(p.number("mu")),
-      wall_mu_(p.given("wall_mu") ? p.number("wall_mu") : p.number("mu")),
+      friction_(p, CoulombFriction::Cohesion::none),
       avoid_ratcheting_(p.boolean("avoid_granular_ratcheting")) {}
 
 std::vector<ParamSpec> YadeCundallStrackKernel::param_specs() {
-  return {
+  std::vector<ParamSpec> specs{
       positive("kn", "N/m^2 (N/m per m of thickness)", std::nullopt, "normal contact stiffness (YADE: kn * thickness)"),
       positive("ks", "N/m^2 (N/m per m of thickness)", std::nullopt,
                "tangential contact stiffness (YADE: ks * thickness)"),
-      number("mu", "-", std::nullopt, 0.0, 100.0, "friction coefficient tan(frictionAngle)"),
-      optional_number("wall_mu", "-", 0.0, 100.0, "element-wall friction coefficient (absent = mu)"),
-      boolean("avoid_granular_ratcheting", true,
-              "relative velocity as Ig2_Sphere_Sphere_ScGeom.avoidGranularRatcheting (YADE's default True)"),
   };
+  for (ParamSpec& s : CoulombFriction::param_specs("friction coefficient tan(frictionAngle)", CoulombFriction::Cohesion::none))
+    specs.push_back(std::move(s));
+  specs.push_back(boolean("avoid_granular_ratcheting", true,
+                          "relative velocity as Ig2_Sphere_Sphere_ScGeom.avoidGranularRatcheting (YADE's default True)"));
+  return specs;
 }
 
 YadeCundallStrackKernel::Step YadeCundallStrackKernel::prepare(const Scene& scene, double friction_override) const {
-  // A protocol stage may override friction (e.g. low-friction compaction), as for linear_spring.
-  const bool over = friction_override >= 0.0;
-  return {scene.dt, over ? friction_override : mu_, over ? friction_override : wall_mu_};
+  return {scene.dt, friction_.in_force(friction_override)};
 }
 
 }  // namespace clump2d

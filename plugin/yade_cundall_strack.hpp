@@ -22,8 +22,9 @@
 //               (r - delta/2) n x F about the element centre, summed onto the clump centroid).
 //   timing      the law sees positions at t and velocities at t - dt/2, as YADE's InteractionLoop
 //               before NewtonIntegrator.
-// Walls: the same law with a fixed normal (no rotation term) and contact-point velocities; not
-// cross-checked against YADE (the YADE mapping uses no walls).
+// Walls: the same law with a fixed normal (no rotation term), contact-point velocities and wall_mu
+// (plugin/coulomb_friction.hpp: a stage's friction override leaves it); not cross-checked against
+// YADE (the YADE mapping uses no walls).
 #pragma once
 
 #include <cmath>
@@ -32,6 +33,7 @@
 
 #include "core/params.hpp"
 #include "plugin/contact_law.hpp"
+#include "plugin/coulomb_friction.hpp"
 
 namespace clump2d {
 
@@ -73,13 +75,14 @@ struct YadeCundallStrackKernel : YadeContactRules {
   double ks() const { return ks_; }
 
   struct Step {
-    double dt, mu, wall_mu;  // s; friction in force this step (a protocol stage may override both)
+    double dt;                 // s
+    FrictionInForce friction;  // this step's (a protocol stage may override the element pairs' mu)
   };
   Step prepare(const Scene& scene, double friction_override) const;
   // |Fs| at which an element pair (a wall contact) with normal force fn (N/m) slides
   // (ContactLaw::slip_limit).
   double slip_limit(const Step& step, double fn, bool wall) const {
-    return (wall ? step.wall_mu : step.mu) * (fn > 0.0 ? fn : 0.0);
+    return step.friction.limit(fn > 0.0 ? fn : 0.0, wall);
   }
   template <class V>
   CLUMP2D_HOT_INLINE ContactForce pair(V, const Step& step, const Scene& scene, const PairFrame& f, const PairKey& key, double* h) const;
@@ -87,7 +90,8 @@ struct YadeCundallStrackKernel : YadeContactRules {
   CLUMP2D_HOT_INLINE ContactForce wall(V, const Step& step, const Scene& scene, const WallFrame& f, const WallPair& p, double* h) const;
 
  private:
-  double kn_, ks_, mu_, wall_mu_;
+  double kn_, ks_;
+  CoulombFriction friction_;
   bool avoid_ratcheting_;
 };
 
@@ -155,7 +159,7 @@ CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::pair(V, const Step& ste
   Vec2 shear = g.shear - (ks_ * step.dt) * g.vt;
   const double fn = kn_ * std::max(f.overlap, 0.0);
   ContactForce r;
-  r.dissipated = detail::coulomb_rescale(shear, step.mu * fn, ks_);
+  r.dissipated = detail::coulomb_rescale(shear, step.friction.limit(fn, false), ks_);
   h[0] = shear.x;
   h[1] = shear.y;
   h[2] = f.n.x;
@@ -176,7 +180,7 @@ CLUMP2D_HOT_INLINE ContactForce YadeCundallStrackKernel::wall(V, const Step& ste
   shear = shear - (ks_ * step.dt) * vt;
   const double fn = kn_ * std::max(f.overlap, 0.0);
   ContactForce r;
-  r.dissipated = detail::coulomb_rescale(shear, step.wall_mu * fn, ks_);
+  r.dissipated = detail::coulomb_rescale(shear, step.friction.limit(fn, true), ks_);
   h[0] = shear.x;
   h[1] = shear.y;
   r.normal_force = fn;

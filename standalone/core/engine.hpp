@@ -109,10 +109,10 @@ class Engine {
   // start of shear; a circular specimen: the driven ellipse at setup): that domain's width and
   // height, m. strain_reference(scene) falls back on Scene::initial_domain.
   virtual bool strain_reference(Vec2& /*size*/) const { return false; }
-  // A contact law: use Coulomb coefficient `mu` for element pairs and element-wall contacts from
-  // the next pass on, in place of its own mu and wall_mu (a protocol stage that compacts with low
-  // friction sets it each step); mu < 0 gives the law its own coefficients back. Returns whether
-  // this engine has a friction to override.
+  // A contact law: use Coulomb coefficient `mu` for element pairs from the next pass on, in place
+  // of its own mu (a protocol stage that compacts with low friction sets it each step); element-wall
+  // contacts keep the law's wall_mu (plugin/coulomb_friction.hpp says why). mu < 0 gives the law
+  // its own mu back. Returns whether this engine has a friction to override.
   virtual bool override_friction(double /*mu*/) { return false; }
 
   // The contact_dashpot a contact law listed directly before it may fuse into its own pass

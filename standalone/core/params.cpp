@@ -288,7 +288,7 @@ std::string format_param_table(const std::vector<ParamSpec>& specs) {
     if (s.default_number && s.kind == ParamKind::Boolean) o << "  default " << (*s.default_number ? "true" : "false");
     else if (s.default_number) o << "  default " << *s.default_number;
     else if (s.default_string) o << "  default " << *s.default_string;
-    else if (s.optional_no_default) o << "  optional (absent = off)";
+    else if (s.optional_no_default) o << "  optional (absent = " << (s.absent_means.empty() ? "off" : s.absent_means) << ")";
     else o << "  REQUIRED";
     if (s.kind == ParamKind::Number || s.kind == ParamKind::Integer) o << "  bounds " << bounds_text(s);
     if (!s.choices.empty()) {

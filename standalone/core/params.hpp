@@ -33,6 +33,7 @@ struct ParamSpec {
   std::string doc;
   std::vector<std::string> choices;  // String: allowed values (empty = any)
   bool optional_no_default = false;  // may be absent, with no default (e.g. cohesion: absent = off)
+  std::string absent_means;          // help text of an absent optional key ("mu": wall_mu); empty = "off"
 };
 
 // Helpers that keep the tables short and readable.

@@ -45,6 +45,7 @@
 #include "core/state_io.hpp"
 #include "plugin/contact_dashpot.hpp"
 #include "plugin/pair_loop.hpp"
+#include "plugin/rolling_resistance.hpp"
 
 namespace clump2d {
 
@@ -57,11 +58,12 @@ struct ContactForce {
   double elastic = 0.0;       // stored in the springs now, J/m
   double dissipated = 0.0;    // slip (or a broken bond) this step, J/m
   double damped = 0.0;        // the kernel's own damping this step, J/m
+  double couple = 0.0;        // a couple on b (on the element against a wall), N m/m; a receives -couple
   bool broken = false;        // a bond broke: the contact ends (the kernel zeroed its history)
 };
 
 template <class Kernel>
-class ContactLaw final : public Engine {
+class ContactLaw final : public Engine, public RollingHost {
  public:
   explicit ContactLaw(ParamValues p) : Engine(std::move(p)), kernel_(params_) {}
   static std::vector<ParamSpec> param_specs() { return Kernel::param_specs(); }
@@ -101,39 +103,76 @@ class ContactLaw final : public Engine {
           if (next && next->fusable()) fused_ = next;
         }
     if (fused_) fused_->set_fused(true);
+    rolling_ = nullptr;  // a rolling_resistance listed after this law attaches itself at its setup
   }
 
   void step(Scene& scene) override {
     kernel_.dispatch([&](auto variant) {
       const bool sums = scene.axis_sums_requested;
       if (fused_) {
-        if (sums) run<true, true>(scene, variant);
-        else run<true, false>(scene, variant);
+        if (sums) run_rolling<true, true>(scene, variant);
+        else run_rolling<true, false>(scene, variant);
       } else {
-        if (sums) run<false, true>(scene, variant);
-        else run<false, false>(scene, variant);
+        if (sums) run_rolling<false, true>(scene, variant);
+        else run_rolling<false, false>(scene, variant);
       }
     });
   }
 
+  // rolling_resistance listed after this law (its setup attaches it): its moments run in this
+  // law's pass, as the contacts' couples.
+  void attach_rolling(const RollingResistance* rolling) override { rolling_ = rolling; }
+
  private:
   template <bool Damped, bool AxisSums, class V>
+  void run_rolling(Scene& scene, V variant) {
+    if (rolling_) run<Damped, AxisSums, true>(scene, variant);
+    else run<Damped, AxisSums, false>(scene, variant);
+  }
+
+  // One step of the law: the element-pair pass, then the wall contacts, then the couples
+  // (Rolling: the rolling moments, added after every force as rolling_resistance's own pass did).
+  template <bool Damped, bool AxisSums, bool Rolling, class V>
   void run(Scene& scene, V variant) {
-    const auto& radius = scene.elements.radius;
     const typename Kernel::Step step = kernel_.prepare(scene, friction_override_);
+    RollingMoment rolling;
+    if constexpr (Rolling) rolling = rolling_->moment(scene);
+    couples_.clear();
+    PairTotals totals;
+    totals.max_overlap = scene.max_overlap_ratio;
+    totals.couples = &couples_;
+    pair_pass<Damped, AxisSums, Rolling>(scene, variant, step, rolling, totals);
+    if constexpr (AxisSums) {
+      scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+      if constexpr (Damped) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
+    }
+    wall_pass<Rolling>(scene, variant, step, rolling, totals);
+    scene.energy.friction_dissipation += totals.dissipated;
+    scene.energy.dashpot_dissipation += totals.damped;
+    scene.elastic_energy += totals.elastic;
+    scene.max_overlap_ratio = totals.max_overlap;
+    if constexpr (Rolling) {
+      add_couples(scene, couples_);
+      scene.elastic_energy += totals.couple_elastic;
+      scene.energy.friction_dissipation += totals.couple_dissipated;
+    }
+  }
+
+  template <bool Damped, bool AxisSums, bool Rolling, class V>
+  void pair_pass(Scene& scene, V variant, const typename Kernel::Step& step, const RollingMoment& rolling, PairTotals& totals) {
+    const auto& radius = scene.elements.radius;
+    const auto& omega = scene.grains.omega;
     // A copy on the stack: the kernel's constants stay in registers across the pass (through
     // `this` the compiler must reload them after every store to a pair record, which may alias).
     const Kernel k = kernel_;
     const double kn = k.kn(), ks = k.ks();
     const std::size_t offset = history_offset_;
-    PairTotals totals;
-    totals.max_overlap = scene.max_overlap_ratio;
     DashpotCoefficients dashpot;
     if constexpr (Damped) dashpot = fused_->coefficients(scene);
 
     // One pair: reads grains and elements, writes only its own record and history (run_pair_pass
     // may call it from several threads).
-    run_pair_pass<AxisSums>(scene, scratch_, totals, [&](const PairKey& key) CLUMP2D_PAIR_KERNEL {
+    run_pair_pass<AxisSums, Rolling>(scene, scratch_, totals, [&](const PairKey& key) CLUMP2D_PAIR_KERNEL {
       // Active: overlapping (touching the contact radius with kTouchAtContact), or touching at the
       // last step (a contact to end, or a cohesive bond).
       return overlapping_or_touching<Kernel::kTouchAtContact>(scene, key);
@@ -155,12 +194,20 @@ class ContactLaw final : public Engine {
         return;
       }
       const PairFrame f = pair_frame(scene, key, sep, image, std::sqrt(d2));
-      const ContactForce r = k.pair(variant, step, scene, f, key, h);
+      ContactForce r = k.pair(variant, step, scene, f, key, h);
       if (r.broken) {
         c.dissipated = r.dissipated;
         key.touching = p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         return;
+      }
+      if constexpr (Rolling) {
+        const double ra = radius[key.a], rb = radius[key.b];
+        const RollingMoment::Result m = rolling.contact(history, key.touching != 0, omega[f.grain_b] - omega[f.grain_a],
+                                                        ra * rb / (ra + rb), r.normal_force);
+        r.couple += m.couple;
+        c.couple_elastic = m.elastic;
+        c.couple_dissipated = m.dissipated;
       }
       key.touching = p.touching = 1;
       p.normal_force = r.normal_force;
@@ -168,6 +215,7 @@ class ContactLaw final : public Engine {
       c.elastic = r.elastic;
       c.dissipated = r.dissipated;
       c.damped = r.damped;
+      c.couple = r.couple;
       max_overlap = std::max(max_overlap, f.overlap / std::min(radius[key.a], radius[key.b]));
       if constexpr (AxisSums) c.stiffness = pair_axis_stiffness(f, kn, ks);
       Vec2 force = r.force;
@@ -177,45 +225,50 @@ class ContactLaw final : public Engine {
       }
       set_pair_force(c, f, force);
     });
-    double dissipated = totals.dissipated, elastic = totals.elastic, damped = totals.damped, max_overlap = totals.max_overlap;
-    if constexpr (AxisSums) {
-      scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
-      if constexpr (Damped) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
-    }
+  }
 
+  // The element-wall contacts, serial (a few per wall grain).
+  template <bool Rolling, class V>
+  void wall_pass(Scene& scene, V variant, const typename Kernel::Step& step, const RollingMoment& rolling, PairTotals& t) {
+    const auto& radius = scene.elements.radius;
+    const std::size_t offset = history_offset_;
     scene.ensure_pair_keys();  // also checks the wall pairs' history rows
     for (std::size_t w = 0; w < scene.wall_pairs.size(); ++w) {
       WallPair& p = scene.wall_pairs[w];
-      double* const h = scene.wall_pair_history_row(w) + offset;
+      double* const row = scene.wall_pair_history_row(w);
+      double* const h = row + offset;
       const double distance = wall_gap(scene, p);
       const double r = radius[p.element];
       if (!Kernel::wall_in_contact(variant, distance, r, p.touching != 0)) {
-        if (p.touching) dissipated += k.end(variant, h);
+        if (p.touching) t.dissipated += kernel_.end(variant, h);
         p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         continue;
       }
       const WallFrame f = wall_frame(scene, p, distance);
-      const ContactForce c = k.wall(variant, step, scene, f, p, h);
+      ContactForce c = kernel_.wall(variant, step, scene, f, p, h);
       if (c.broken) {
-        dissipated += c.dissipated;
+        t.dissipated += c.dissipated;
         p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         continue;
       }
+      if constexpr (Rolling) {
+        const RollingMoment::Result m = rolling.contact(row, p.touching != 0, scene.grains.omega[f.grain], r, c.normal_force);
+        c.couple += m.couple;
+        t.couple_elastic += m.elastic;
+        t.couple_dissipated += m.dissipated;
+        couples_.push_back({-1, f.grain, c.couple});
+      }
       p.touching = 1;
       p.normal_force = c.normal_force;
       p.shear_force = c.shear_force;
-      elastic += c.elastic;
-      dissipated += c.dissipated;
-      damped += c.damped;
-      max_overlap = std::max(max_overlap, f.overlap / r);
+      t.elastic += c.elastic;
+      t.dissipated += c.dissipated;
+      t.damped += c.damped;
+      t.max_overlap = std::max(t.max_overlap, f.overlap / r);
       apply_wall_force(scene, f, p.wall, c.force);
     }
-    scene.energy.friction_dissipation += dissipated;
-    scene.energy.dashpot_dissipation += damped;
-    scene.elastic_energy += elastic;
-    scene.max_overlap_ratio = max_overlap;
   }
 
   Kernel kernel_;
@@ -226,6 +279,9 @@ class ContactLaw final : public Engine {
   // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
   ContactDashpot* fused_ = nullptr;
   PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
+  // rolling_resistance, when listed after this law (attach_rolling; null = none).
+  const RollingResistance* rolling_ = nullptr;
+  std::vector<GrainCouple> couples_;  // this step's couples, pairs then walls (capacity kept)
 };
 
 }  // namespace clump2d

@@ -40,8 +40,19 @@ struct PairContribution {
   double elastic = 0.0;     // energy stored in the pair's springs now, J/m
   double dissipated = 0.0;  // energy the pair dissipated this step by slip or a broken bond, J/m
   double damped = 0.0;      // energy the pair's dashpot dissipated this step, J/m
+  // A couple on the grains besides the force's moments (rolling_resistance's moment): +couple on
+  // grain b, -couple on a, N m/m; with the energy its spring holds and its slip dissipated, J/m.
+  double couple = 0.0;
+  double couple_elastic = 0.0, couple_dissipated = 0.0;
   int grain_a = 0, grain_b = 0;
   bool has_force = false;
+};
+
+// A contact's couple, added to the grains after the law's forces (add_couples): +couple on grain
+// b, -couple on a (grain_a < 0: a wall contact, b the element's grain).
+struct GrainCouple {
+  int grain_a, grain_b;
+  double couple;  // N m/m
 };
 
 // Sums of a pass, added to the scene by the law at the end.
@@ -52,7 +63,21 @@ struct PairTotals {
   double max_overlap = 0.0;  // largest overlap / smaller radius
   Vec2 stiffness{};
   Vec2 viscosity{};
+  // Couples (a pass with Couples): their energy sums, and the couples of the touching pairs in pair
+  // order, added to the grains by the law once its wall contacts are done (add_couples).
+  double couple_elastic = 0.0, couple_dissipated = 0.0;
+  std::vector<GrainCouple>* couples = nullptr;
 };
+
+// Adds the couples a pass kept, in their order (ContactLaw: the element pairs' in pair order, then
+// the wall contacts').
+inline void add_couples(Scene& s, const std::vector<GrainCouple>& couples) {
+  auto& torque = s.grains.torque;
+  for (const GrainCouple& c : couples) {
+    torque[c.grain_b] += c.couple;
+    if (c.grain_a >= 0) torque[c.grain_a] -= c.couple;
+  }
+}
 
 // Records force f (N/m) on grain b at the frame's contact point (-f on a).
 CLUMP2D_HOT_INLINE void set_pair_force(PairContribution& c, const PairFrame& fr, Vec2 f) {
@@ -87,13 +112,19 @@ CLUMP2D_HOT_INLINE bool overlapping_or_touching(const Scene& s, const PairKey& k
 
 // The serial half: adds one contribution (same operations as apply_pair_force). AxisSums: add the
 // servo's stiffness and viscosity terms too (only when a protocol asked for them:
-// Scene::axis_sums_requested; nothing to add otherwise).
-template <bool AxisSums = true>
+// Scene::axis_sums_requested; nothing to add otherwise). Couples: sum the couples' energies and
+// keep the couple of a touching pair in t.couples (added after the law's wall contacts).
+template <bool AxisSums = true, bool Couples = false>
 CLUMP2D_HOT_INLINE void add_contribution(Scene& s, const PairContribution& c, PairTotals& t) {
   t.elastic += c.elastic;
   t.dissipated += c.dissipated;
   t.damped += c.damped;
+  if constexpr (Couples) {
+    t.couple_elastic += c.couple_elastic;
+    t.couple_dissipated += c.couple_dissipated;
+  }
   if (!c.has_force) return;
+  if constexpr (Couples) t.couples->push_back({c.grain_a, c.grain_b, c.couple});
   auto& gr = s.grains;
   gr.fx[c.grain_b] += c.force.x;
   gr.fy[c.grain_b] += c.force.y;
@@ -152,7 +183,7 @@ struct PairPassScratch {
 // without a branch (idx[m] = i; m += active), so the ~10 % of active candidates, scattered through
 // the list, cost no mispredicted branch each (the dense 1000-grain state: ~2 x 1.4k per pass, tens of
 // cycles each, a third of the dashpot's pass). The kernel then runs on the active pairs only, with
-// the key and a reference to the 64-byte record (history), which it reads or writes: the pass
+// the key and a reference to the 32-byte record (history), which it reads or writes: the pass
 // streams the keys and touches the records of the active pairs alone. A kernel that changes
 // `touching` writes it to both.
 //
@@ -186,7 +217,7 @@ inline void prefetch_for_write(const void* p) {
 // pair order), keeps in thread t's buffer the contributions that add something (a force, or energy),
 // then adds the buffers in thread order, which is pair order. Returns the team size (0 without
 // OpenMP, where the passes never call it).
-template <bool AxisSums, class Range>
+template <bool AxisSums, bool Couples, class Range>
 int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads, Range&& range) {
 #ifdef _OPENMP
   scratch.slot(static_cast<std::size_t>(threads) - 1);  // all slots exist before the team starts
@@ -201,13 +232,15 @@ int run_team(Scene& s, PairPassScratch& scratch, PairTotals& totals, int threads
     std::vector<PairContribution>& mine = scratch.threads[t].contributions;
     mine.clear();
     range(t, nt, max_overlap, [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL {
-      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0) mine.push_back(c);
+      if (c.has_force || c.elastic != 0.0 || c.dissipated != 0.0 || c.damped != 0.0 || c.couple_elastic != 0.0 ||
+          c.couple_dissipated != 0.0)
+        mine.push_back(c);
     });
   }
   totals.max_overlap = max_overlap;
   for (int t = 0; t < team; ++t)
     for (const PairContribution& c : scratch.threads[static_cast<std::size_t>(t)].contributions)
-      add_contribution<AxisSums>(s, c, totals);
+      add_contribution<AxisSums, Couples>(s, c, totals);
   return team;
 #else
   (void)s, (void)scratch, (void)totals, (void)threads, (void)range;
@@ -225,7 +258,7 @@ struct PairPartCursor {
   std::size_t count = 0, taken = 0;
 };
 
-template <bool AxisSums = true, class Select, class Kernel>
+template <bool AxisSums = true, bool Couples = false, class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
   ElementPair* const pairs = s.pairs.data();
@@ -280,7 +313,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
   s.touching_pairs.clear();
   if (threads <= 1 || n < min_parallel_items()) {
     for_active(scratch.slot(0), s.touching_pairs, 0, split, split, n, totals.max_overlap,
-               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums>(s, c, totals); });
+               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums, Couples>(s, c, totals); });
     return;
   }
   // Thread t of T takes span t of the pair order: the larger part cut in T equal ranges, the other
@@ -306,7 +339,7 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
       other = std::max(other, o);
     }
   };
-  const int team = run_team<AxisSums>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
+  const int team = run_team<AxisSums, Couples>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     PairThreadScratch& mine = scratch.threads[t];
     mine.touching.clear();
     std::size_t c0, o0, c1, o1;
@@ -355,7 +388,7 @@ void run_touching_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, K
               [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums>(s, c, totals); });
     return;
   }
-  run_team<AxisSums>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
+  run_team<AxisSums, false>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     for_range(n * t / nt, n * (t + 1) / nt, max_overlap, keep);
   });
 }

@@ -46,6 +46,10 @@ std::string scene_text(const std::string& law) {
 const char* kLinearSpring = "[[engine]]\ntype = \"linear_spring\"\nkn = 2.45e9\nks = 2.45e9\nmu = 0.5\ncohesion = 50.0\n";
 const char* kYade = "[[engine]]\ntype = \"yade_cundall_strack\"\nkn = 2.45e9\nks = 1.0e9\nmu = 0.5\n";
 const char* kLiggghts = "[[engine]]\ntype = \"liggghts_hooke_stiffness\"\nkn = 2.45e9\nkt = 1.0e9\nmu = 0.5\ngamma_n = 100.0\n";
+// rolling_resistance runs in the law's pass (its moments are the contacts' couples, threaded with
+// the law's kernel and added in pair order).
+const char* kYadeRolling = "[[engine]]\ntype = \"yade_cundall_strack\"\nkn = 2.45e9\nks = 1.0e9\nmu = 0.5\n"
+                           "[[engine]]\ntype = \"rolling_resistance\"\nmu_r = 0.1\nkr_factor = 0.5\n";
 
 // Everything a run produces that later steps or outputs depend on, as raw bits.
 struct Fingerprint {
@@ -168,6 +172,7 @@ TEST(EnginePairOrder, ListOrderChangesNoBit) {
 TEST(EngineThreads, LinearSpringWithCohesionAndDampingIsThreadIndependent) { expect_thread_independent(kLinearSpring); }
 TEST(EngineThreads, YadeCundallStrackIsThreadIndependent) { expect_thread_independent(kYade); }
 TEST(EngineThreads, LiggghtsHookeStiffnessIsThreadIndependent) { expect_thread_independent(kLiggghts); }
+TEST(EngineThreads, YadeCundallStrackWithRollingResistanceIsThreadIndependent) { expect_thread_independent(kYadeRolling); }
 
 }  // namespace
 }  // namespace clump2d

@@ -5,32 +5,13 @@
 // directly after the law (for a kernel that allows it). Adding a law is a kernel in its file pair
 // and a registry row.
 //
-// A Kernel provides (see linear_spring.hpp for one):
-//   static constexpr const char* kType;           the scene keyword
-//   static constexpr bool kTouchAtContact;        the select also keeps a pair at exactly r_a + r_b (YADE)
-//   static constexpr bool kFusesDashpot;          a contact_dashpot listed after it joins its pass
-//   static std::vector<ParamSpec> param_specs();
-//   static std::vector<HistorySlot> history_slots();
-//   explicit Kernel(const ParamValues&);
-//   double kn() const, ks() const;                stiffness of the servo's estimate and of dt (N/m^2)
-//   void setup(const Scene&);                     optional: what kn() and ks() need of the scene
-//   struct Step;  Step prepare(const Scene&, double friction_override) const;
-//                                                 constants of this step (dt, friction in force:
-//                                                 friction_override >= 0 replaces the kernel's mu)
-//   template <class F> void dispatch(F&& f) const;     calls f(variant) with a tag type of the pass
-//                                                      variant this step (e.g. cohesive or not)
-//   template <class V> static bool in_contact(V, double d2, double reach2, bool touching);
-//   template <class V> static bool wall_in_contact(V, double distance, double radius, bool touching);
-//   double slip_limit(const Step&, double fn, bool wall) const;  |Fs| at which a pair (a wall contact)
-//                                                      with normal force fn slides
-//   (a reference engine's twins inherit the contact rules they share: YadeContactRules,
-//   LiggghtsContactRules: kTouchAtContact, dispatch, in_contact, wall_in_contact, end)
-//   template <class V> double end(V, double* h) const;          a contact ends: zero its history,
-//                                                               return the energy it releases (J/m)
-//   template <class V> ContactForce pair(V, const Step&, const Scene&, const PairFrame&, const PairKey&,
-//                                        double* h) const;      one touching pair (h: its history)
-//   template <class V> ContactForce wall(V, const Step&, const Scene&, const WallFrame&, const WallPair&,
-//                                        double* h) const;      one element-wall contact
+// A Kernel is a ContactKernel (plugin/contact_kernel.hpp: the requirements, as concepts; see
+// linear_spring.hpp for one). Its history row h is its own slots (history_slots) of the contact's
+// row; `prepare` gives the step's constants (dt, the friction in force: friction_override >= 0
+// replaces the element pairs' mu, plugin/coulomb_friction.hpp); `dispatch` calls its argument
+// with the tag type of this step's pass variant (e.g. cohesive or not). A reference engine's twins
+// inherit the contact rules they share (YadeContactRules, LiggghtsContactRules: kTouchAtContact,
+// dispatch, in_contact, wall_in_contact, end).
 #pragma once
 
 #include <algorithm>
@@ -44,25 +25,13 @@
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
 #include "plugin/contact_dashpot.hpp"
+#include "plugin/contact_kernel.hpp"
 #include "plugin/pair_loop.hpp"
 #include "plugin/rolling_resistance.hpp"
 
 namespace clump2d {
 
-// What a kernel's contact gives (per unit thickness).
-struct ContactForce {
-  Vec2 force{};              // on b (on the element, against a wall), N/m
-  double normal_force = 0.0;  // recorded on the pair (ElementPair::normal_force), N/m
-  double shear_force = 0.0;   // recorded on the pair along t, N/m
-  double dashpot_fn = 0.0;    // the normal force a fused dashpot may not make attractive, N/m
-  double elastic = 0.0;       // stored in the springs now, J/m
-  double dissipated = 0.0;    // slip (or a broken bond) this step, J/m
-  double damped = 0.0;        // the kernel's own damping this step, J/m
-  double couple = 0.0;        // a couple on b (on the element against a wall), N m/m; a receives -couple
-  bool broken = false;        // a bond broke: the contact ends (the kernel zeroed its history)
-};
-
-template <class Kernel>
+template <ContactKernel Kernel>
 class ContactLaw final : public Engine, public RollingHost {
  public:
   explicit ContactLaw(ParamValues p) : Engine(std::move(p)), kernel_(params_) {}
@@ -108,6 +77,7 @@ class ContactLaw final : public Engine, public RollingHost {
 
   void step(Scene& scene) override {
     kernel_.dispatch([&](auto variant) {
+      static_assert(ContactKernelVariant<Kernel, decltype(variant)>, "the kernel lacks a member for a variant its dispatch passes");
       const bool sums = scene.axis_sums_requested;
       if (fused_) {
         if (sums) run_rolling<true, true>(scene, variant);

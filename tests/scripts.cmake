@@ -365,3 +365,13 @@ add_test(NAME reference_set
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/tests/reference/refset.py check
                  --clump2d $<TARGET_FILE:clump2d> --work ${CMAKE_BINARY_DIR}/reference_set)
 set_tests_properties(reference_set PROPERTIES LABELS unit TIMEOUT 120)
+
+# A wrong contact kernel fails at ContactLaw<K> with the one requirement of the ContactKernel
+# concept it misses (plugin/contact_kernel.hpp): tests/compile_fail/contact_law_bad_kernel.cpp
+# (a kernel without slip_limit) must not compile, with that message. Without the concept the error
+# would come from inside the class ("has no member named"), which this expression does not match.
+add_test(NAME contact_law_bad_kernel_refused
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only -I${CMAKE_SOURCE_DIR}/standalone -I${CMAKE_SOURCE_DIR}
+                 -I${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/compile_fail/contact_law_bad_kernel.cpp)
+set_tests_properties(contact_law_bad_kernel_refused PROPERTIES LABELS unit TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "satisfaction of .+ContactKernel<Kernel>.+required expression .+k\\.slip_limit\\(step, 0\\.0, false\\).+ is invalid")

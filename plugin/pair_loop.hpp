@@ -177,6 +177,8 @@ struct PairPassScratch {
 // the pairs of scene.pairs that select(const PairKey&) calls active (history: the pair's row of
 // Scene::pair_history; a law adds its history_offset), and adds the contributions in pair order:
 // (a, b) order, merged from the list's two parts (scene.hpp), whatever the list's order.
+// Couples: the contributions' couples are kept in totals.couples in that order, for the law to add
+// after its wall contacts (add_couples).
 //
 // Two phases per block of pairs (kPairBlock). select sees the pair's 16-byte key (Scene::pair_keys: elements,
 // image, touching flag) and the element positions; its verdicts are compacted into an index list
@@ -258,6 +260,43 @@ struct PairPartCursor {
   std::size_t count = 0, taken = 0;
 };
 
+// The spans of the pair order the threads of run_pair_pass take. Thread t of T takes span t: the
+// larger part cut in T equal ranges, the other cut where those ranges start (binary search). Each
+// boundary is at least the one before it, so the spans cover both parts once even for a list
+// whose parts are not sorted.
+struct PairOrderSpans {
+  const PairKey* keys;
+  bool cut_head;                     // the first part (the touching one) is the one cut evenly
+  std::size_t cut_lo, cut_hi;        // the part cut evenly
+  std::size_t other_lo, other_hi;    // the other part
+  PairOrderSpans(const PairKey* k, std::size_t split, std::size_t n)
+      : keys(k),
+        cut_head(split >= n - split),
+        cut_lo(cut_head ? 0 : split),
+        cut_hi(cut_head ? split : n),
+        other_lo(cut_head ? split : 0),
+        other_hi(cut_head ? n : split) {}
+  std::uint64_t order_key(std::size_t i) const { return pair_order_key(keys[i].a, keys[i].b); }
+  std::size_t lower_bound_key(std::size_t lo, std::size_t hi, std::uint64_t k) const {
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (order_key(mid) < k) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+  // Where span k of nt starts in the part cut evenly (cut) and in the other (other).
+  void boundary(std::size_t k, std::size_t nt, std::size_t& cut, std::size_t& other) const {
+    cut = cut_lo + (cut_hi - cut_lo) * k / nt;
+    other = other_lo;
+    for (std::size_t b = 1; b <= k; ++b) {
+      const std::size_t c = cut_lo + (cut_hi - cut_lo) * b / nt;
+      const std::size_t o = b == nt ? other_hi : (c < cut_hi ? lower_bound_key(other_lo, other_hi, order_key(c)) : other_hi);
+      other = std::max(other, o);
+    }
+  }
+};
+
 template <bool AxisSums = true, bool Couples = false, class Select, class Kernel>
 void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Select&& select, Kernel&& kernel) {
   s.ensure_pair_keys();
@@ -316,36 +355,14 @@ void run_pair_pass(Scene& s, PairPassScratch& scratch, PairTotals& totals, Selec
                [&](const PairContribution& c) CLUMP2D_PAIR_KERNEL { add_contribution<AxisSums, Couples>(s, c, totals); });
     return;
   }
-  // Thread t of T takes span t of the pair order: the larger part cut in T equal ranges, the other
-  // cut where those ranges start (binary search). Each boundary is at least the one before it, so
-  // the spans cover both parts once even for a list whose parts are not sorted.
-  const auto lower_bound_key = [&](std::size_t lo, std::size_t hi, std::uint64_t k) {
-    while (lo < hi) {
-      const std::size_t mid = lo + (hi - lo) / 2;
-      if (order_key(mid) < k) lo = mid + 1;
-      else hi = mid;
-    }
-    return lo;
-  };
-  const bool cut_head = split >= n - split;
-  const std::size_t cut_lo = cut_head ? 0 : split, cut_hi = cut_head ? split : n;  // the part cut evenly
-  const std::size_t other_lo = cut_head ? split : 0, other_hi = cut_head ? n : split;
-  const auto boundary = [&](std::size_t k, std::size_t nt, std::size_t& cut, std::size_t& other) {
-    cut = cut_lo + (cut_hi - cut_lo) * k / nt;
-    other = other_lo;
-    for (std::size_t b = 1; b <= k; ++b) {
-      const std::size_t c = cut_lo + (cut_hi - cut_lo) * b / nt;
-      const std::size_t o = b == nt ? other_hi : (c < cut_hi ? lower_bound_key(other_lo, other_hi, order_key(c)) : other_hi);
-      other = std::max(other, o);
-    }
-  };
+  const PairOrderSpans spans(keys, split, n);
   const int team = run_team<AxisSums, Couples>(s, scratch, totals, threads, [&](std::size_t t, std::size_t nt, double& max_overlap, auto&& keep) {
     PairThreadScratch& mine = scratch.threads[t];
     mine.touching.clear();
     std::size_t c0, o0, c1, o1;
-    boundary(t, nt, c0, o0);
-    boundary(t + 1, nt, c1, o1);
-    if (cut_head) for_active(mine, mine.touching, c0, c1, o0, o1, max_overlap, keep);
+    spans.boundary(t, nt, c0, o0);
+    spans.boundary(t + 1, nt, c1, o1);
+    if (spans.cut_head) for_active(mine, mine.touching, c0, c1, o0, o1, max_overlap, keep);
     else for_active(mine, mine.touching, o0, o1, c0, c1, max_overlap, keep);
   });
   for (int t = 0; t < team; ++t) {

@@ -15,7 +15,7 @@ CoulombFriction::CoulombFriction(const ParamValues& p, Cohesion cohesion)
 
 std::vector<ParamSpec> CoulombFriction::param_specs(const std::string& mu_doc, Cohesion cohesion) {
   std::vector<ParamSpec> specs{
-      number("mu", "-", std::nullopt, 0.0, 100.0, mu_doc + " (a protocol stage's friction replaces it)"),
+      number("mu", "-", std::nullopt, 0.0, 100.0, mu_doc + "; a protocol stage's friction replaces it"),
       optional_number("wall_mu", "-", 0.0, 100.0,
                       "element-wall friction coefficient; a protocol stage's friction does not replace it"),
   };

@@ -92,6 +92,31 @@ TEST(RollingResistance, ForcesAreTheLawsAndWithoutItNoMoment) {
   EXPECT_LT(with.scene.grains.torque[1], 0.0);     // resists the positive spin of b
 }
 
+// A contact that ends and forms again starts from M = 0: the moment runs in the law's pass, which
+// knows a new contact from the pair's touching flag at the last step (the history keeps the old M).
+TEST(RollingResistance, AContactFormedAgainStartsFromZeroMoment) {
+  LoadedScene ls = spinning_pair(true);
+  Scene& s = ls.scene;
+  const double R = 0.0005, kr = kKs * R * R;
+  for (int k = 0; k < 20; ++k) step_once(s);
+  const double m_before = -s.grains.torque[1];
+  ASSERT_GT(m_before, 0.0);
+  // b moves 0.05 mm away (the elements no longer overlap), one step, then back.
+  auto place_b = [&](double x) {
+    s.grains.x[1] = x;
+    s.elements.wx[1] = x;
+  };
+  const double x_b = s.grains.x[1];
+  place_b(x_b + 5e-5);
+  step_once(s);
+  ASSERT_FALSE(s.pairs.empty());
+  EXPECT_EQ(s.grains.torque[1], 0.0) << "apart: no moment";
+  place_b(x_b);
+  const double w_rel = s.grains.omega[1] - s.grains.omega[0];
+  step_once(s);
+  EXPECT_NEAR(-s.grains.torque[1], kr * w_rel * kDt, 1e-12 * m_before) << "the moment before the gap was " << m_before;
+}
+
 TEST(RollingResistance, RefusedWithoutALawBeforeIt) {
   const std::string text = R"(
 [scene]

@@ -5,32 +5,13 @@
 // directly after the law (for a kernel that allows it). Adding a law is a kernel in its file pair
 // and a registry row.
 //
-// A Kernel provides (see linear_spring.hpp for one):
-//   static constexpr const char* kType;           the scene keyword
-//   static constexpr bool kTouchAtContact;        the select also keeps a pair at exactly r_a + r_b (YADE)
-//   static constexpr bool kFusesDashpot;          a contact_dashpot listed after it joins its pass
-//   static std::vector<ParamSpec> param_specs();
-//   static std::vector<HistorySlot> history_slots();
-//   explicit Kernel(const ParamValues&);
-//   double kn() const, ks() const;                stiffness of the servo's estimate and of dt (N/m^2)
-//   void setup(const Scene&);                     optional: what kn() and ks() need of the scene
-//   struct Step;  Step prepare(const Scene&, double friction_override) const;
-//                                                 constants of this step (dt, friction in force:
-//                                                 friction_override >= 0 replaces the kernel's mu)
-//   template <class F> void dispatch(F&& f) const;     calls f(variant) with a tag type of the pass
-//                                                      variant this step (e.g. cohesive or not)
-//   template <class V> static bool in_contact(V, double d2, double reach2, bool touching);
-//   template <class V> static bool wall_in_contact(V, double distance, double radius, bool touching);
-//   double slip_limit(const Step&, double fn, bool wall) const;  |Fs| at which a pair (a wall contact)
-//                                                      with normal force fn slides
-//   (a reference engine's twins inherit the contact rules they share: YadeContactRules,
-//   LiggghtsContactRules: kTouchAtContact, dispatch, in_contact, wall_in_contact, end)
-//   template <class V> double end(V, double* h) const;          a contact ends: zero its history,
-//                                                               return the energy it releases (J/m)
-//   template <class V> ContactForce pair(V, const Step&, const Scene&, const PairFrame&, const PairKey&,
-//                                        double* h) const;      one touching pair (h: its history)
-//   template <class V> ContactForce wall(V, const Step&, const Scene&, const WallFrame&, const WallPair&,
-//                                        double* h) const;      one element-wall contact
+// A Kernel is a ContactKernel (plugin/contact_kernel.hpp: the requirements, as concepts; see
+// linear_spring.hpp for one). Its history row h is its own slots (history_slots) of the contact's
+// row; `prepare` gives the step's constants (dt, the friction in force: friction_override >= 0
+// replaces the element pairs' mu, plugin/coulomb_friction.hpp); `dispatch` calls its argument
+// with the tag type of this step's pass variant (e.g. cohesive or not). A reference engine's twins
+// inherit the contact rules they share (YadeContactRules, LiggghtsContactRules: kTouchAtContact,
+// dispatch, in_contact, wall_in_contact, end).
 #pragma once
 
 #include <algorithm>
@@ -44,24 +25,14 @@
 #include "core/scene.hpp"
 #include "core/state_io.hpp"
 #include "plugin/contact_dashpot.hpp"
+#include "plugin/contact_kernel.hpp"
 #include "plugin/pair_loop.hpp"
+#include "plugin/rolling_resistance.hpp"
 
 namespace clump2d {
 
-// What a kernel's contact gives (per unit thickness).
-struct ContactForce {
-  Vec2 force{};              // on b (on the element, against a wall), N/m
-  double normal_force = 0.0;  // recorded on the pair (ElementPair::normal_force), N/m
-  double shear_force = 0.0;   // recorded on the pair along t, N/m
-  double dashpot_fn = 0.0;    // the normal force a fused dashpot may not make attractive, N/m
-  double elastic = 0.0;       // stored in the springs now, J/m
-  double dissipated = 0.0;    // slip (or a broken bond) this step, J/m
-  double damped = 0.0;        // the kernel's own damping this step, J/m
-  bool broken = false;        // a bond broke: the contact ends (the kernel zeroed its history)
-};
-
-template <class Kernel>
-class ContactLaw final : public Engine {
+template <ContactKernel Kernel>
+class ContactLaw final : public Engine, public RollingHost {
  public:
   explicit ContactLaw(ParamValues p) : Engine(std::move(p)), kernel_(params_) {}
   static std::vector<ParamSpec> param_specs() { return Kernel::param_specs(); }
@@ -101,39 +72,77 @@ class ContactLaw final : public Engine {
           if (next && next->fusable()) fused_ = next;
         }
     if (fused_) fused_->set_fused(true);
+    rolling_ = nullptr;  // a rolling_resistance listed after this law attaches itself at its setup
   }
 
   void step(Scene& scene) override {
     kernel_.dispatch([&](auto variant) {
+      static_assert(ContactKernelVariant<Kernel, decltype(variant)>, "the kernel lacks a member for a variant its dispatch passes");
       const bool sums = scene.axis_sums_requested;
       if (fused_) {
-        if (sums) run<true, true>(scene, variant);
-        else run<true, false>(scene, variant);
+        if (sums) run_rolling<true, true>(scene, variant);
+        else run_rolling<true, false>(scene, variant);
       } else {
-        if (sums) run<false, true>(scene, variant);
-        else run<false, false>(scene, variant);
+        if (sums) run_rolling<false, true>(scene, variant);
+        else run_rolling<false, false>(scene, variant);
       }
     });
   }
 
+  // rolling_resistance listed after this law (its setup attaches it): its moments run in this
+  // law's pass, as the contacts' couples.
+  void attach_rolling(const RollingResistance* rolling) override { rolling_ = rolling; }
+
  private:
   template <bool Damped, bool AxisSums, class V>
+  void run_rolling(Scene& scene, V variant) {
+    if (rolling_) run<Damped, AxisSums, true>(scene, variant);
+    else run<Damped, AxisSums, false>(scene, variant);
+  }
+
+  // One step of the law: the element-pair pass, then the wall contacts, then the couples
+  // (Rolling: the rolling moments, added after every force as rolling_resistance's own pass did).
+  template <bool Damped, bool AxisSums, bool Rolling, class V>
   void run(Scene& scene, V variant) {
-    const auto& radius = scene.elements.radius;
     const typename Kernel::Step step = kernel_.prepare(scene, friction_override_);
+    RollingMoment rolling;
+    if constexpr (Rolling) rolling = rolling_->moment(scene);
+    couples_.clear();
+    PairTotals totals;
+    totals.max_overlap = scene.max_overlap_ratio;
+    totals.couples = &couples_;
+    pair_pass<Damped, AxisSums, Rolling>(scene, variant, step, rolling, totals);
+    if constexpr (AxisSums) {
+      scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
+      if constexpr (Damped) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
+    }
+    wall_pass<Rolling>(scene, variant, step, rolling, totals);
+    scene.energy.friction_dissipation += totals.dissipated;
+    scene.energy.dashpot_dissipation += totals.damped;
+    scene.elastic_energy += totals.elastic;
+    scene.max_overlap_ratio = totals.max_overlap;
+    if constexpr (Rolling) {
+      add_couples(scene, couples_);
+      scene.elastic_energy += totals.couple_elastic;
+      scene.energy.friction_dissipation += totals.couple_dissipated;
+    }
+  }
+
+  template <bool Damped, bool AxisSums, bool Rolling, class V>
+  void pair_pass(Scene& scene, V variant, const typename Kernel::Step& step, const RollingMoment& rolling, PairTotals& totals) {
+    const auto& radius = scene.elements.radius;
+    const auto& omega = scene.grains.omega;
     // A copy on the stack: the kernel's constants stay in registers across the pass (through
     // `this` the compiler must reload them after every store to a pair record, which may alias).
     const Kernel k = kernel_;
     const double kn = k.kn(), ks = k.ks();
     const std::size_t offset = history_offset_;
-    PairTotals totals;
-    totals.max_overlap = scene.max_overlap_ratio;
     DashpotCoefficients dashpot;
     if constexpr (Damped) dashpot = fused_->coefficients(scene);
 
     // One pair: reads grains and elements, writes only its own record and history (run_pair_pass
     // may call it from several threads).
-    run_pair_pass<AxisSums>(scene, scratch_, totals, [&](const PairKey& key) CLUMP2D_PAIR_KERNEL {
+    run_pair_pass<AxisSums, Rolling>(scene, scratch_, totals, [&](const PairKey& key) CLUMP2D_PAIR_KERNEL {
       // Active: overlapping (touching the contact radius with kTouchAtContact), or touching at the
       // last step (a contact to end, or a cohesive bond).
       return overlapping_or_touching<Kernel::kTouchAtContact>(scene, key);
@@ -155,12 +164,20 @@ class ContactLaw final : public Engine {
         return;
       }
       const PairFrame f = pair_frame(scene, key, sep, image, std::sqrt(d2));
-      const ContactForce r = k.pair(variant, step, scene, f, key, h);
+      ContactForce r = k.pair(variant, step, scene, f, key, h);
       if (r.broken) {
         c.dissipated = r.dissipated;
         key.touching = p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         return;
+      }
+      if constexpr (Rolling) {
+        const double ra = radius[key.a], rb = radius[key.b];
+        const RollingMoment::Result m = rolling.contact(history, key.touching != 0, omega[f.grain_b] - omega[f.grain_a],
+                                                        ra * rb / (ra + rb), r.normal_force);
+        r.couple += m.couple;
+        c.couple_elastic = m.elastic;
+        c.couple_dissipated = m.dissipated;
       }
       key.touching = p.touching = 1;
       p.normal_force = r.normal_force;
@@ -168,6 +185,7 @@ class ContactLaw final : public Engine {
       c.elastic = r.elastic;
       c.dissipated = r.dissipated;
       c.damped = r.damped;
+      c.couple = r.couple;
       max_overlap = std::max(max_overlap, f.overlap / std::min(radius[key.a], radius[key.b]));
       if constexpr (AxisSums) c.stiffness = pair_axis_stiffness(f, kn, ks);
       Vec2 force = r.force;
@@ -177,45 +195,50 @@ class ContactLaw final : public Engine {
       }
       set_pair_force(c, f, force);
     });
-    double dissipated = totals.dissipated, elastic = totals.elastic, damped = totals.damped, max_overlap = totals.max_overlap;
-    if constexpr (AxisSums) {
-      scene.axis_stiffness_sum = scene.axis_stiffness_sum + totals.stiffness;
-      if constexpr (Damped) scene.axis_viscosity_sum = scene.axis_viscosity_sum + totals.viscosity;
-    }
+  }
 
+  // The element-wall contacts, serial (a few per wall grain).
+  template <bool Rolling, class V>
+  void wall_pass(Scene& scene, V variant, const typename Kernel::Step& step, const RollingMoment& rolling, PairTotals& t) {
+    const auto& radius = scene.elements.radius;
+    const std::size_t offset = history_offset_;
     scene.ensure_pair_keys();  // also checks the wall pairs' history rows
     for (std::size_t w = 0; w < scene.wall_pairs.size(); ++w) {
       WallPair& p = scene.wall_pairs[w];
-      double* const h = scene.wall_pair_history_row(w) + offset;
+      double* const row = scene.wall_pair_history_row(w);
+      double* const h = row + offset;
       const double distance = wall_gap(scene, p);
       const double r = radius[p.element];
       if (!Kernel::wall_in_contact(variant, distance, r, p.touching != 0)) {
-        if (p.touching) dissipated += k.end(variant, h);
+        if (p.touching) t.dissipated += kernel_.end(variant, h);
         p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         continue;
       }
       const WallFrame f = wall_frame(scene, p, distance);
-      const ContactForce c = k.wall(variant, step, scene, f, p, h);
+      ContactForce c = kernel_.wall(variant, step, scene, f, p, h);
       if (c.broken) {
-        dissipated += c.dissipated;
+        t.dissipated += c.dissipated;
         p.touching = 0;
         p.normal_force = p.shear_force = 0.0;
         continue;
       }
+      if constexpr (Rolling) {
+        const RollingMoment::Result m = rolling.contact(row, p.touching != 0, scene.grains.omega[f.grain], r, c.normal_force);
+        c.couple += m.couple;
+        t.couple_elastic += m.elastic;
+        t.couple_dissipated += m.dissipated;
+        couples_.push_back({-1, f.grain, c.couple});
+      }
       p.touching = 1;
       p.normal_force = c.normal_force;
       p.shear_force = c.shear_force;
-      elastic += c.elastic;
-      dissipated += c.dissipated;
-      damped += c.damped;
-      max_overlap = std::max(max_overlap, f.overlap / r);
+      t.elastic += c.elastic;
+      t.dissipated += c.dissipated;
+      t.damped += c.damped;
+      t.max_overlap = std::max(t.max_overlap, f.overlap / r);
       apply_wall_force(scene, f, p.wall, c.force);
     }
-    scene.energy.friction_dissipation += dissipated;
-    scene.energy.dashpot_dissipation += damped;
-    scene.elastic_energy += elastic;
-    scene.max_overlap_ratio = max_overlap;
   }
 
   Kernel kernel_;
@@ -226,6 +249,9 @@ class ContactLaw final : public Engine {
   // pass evaluates (ContactDashpot::set_fused; null = none, or fuse = false).
   ContactDashpot* fused_ = nullptr;
   PairPassScratch scratch_;  // the pair pass's per-thread active lists and contributions (pair_loop.hpp)
+  // rolling_resistance, when listed after this law (attach_rolling; null = none).
+  const RollingResistance* rolling_ = nullptr;
+  std::vector<GrainCouple> couples_;  // this step's couples, pairs then walls (capacity kept)
 };
 
 }  // namespace clump2d

@@ -5,8 +5,10 @@ The tables that map each native engine type onto another code live beside their 
 they all read the exported parameters with."""
 from __future__ import annotations
 
-# The contact laws whose element-wall friction is `wall_mu`, absent = the grains' `mu` (each law's
-# constructor in plugin/: wall_mu given ? wall_mu : mu).
+# The contact laws' element-wall friction is `wall_mu`, absent = the grains' `mu` (the C++ source:
+# kWallMuAbsent in plugin/coulomb_friction.cpp; `clump2d help LAW` prints "optional (absent = mu)").
+# A stage's friction override (compact_mu, ...) replaces mu for grain-grain contacts only.
+
 LAWS_WITH_WALL_MU = ("linear_spring", "yade_cundall_strack", "liggghts_hooke_stiffness", "liggghts_hertz",
                      "hertz_mindlin")
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
@@ -37,8 +38,19 @@ inline fs::path binary() {
 
 // A case that hangs (a pipe read, a zero device) is killed after this long and fails.
 constexpr int kTimeLimitS = 30;
-// An input error must be found before any real work: every exit-2 case finishes within this (s).
+// An input error must be found before any real work: every exit-2 case uses at most this much CPU
+// (s, user + system of the binary and its shell). CPU, not wall time: on a loaded 2-core machine a
+// 0.8 s refusal can take over 2 s of wall time, while a refusal that did the work would take minutes
+// of CPU either way.
 constexpr double kInputErrorS = 2.0;
+
+// CPU seconds (user + system) of the reaped children of this process so far.
+inline double children_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 inline std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -74,7 +86,8 @@ inline std::string quoted(const fs::path& p) {
 struct Result {
   int code = -1;  // exit code; 128 + signal when killed
   std::string out, err;
-  double seconds = 0.0;
+  double seconds = 0.0;      // wall
+  double cpu_seconds = 0.0;  // user + system of the command (children_cpu_seconds)
 };
 
 // `args` follows the binary on a shell command line (quote paths with quoted()); `env` is prepended.
@@ -84,9 +97,11 @@ inline Result run_clump2d(const std::string& args, const fs::path& work, const s
   const std::string cmd = env + (env.empty() ? "" : " ") + "timeout -s KILL " + std::to_string(kTimeLimitS) + " " +
                           quoted(binary()) + " " + args + " >" + quoted(so) + " 2>" + quoted(se) + " </dev/null";
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = children_cpu_seconds();
   const int status = std::system(cmd.c_str());
   Result r;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_seconds = children_cpu_seconds() - cpu0;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(so);
   r.err = slurp(se);
@@ -130,7 +145,8 @@ inline void check(const std::string& name, const Result& r, const Expect& e) {
     EXPECT_NE(r.err.find("key '" + e.key + "'"), std::string::npos) << r.err;
   }
   if (e.code == 2) {
-    EXPECT_LT(r.seconds, kInputErrorS) << "an input error must be found before any real work";
+    EXPECT_LT(r.cpu_seconds, kInputErrorS) << "an input error must be found before any real work (CPU s; wall "
+                                           << r.seconds << " s)";
     // Our own errors are one line; CLI11's usage errors add "Run with --help for more information."
     if (r.err.rfind("clump2d: error:", 0) == 0) {
       EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;

@@ -24,6 +24,7 @@
 #include "protocols/biaxial_protocol.hpp"
 #include "run/engine_registry.hpp"
 #include "run/result_schema.hpp"
+#include "run/series_columns.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 #include "image_binding.hpp"
@@ -230,7 +231,7 @@ PYBIND11_MODULE(clump2d, m) {
   // The result schema (run/result_schema.hpp): what a driver of another engine writes and computes.
   m.def("series_columns", &series_column_names, "The series.csv columns, in order.");
   m.def(
-      "series_units", []() { return py::module_::import("json").attr("loads")(kSeriesUnits); },
+      "series_units", []() { return py::module_::import("json").attr("loads")(series_units_json()); },
       "series.columns.json as a dict: column -> unit and meaning.");
   m.def(
       "shear_metrics",

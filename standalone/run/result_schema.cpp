@@ -3,34 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+
+#include "run/series_columns.hpp"
 
 namespace clump2d {
 
-const char* const kSeriesColumns =
-    "step,time,stage,eps_xx,eps_yy,eps_a,eps_v,sxx,syy,sxy,p,q,sin_phi,sxx_wall,syy_wall,coordination,unbalanced,"
-    "kinetic,solid_fraction,elastic,boundary_work,gravity_work,friction_dissipation,viscous_dissipation,"
-    "local_damping_dissipation,dashpot_dissipation,energy_error,dt,max_overlap_ratio";
-
-const char* const kSeriesUnits = R"JSON({
-  "step": "-", "time": "s", "stage": "name of the protocol stage",
-  "eps_xx": "- (logarithmic, compression positive, from the reference size)", "eps_yy": "-",
-  "eps_a": "- (axial = y, compression positive)", "eps_v": "- ((A - A_ref)/A_ref, dilation positive)",
-  "sxx": "Pa (Love-Weber, grain-centroid branch vectors, compression positive)", "syy": "Pa", "sxy": "Pa",
-  "p": "Pa ((s1+s3)/2)", "q": "Pa ((s1-s3)/2)", "sin_phi": "- (q/p)",
-  "sxx_wall": "Pa (mean wall force of the left/right pair / length, wall box only)", "syy_wall": "Pa (bottom/top)",
-  "coordination": "- (grain-grain contacts per grain)", "unbalanced": "- (mean net force / mean contact force)",
-  "kinetic": "J/m (per unit thickness; fluctuation)", "solid_fraction": "-", "elastic": "J/m",
-  "boundary_work": "J/m (cumulative)", "gravity_work": "J/m", "friction_dissipation": "J/m",
-  "viscous_dissipation": "J/m", "local_damping_dissipation": "J/m", "dashpot_dissipation": "J/m",
-  "energy_error": "- ((initial + work in - stored - dissipated) / max(initial + work in, stored + dissipated))",
-  "dt": "s", "max_overlap_ratio": "- (largest overlap / smaller radius this step)"
-})JSON";
-
 std::vector<std::string> series_column_names() {
   std::vector<std::string> names;
-  std::istringstream in(kSeriesColumns);
-  for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+  for (const SeriesColumn& c : series_columns()) names.emplace_back(c.name);
   return names;
 }
 

@@ -13,10 +13,7 @@
 
 namespace clump2d {
 
-extern const char* const kSeriesColumns;  // the header of series.csv
-extern const char* const kSeriesUnits;    // series.columns.json (JSON object: column -> unit and meaning)
-
-// The series.csv column names, in order.
+// The series.csv column names, in order (the columns' table: run/series_columns.hpp).
 std::vector<std::string> series_column_names();
 
 // One series row as the results are computed from it, at full precision (the text in series.csv

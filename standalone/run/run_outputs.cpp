@@ -23,20 +23,6 @@ SeriesRowValues series_row_values(const Scene& s, const Observation& o, double e
           energy_error, s.dt, s.max_overlap_ratio};
 }
 
-std::string format_series_row(const SeriesRowValues& v) {
-  char buf[1024];
-  const Observation& o = v.o;
-  const EnergyLedger& e = v.energy;
-  std::snprintf(buf, sizeof buf,
-                "%lld,%.10g,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.10g,%.8g,"
-                "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.6g,%.6g,%.6g\n",
-                v.step, v.time, v.stage.c_str(), o.eps_xx, o.eps_yy, o.eps_a, o.eps_v, o.sxx, o.syy, o.sxy, o.p, o.q,
-                o.sin_phi, o.sxx_wall, o.syy_wall, o.coordination, o.unbalanced, o.kinetic, o.solid_fraction, v.elastic,
-                e.boundary_work, e.gravity_work, e.friction_dissipation, e.viscous_dissipation, e.local_damping_dissipation,
-                e.dashpot_dissipation, v.energy_error, v.dt, v.max_overlap_ratio);
-  return buf;
-}
-
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error) {
   return format_series_row(series_row_values(s, o, energy_error));
 }
@@ -97,7 +83,7 @@ std::string kept_series_text(const std::filesystem::path& partial, const std::ve
   if (!in) throw InputError(partial.string(), "", "cannot open the partial series");
   std::string line, text;
   std::getline(in, line);
-  if (line != kSeriesColumns) throw InputError(partial.string(), "", "partial series has another header: not this run's");
+  if (line != series_header()) throw InputError(partial.string(), "", "partial series has another header: not this run's");
   std::size_t k = 0;
   const std::size_t columns = split_csv_line(line).size();
   while (std::getline(in, line)) {

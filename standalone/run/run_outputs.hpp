@@ -10,7 +10,8 @@
 
 #include "protocols/observables.hpp"
 #include "core/scene.hpp"
-#include "run/result_schema.hpp"  // the columns and SeriesRow
+#include "run/result_schema.hpp"  // SeriesRow
+#include "run/series_columns.hpp"  // the columns and SeriesRowValues
 
 namespace clump2d {
 
@@ -27,19 +28,8 @@ enum ExitCode : int {
   kExitTerminate = 143,   // SIGTERM: the same
 };
 
-// Everything one series.csv row prints: the observation and the scene's clock, stage, energy
-// ledger, dt and largest overlap at the time it was taken.
-struct SeriesRowValues {
-  long long step = 0;
-  double time = 0.0;
-  std::string stage;
-  Observation o;
-  double elastic = 0.0;
-  EnergyLedger energy;
-  double energy_error = 0.0, dt = 0.0, max_overlap_ratio = 0.0;
-};
+// The row values at the scene's clock (SeriesRowValues and format_series_row: run/series_columns.hpp).
 SeriesRowValues series_row_values(const Scene& s, const Observation& o, double energy_error);
-std::string format_series_row(const SeriesRowValues& v);
 std::string format_series_row(const Scene& s, const Observation& o, double energy_error);
 
 // What the processes of a run spent up to its last checkpoint (a resumed run adds its own, so

@@ -262,7 +262,7 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
       f["series"] = series.filename().string();
       write_file_atomic(run.dir / "failure.json", f.dump(2) + "\n");
     } else {
-      write_file_atomic(run.dir / "series.columns.json", kSeriesUnits);
+      write_file_atomic(run.dir / "series.columns.json", series_units_json());
       nlohmann::ordered_json t;
       // The whole run: a resumed run adds what its earlier processes spent up to the checkpoint it
       // continues (the steps an interrupted process made after its last checkpoint are not counted).
@@ -330,7 +330,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     const long long first_step = s.step;
     Progress progress(s, run.run_start, opt.progress, set.progress_interval, opt.quiet);
     SeriesFile series;
-    series.open(run.partial, std::string(kSeriesColumns) + "\n" + run.kept_series);
+    series.open(run.partial, series_header() + "\n" + run.kept_series);
     SeriesRecorder recorder(series, run.rows);
     auto record = [&]() { recorder.record(s); };
     // A loaded state has no forces until a step computes them (series_recorder.hpp).

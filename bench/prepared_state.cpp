@@ -10,6 +10,7 @@
 
 #include "core/data_dir.hpp"
 #include "core/engine.hpp"
+#include "core/grain_fields.hpp"
 #include "protocols/observables.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
@@ -172,10 +173,13 @@ void tile_periodic(Scene& s, int n) {
     for (int k = 0; k < copies; ++k) dst.insert(dst.end(), src.begin(), src.end());
   };
   const GrainArrays& o = s.grains;
-  rep(g.theta, o.theta), rep(g.vx, o.vx), rep(g.vy, o.vy), rep(g.omega, o.omega), rep(g.fx, o.fx), rep(g.fy, o.fy);
-  rep(g.torque, o.torque), rep(g.mass, o.mass), rep(g.inertia, o.inertia), rep(g.inv_mass, o.inv_mass);
-  rep(g.inv_inertia, o.inv_inertia), rep(g.area, o.area), rep(g.blocked, o.blocked), rep(g.element_count, o.element_count);
-  rep(g.type, o.type);
+  // Every per-grain field (core/grain_fields.hpp) is copied; the positions and the element layout
+  // are shifted per copy below.
+  for (const GrainField& f : grain_fields()) {
+    const bool shifted = is_element_layout(f) || f.member == GrainMember{&GrainArrays::x} ||
+                         f.member == GrainMember{&GrainArrays::y};
+    if (!shifted) std::visit([&](auto m) { rep(g.*m, o.*m); }, f.member);
+  }
   rep(el.ox, s.elements.ox), rep(el.oy, s.elements.oy), rep(el.radius, s.elements.radius);
   g.x.reserve(G * copies), g.y.reserve(G * copies), g.first_element.reserve(G * copies), el.grain.reserve(E * copies);
   // Copy k = i + n j sits at i a1 + j a2.

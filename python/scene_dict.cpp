@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "core/grain_fields.hpp"
 #include "module_arrays.hpp"
 
 namespace clump2d::py_module {
@@ -55,19 +56,8 @@ py::dict scene_dict(const LoadedScene& ls) {
 
   const auto& gr = s.grains;
   py::dict g;
-  g["x"] = to_array(gr.x);
-  g["y"] = to_array(gr.y);
-  g["theta"] = to_array(gr.theta);
-  g["vx"] = to_array(gr.vx);
-  g["vy"] = to_array(gr.vy);
-  g["omega"] = to_array(gr.omega);
-  g["mass"] = to_array(gr.mass);
-  g["inertia"] = to_array(gr.inertia);
-  g["area"] = to_array(gr.area);
-  g["blocked"] = to_array(gr.blocked);
-  g["first_element"] = to_array(gr.first_element);
-  g["element_count"] = to_array(gr.element_count);
-  g["type"] = to_array(gr.type);
+  for (const GrainField& f : grain_fields())  // core/grain_fields.hpp
+    if (f.outputs & kGrainSceneDict) visit_field(f, gr, [&](const auto& v) { g[f.name] = to_array(v); });
   out["grains"] = g;
 
   py::dict c;

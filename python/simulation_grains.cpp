@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/grain_fields.hpp"
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
 #include "geometry/disc_union.hpp"
@@ -86,13 +87,7 @@ void erase_range(std::vector<T>& v, std::size_t from, std::size_t n) {
 void erase_grain(Scene& s, std::size_t i) {
   GrainArrays& g = s.grains;
   const int e0 = g.first_element[i], n = g.element_count[i];
-  for (auto* v : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.fx, &g.fy, &g.torque, &g.mass, &g.inertia,
-                  &g.inv_mass, &g.inv_inertia, &g.area})
-    erase_at(*v, i);
-  erase_at(g.blocked, i);
-  erase_at(g.first_element, i);
-  erase_at(g.element_count, i);
-  erase_at(g.type, i);
+  for (const GrainField& f : grain_fields()) visit_field(f, g, [i](auto& v) { erase_at(v, i); });  // core/grain_fields.hpp
   for (std::size_t j = i; j < g.size(); ++j) g.first_element[j] -= n;
   ElementArrays& el = s.elements;
   const auto from = static_cast<std::size_t>(e0), count = static_cast<std::size_t>(n);

@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "core/grain_fields.hpp"
 #include "module_arrays.hpp"
 #include "run/contact_network.hpp"
 #include "scene_lock.hpp"
@@ -17,26 +18,16 @@ py::dict Simulation::grains(py::handle self) {
   auto& g = loaded_.scene.grains;
   const py::object owner = view_owner(self);
   py::dict d;
-  d["x"] = view(g.x, owner, false);
-  d["y"] = view(g.y, owner, false);
-  d["theta"] = view(g.theta, owner, false);
-  // Velocities may be set (as YADE's state.vel): the integrator reads them at the next step. In a
-  // periodic cell they are the fluctuation part. The change of kinetic energy a write makes is
-  // booked as user work in the energy ledger before the next step (Simulation::book_user_work).
-  d["vx"] = view(g.vx, owner, true);
-  d["vy"] = view(g.vy, owner, true);
-  d["omega"] = view(g.omega, owner, true);
-  for (const char* k : {"vx", "vy", "omega"}) note_writeable(d[k]);
-  d["fx"] = view(g.fx, owner, false);
-  d["fy"] = view(g.fy, owner, false);
-  d["torque"] = view(g.torque, owner, false);
-  d["mass"] = view(g.mass, owner, false);
-  d["inertia"] = view(g.inertia, owner, false);
-  d["area"] = view(g.area, owner, false);
-  d["blocked"] = view(g.blocked, owner, false);
-  d["first_element"] = view(g.first_element, owner, false);
-  d["element_count"] = view(g.element_count, owner, false);
-  d["type"] = view(g.type, owner, false);
+  // The viewed fields (core/grain_fields.hpp). Velocities may be set (as YADE's state.vel): the
+  // integrator reads them at the next step. In a periodic cell they are the fluctuation part. The
+  // change of kinetic energy a write makes is booked as user work in the energy ledger before the
+  // next step (Simulation::book_user_work).
+  for (const GrainField& f : grain_fields()) {
+    if (!(f.outputs & kGrainPythonView)) continue;
+    const bool writeable = (f.outputs & kGrainPythonWrite) != 0;
+    visit_field(f, g, [&](auto& v) { d[f.name] = view(v, owner, writeable); });
+    if (writeable) note_writeable(d[f.name]);
+  }
   return d;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/engine.hpp"
+#include "core/grain_fields.hpp"
 #include "core/input_error.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
@@ -76,18 +77,11 @@ nlohmann::ordered_json scene_json(const LoadedScene& loaded) {
     nlohmann::ordered_json e = nlohmann::ordered_json::array();
     for (int k = g.first_element[i]; k < g.first_element[i] + g.element_count[i]; ++k)
       e.push_back({el.wx[k], el.wy[k], el.radius[k], el.ox[k], el.oy[k]});
-    grains.push_back({{"x", g.x[i]},
-                      {"y", g.y[i]},
-                      {"theta", g.theta[i]},
-                      {"vx", g.vx[i]},
-                      {"vy", g.vy[i]},
-                      {"omega", g.omega[i]},
-                      {"mass", g.mass[i]},
-                      {"inertia", g.inertia[i]},
-                      {"area", g.area[i]},
-                      {"blocked", g.blocked[i]},
-                      {"type", g.type[i]},
-                      {"elements", e}});
+    nlohmann::ordered_json grain;
+    for (const GrainField& f : grain_fields())  // the exported fields (core/grain_fields.hpp), then the elements
+      if (f.outputs & kGrainExport) visit_field(f, g, [&](const auto& v) { grain[f.name] = v[i]; });
+    grain["elements"] = e;
+    grains.push_back(grain);
   }
   j["grain_element_columns"] = {"wx", "wy", "r", "ox", "oy"};
   j["grains"] = grains;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "core/grain_fields.hpp"
 #include "core/scene.hpp"
 
 namespace clump2d {
@@ -87,12 +88,9 @@ std::vector<int> order_grains_spatially(Scene& s) {
     }
   }
 
-  // Every per-grain array (GrainArrays, scene.hpp), first_element recomputed.
-  permute(gr.x, order), permute(gr.y, order), permute(gr.theta, order);
-  permute(gr.vx, order), permute(gr.vy, order), permute(gr.omega, order);
-  permute(gr.fx, order), permute(gr.fy, order), permute(gr.torque, order);
-  permute(gr.mass, order), permute(gr.inertia, order), permute(gr.inv_mass, order), permute(gr.inv_inertia, order);
-  permute(gr.area, order), permute(gr.blocked, order), permute(gr.element_count, order), permute(gr.type, order);
+  // Every per-grain array (core/grain_fields.hpp), first_element recomputed.
+  for (const GrainField& f : grain_fields())
+    if (!is_element_layout(f)) visit_field(f, gr, [&order](auto& values) { permute(values, order); });
   gr.first_element = std::move(first);
   s.elements = std::move(ne);
 

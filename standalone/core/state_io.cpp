@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "core/engine.hpp"
+#include "core/grain_fields.hpp"
 #include "core/input_error.hpp"
 #include "core/input_file.hpp"
 #include "core/scene.hpp"
@@ -84,26 +85,34 @@ class StateCheck {
   std::string origin_;
 };
 
+std::string state_name(const GrainField& f) { return std::string("grains.") + f.name; }
+
+void check_values(const StateCheck& c, const GrainField& f, const GrainArrays& g) {
+  const auto* v = std::get_if<std::vector<double> GrainArrays::*>(&f.member);
+  if (!v) throw std::logic_error(state_name(f) + ": value checks are for real fields");
+  const std::string name = state_name(f);
+  if (f.check == GrainCheck::finite) c.finite(g.**v, name.c_str());
+  if (f.check == GrainCheck::positive) c.positive(g.**v, name.c_str());
+  if (f.check == GrainCheck::non_negative) c.non_negative(g.**v, name.c_str());
+}
+
+void write_values(StateWriter& w, const std::vector<double>& v) { w.f64s(v); }
+void write_values(StateWriter& w, const std::vector<std::uint8_t>& v) { w.u8s(v); }
+void write_values(StateWriter& w, const std::vector<int>& v) { w.i32s(v); }
+void read_values(StateReader& r, std::vector<double>& v) { v = r.f64s(); }
+void read_values(StateReader& r, std::vector<std::uint8_t>& v) { v = r.u8s(); }
+void read_values(StateReader& r, std::vector<int>& v) { v = r.i32s(); }
+
 void check_mechanics(const StateCheck& c, const GrainArrays& g, const ElementArrays& el, const std::vector<Wall>& walls,
                      const Cell& cell, const std::vector<ElementPair>& pairs, const std::vector<WallPair>& wall_pairs) {
   const std::size_t n = g.x.size(), m = el.grain.size();
-  for (const auto& [v, name] : {std::pair{&g.y, "grains.y"}, {&g.theta, "grains.theta"}, {&g.vx, "grains.vx"},
-                                {&g.vy, "grains.vy"}, {&g.omega, "grains.omega"}, {&g.mass, "grains.mass"},
-                                {&g.inertia, "grains.inertia"}, {&g.inv_mass, "grains.inv_mass"},
-                                {&g.inv_inertia, "grains.inv_inertia"}, {&g.area, "grains.area"}})
-    c.size(v->size(), n, name);
-  c.size(g.blocked.size(), n, "grains.blocked");
-  c.size(g.first_element.size(), n, "grains.first_element");
-  c.size(g.element_count.size(), n, "grains.element_count");
-  c.size(g.type.size(), n, "grains.type");
-  for (const auto& [v, name] : {std::pair{&g.x, "grains.x"}, {&g.y, "grains.y"}, {&g.theta, "grains.theta"},
-                                {&g.vx, "grains.vx"}, {&g.vy, "grains.vy"}, {&g.omega, "grains.omega"}})
-    c.finite(*v, name);
-  c.positive(g.mass, "grains.mass");
-  c.positive(g.inertia, "grains.inertia");
-  c.positive(g.area, "grains.area");
-  c.non_negative(g.inv_mass, "grains.inv_mass");
-  c.non_negative(g.inv_inertia, "grains.inv_inertia");
+  // The grain fields the file carries (core/grain_fields.hpp): one value per grain each, then what
+  // each field's values must be, check by check in the table's order.
+  for (const GrainField& f : grain_fields())
+    if (f.outputs & kGrainState) c.size(visit_field(f, g, [](const auto& v) { return v.size(); }), n, state_name(f).c_str());
+  for (GrainCheck check : {GrainCheck::finite, GrainCheck::positive, GrainCheck::non_negative})
+    for (const GrainField& f : grain_fields())
+      if ((f.outputs & kGrainState) && f.check == check) check_values(c, f, g);
   c.size(el.ox.size(), m, "elements.ox");
   c.size(el.oy.size(), m, "elements.oy");
   c.size(el.radius.size(), m, "elements.radius");
@@ -275,13 +284,8 @@ void save_state_file(const Scene& s, const std::filesystem::path& path, const st
   write_mat(w, s.cell.h_initial);
   write_mat(w, s.cell.velocity_gradient);
   const GrainArrays& g = s.grains;
-  for (const auto* v : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.mass, &g.inertia, &g.inv_mass,
-                        &g.inv_inertia, &g.area})
-    w.f64s(*v);
-  w.u8s(g.blocked);
-  w.i32s(g.first_element);
-  w.i32s(g.element_count);
-  w.i32s(g.type);
+  for (const GrainField& f : grain_fields())
+    if (f.outputs & kGrainState) visit_field(f, g, [&w](const auto& v) { write_values(w, v); });
   const ElementArrays& el = s.elements;
   w.i32s(el.grain);
   w.f64s(el.ox);
@@ -359,16 +363,10 @@ StateLoadReport load_state_file(Scene& s, const std::filesystem::path& path, Sta
   cell.h_initial = read_mat(r);
   cell.velocity_gradient = read_mat(r);
   GrainArrays g;
-  for (auto* v : {&g.x, &g.y, &g.theta, &g.vx, &g.vy, &g.omega, &g.mass, &g.inertia, &g.inv_mass, &g.inv_inertia,
-                  &g.area})
-    *v = r.f64s();
-  g.blocked = r.u8s();
-  g.first_element = r.i32s();
-  g.element_count = r.i32s();
-  g.type = r.i32s();
-  g.fx.assign(g.x.size(), 0.0);
-  g.fy.assign(g.x.size(), 0.0);
-  g.torque.assign(g.x.size(), 0.0);
+  for (const GrainField& f : grain_fields())
+    if (f.outputs & kGrainState) visit_field(f, g, [&r](auto& v) { read_values(r, v); });
+  for (const GrainField& f : grain_fields())  // the rest (forces) start at 0
+    if (!(f.outputs & kGrainState)) visit_field(f, g, [n = g.x.size()](auto& v) { v.assign(n, {}); });
   ElementArrays el;
   el.grain = r.i32s();
   el.ox = r.f64s();

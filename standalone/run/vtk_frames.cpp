@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <span>
+#include <stdexcept>
+#include <type_traits>
 
+#include "core/grain_fields.hpp"
 #include "core/input_error.hpp"
 #include "core/state_io.hpp"
 #include "run/contact_network.hpp"
@@ -159,39 +163,61 @@ PolyData elements_dataset(const Scene& s) {
   return d;
 }
 
+namespace {
+
+// One point-data array of the grains frame: a field of the table (core/grain_fields.hpp) or one
+// derived here, at its rank.
+void add_grain_field(PolyData& d, const GrainField& f, std::span<const GrainField> all, const GrainArrays& gr) {
+  if (f.vtk.part == GrainVtk::Part::vector_y) return;  // written with its x component
+  if (f.vtk.part == GrainVtk::Part::vector_x) {
+    const GrainField& fy = *(&f + 1);
+    if (&fy == all.data() + all.size() || fy.vtk.part != GrainVtk::Part::vector_y)
+      throw std::logic_error(std::string("grain field ") + f.name + ": a vector's x part is not followed by its y part");
+    const auto& vx = std::get<std::vector<double> GrainArrays::*>(f.member);
+    const auto& vy = std::get<std::vector<double> GrainArrays::*>(fy.member);
+    std::vector<Vec2> v(gr.size());
+    for (std::size_t g = 0; g < v.size(); ++g) v[g] = {(gr.*vx)[g], (gr.*vy)[g]};
+    d.point_vectors(f.vtk.name, v);
+    return;
+  }
+  visit_field(f, gr, [&](const auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::vector<double>>)
+      d.point_scalars(f.vtk.name, v);
+    else
+      d.point_ints(f.vtk.name, std::vector<std::int32_t>(v.begin(), v.end()));
+  });
+}
+
+}  // namespace
+
 PolyData grains_dataset(const Scene& s, const std::vector<Vec2>& displacement) {
   const auto& gr = s.grains;
   const std::size_t n = gr.size();
   PolyData d(PolyData::Cells::vertices);
   d.time_value(s.time);
-  std::vector<Vec2> velocity(n), fluctuation(n), force(n), disp(n);
-  std::vector<std::int32_t> id(n), elements(n), type(n), blocked(n);
+  std::vector<Vec2> velocity(n), disp(n);
+  std::vector<std::int32_t> id(n);
   for (std::size_t g = 0; g < n; ++g) {
     const Vec2 x{gr.x[g], gr.y[g]};
     d.add_point(x);
-    fluctuation[g] = {gr.vx[g], gr.vy[g]};
+    const Vec2 fluctuation{gr.vx[g], gr.vy[g]};
     // In a periodic cell the stored velocity is the fluctuation; the grain moves at L x + v.
-    velocity[g] = s.cell.periodic ? fluctuation[g] + s.cell.velocity_gradient * x : fluctuation[g];
-    force[g] = {gr.fx[g], gr.fy[g]};
+    velocity[g] = s.cell.periodic ? fluctuation + s.cell.velocity_gradient * x : fluctuation;
     disp[g] = g < displacement.size() ? displacement[g] : Vec2{};
     id[g] = static_cast<std::int32_t>(g);
-    elements[g] = gr.element_count[g];
-    type[g] = gr.type[g];
-    blocked[g] = gr.blocked[g];
   }
-  d.point_ints("grain", id);
-  d.point_scalars("orientation", gr.theta);
-  d.point_vectors("velocity", velocity);
-  d.point_vectors("velocity_fluctuation", fluctuation);
-  d.point_scalars("spin", gr.omega);
-  d.point_vectors("displacement", disp);
-  d.point_vectors("force", force);
-  d.point_scalars("torque", gr.torque);
-  d.point_scalars("mass", gr.mass);
-  d.point_scalars("area", gr.area);
-  d.point_ints("elements", elements);
-  d.point_ints("type", type);
-  d.point_ints("blocked", blocked);
+  // The arrays by rank: the table's fields and the three derived ones (grain id, velocity,
+  // displacement).
+  const std::span<const GrainField> fields = grain_fields();
+  int rank_count = kVtkRankDisplacement + 1;
+  for (const GrainField& f : fields) rank_count = std::max(rank_count, f.vtk.rank + 1);
+  for (int rank = 0; rank < rank_count; ++rank) {
+    if (rank == kVtkRankGrainId) d.point_ints("grain", id);
+    if (rank == kVtkRankVelocity) d.point_vectors("velocity", velocity);
+    if (rank == kVtkRankDisplacement) d.point_vectors("displacement", disp);
+    for (const GrainField& f : fields)
+      if (f.vtk.rank == rank) add_grain_field(d, f, fields, gr);
+  }
   return d;
 }
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/grain_fields.hpp"
 #include "core/input_error.hpp"
 #include "core/state_io.hpp"
 #include "protocols/biaxial_protocol.hpp"
@@ -233,6 +234,27 @@ PYBIND11_MODULE(clump2d, m) {
   m.def(
       "series_units", []() { return py::module_::import("json").attr("loads")(series_units_json()); },
       "series.columns.json as a dict: column -> unit and meaning.");
+  m.def(
+      "grain_fields",
+      []() {
+        py::list out;
+        for (const GrainField& f : grain_fields()) {
+          py::dict d;
+          d["name"] = f.name;
+          d["unit"] = f.unit;
+          d["state"] = (f.outputs & kGrainState) != 0;
+          d["python_view"] = (f.outputs & kGrainPythonView) != 0;
+          d["writeable"] = (f.outputs & kGrainPythonWrite) != 0;
+          d["scene_dict"] = (f.outputs & kGrainSceneDict) != 0;
+          d["export"] = (f.outputs & kGrainExport) != 0;
+          d["vtk"] = f.vtk.name ? py::object(py::str(f.vtk.name)) : py::object(py::none());
+          out.append(d);
+        }
+        return out;
+      },
+      "The per-grain fields (core/grain_fields.hpp), in order: name, unit and the outputs that carry each "
+      "(state file, Simulation.grains view and whether it may be written, scene dict, `clump2d export`, the "
+      "grains .vtp array's name or None).");
   m.def(
       "shear_metrics",
       [](const std::vector<std::string>& stage, const std::vector<double>& eps_a, const std::vector<double>& eps_v,

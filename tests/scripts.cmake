@@ -290,6 +290,14 @@ if(TARGET clump2d_py)
   set_tests_properties(python_result_schema PROPERTIES LABELS cli TIMEOUT 300
                        ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV};${CLUMP2D_VALIDATION_ENV}"
                        PASS_REGULAR_EXPRESSION "python_result_schema: ok")
+  # Every per-grain field of the table (core/grain_fields.hpp) in the Python views, the scene dict,
+  # the grains .vtp and `clump2d export` (tests/python/test_grain_fields.py). ~1 s.
+  add_test(NAME python_grain_fields
+           COMMAND /usr/bin/python3.11 ${CMAKE_SOURCE_DIR}/tests/python/test_grain_fields.py
+                   $<TARGET_FILE_DIR:clump2d_py> $<TARGET_FILE:clump2d> ${CMAKE_BINARY_DIR}/python_grain_fields)
+  set_tests_properties(python_grain_fields PROPERTIES LABELS cli TIMEOUT 120
+                       ENVIRONMENT "CLUMP2D_DATA_DIR=${CMAKE_SOURCE_DIR};${CLUMP2D_PYTHON_ENV};${CLUMP2D_MODULE_PATH_ENV}"
+                       PASS_REGULAR_EXPRESSION "python_grain_fields: ok")
   # The row formulas of the drivers (validation/formulas.py) against the native rows, double for
   # double through the module's observe() and within print precision from a native series.csv
   # (tests/python/test_validation_formulas.py). ~2 s.

@@ -23,7 +23,7 @@ namespace clump2d {
 // reorder and kept by every copy or deletion of grains.
 enum GrainOutput : unsigned {
   kGrainState = 1u << 0,        // the state file (the fields not in it are reset on load: forces)
-  kGrainPythonView = 1u << 1,   // Simulation.grains(): numpy views into the scene
+  kGrainPythonView = 1u << 1,   // Simulation.grains: numpy views into the scene
   kGrainPythonWrite = 1u << 2,  // ... and the view may be written (velocities, booked as user work)
   kGrainSceneDict = 1u << 3,    // the Python module's scene dict (clump2d.scene_dict, Simulation.scene())
   kGrainExport = 1u << 4,       // `clump2d export`'s "grains" objects

@@ -26,7 +26,7 @@ struct DashpotCoefficients {
 
 // A grain whose translation is blocked cannot take part in the contact oscillator: it counts as
 // infinite mass (as a wall), so the damping ratio is that of the free grain's oscillator.
-CLUMP2D_HOT_INLINE double dashpot_inv_mass(const GrainArrays& g, int i) { return (g.blocked[i] & 3) == 3 ? 0.0 : g.inv_mass[i]; }
+CLUMP2D_HOT_INLINE double dashpot_inv_mass(const GrainArrays& g, int i) { return (g.blocked[i] & kBlockedTranslation) == kBlockedTranslation ? 0.0 : g.inv_mass[i]; }
 
 // The dashpot of one touching element pair on its frame f, the spring's normal force this step
 // being normal_force (N/m): the force on b (N/m), the energy it dissipates this step (J/m) and the

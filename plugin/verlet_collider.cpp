@@ -308,7 +308,7 @@ void VerletCollider::find_pairs(const Scene& scene, const CellGrid& grid) {
             if (gi == gj) continue;
             const double dx = sorted_x_[j] - xi, dy = sorted_y_[j] - yi, reach = ri + sorted_r_[j];
             if (dx * dx + dy * dy >= reach * reach) continue;
-            if (blocked[gi] & blocked[gj] & kNoMutualContacts) continue;  // scene.hpp
+            if (mutually_excluded(blocked[gi], blocked[gj])) continue;  // the collider exclusion, scene.hpp
             ElementPair p;
             p.a = sorted_element_[i];
             p.b = sorted_element_[j];

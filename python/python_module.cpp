@@ -78,7 +78,7 @@ void bind_scene_functions(py::module_& m) {
 numpy arrays (SI, per unit thickness):
   elements: x, y (world centre, m), r (m), grain (owning grain), ox, oy (body-frame offset, m)
   grains:   x, y (disc-union centroid, m), theta (rad), vx, vy (m/s), omega (rad/s), mass (kg/m),
-            inertia (polar, kg m), area (m^2), blocked (bits x=1, y=2, rotation=4, driven boundary layer=8), first_element,
+            inertia (polar, kg m), area (m^2), blocked (blocked freedoms x=1, y=2, rotation=4; 8 = the collider exclusion of a driven boundary layer, no contacts between two grains carrying it), first_element,
             element_count, type
   cell:     periodic, h (2x2 edge vectors as columns, m), h_initial, velocity_gradient (1/s)
   walls:    list of {name, point, normal, velocity}

@@ -23,11 +23,27 @@ namespace clump2d {
 
 class Engine;
 
-// GrainArrays::blocked bit 3: the collider makes no element pairs between two grains that both
-// carry it (LIGGGHTS' neigh_modify exclude group G G); each still touches every other grain. A
-// protocol that prescribes the motion of a group of grains sets it on them (circular_specimen.cpp:
-// the driven outer ring, whose mutual springs would only store the prescribed strain).
-constexpr std::uint8_t kNoMutualContacts = 8;
+// GrainArrays::blocked holds two different things in one byte (one byte per grain in the state
+// file, the VTK "blocked" field and the export, so old files and outputs stay as they are):
+// - bits 0-2, the blocked freedoms: x, y translation and rotation move at the prescribed velocity
+//   (the integrator does not change them; kBlockedX, kBlockedY, kBlockedRotation);
+// - bit 3, the collider exclusion, which blocks no freedom: the collider makes no element pairs
+//   between two grains that both carry it (LIGGGHTS' neigh_modify exclude group G G); each still
+//   touches every other grain. A protocol that prescribes the motion of a group of grains sets it
+//   on them (circular_specimen.cpp: the driven outer ring, whose mutual springs would only store
+//   the prescribed strain).
+// Read them through blocked_freedoms() and no_mutual_contacts(), never as the whole byte.
+constexpr std::uint8_t kBlockedX = 1, kBlockedY = 2, kBlockedRotation = 4;
+constexpr std::uint8_t kBlockedTranslation = kBlockedX | kBlockedY;
+constexpr std::uint8_t kBlockedFreedoms = kBlockedTranslation | kBlockedRotation;
+constexpr std::uint8_t kNoMutualContacts = 8;  // the collider exclusion bit
+
+// The freedoms a grain's blocked byte blocks (bits 0-2), without the collider exclusion.
+constexpr std::uint8_t blocked_freedoms(std::uint8_t blocked) { return blocked & kBlockedFreedoms; }
+// Whether a grain's blocked byte carries the collider exclusion (bit 3).
+constexpr bool no_mutual_contacts(std::uint8_t blocked) { return (blocked & kNoMutualContacts) != 0; }
+// Whether the collider skips the element pairs between two grains: both carry the exclusion.
+constexpr bool mutually_excluded(std::uint8_t a, std::uint8_t b) { return (a & b & kNoMutualContacts) != 0; }
 
 // Per-grain state (a grain is one rigid clump of circular elements; index = grain id).
 struct GrainArrays {
@@ -42,7 +58,7 @@ struct GrainArrays {
   std::vector<double> inv_mass;       // 1/(kg/m); 0 where translation is blocked
   std::vector<double> inv_inertia;    // 1/(kg m); 0 where rotation is blocked
   std::vector<double> area;           // m^2, exact area of the disc union (cold: solid fraction)
-  std::vector<std::uint8_t> blocked;  // bit 0: x, bit 1: y, bit 2: rotation, bit 3: kNoMutualContacts
+  std::vector<std::uint8_t> blocked;  // bits 0-2: blocked x, y, rotation; bit 3: the collider exclusion (above)
   std::vector<int> first_element;     // elements of grain g are [first_element[g], first_element[g]+element_count[g])
   std::vector<int> element_count;
   std::vector<int> type;              // index into Scene::grain_type_names, -1 for a grain given element by element

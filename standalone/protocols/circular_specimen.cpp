@@ -76,12 +76,12 @@ int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
     if (r > inner) {
       // Translation kinetic energy a grain has when the driver takes it over leaves the books
       // (kinetic energy counts free DOFs only): the boundary takes it away.
-      if (!(s.grains.blocked[g] & 3))
+      if (!(s.grains.blocked[g] & kBlockedTranslation))
         grabbed_kinetic += 0.5 * s.grains.mass[g] * (s.grains.vx[g] * s.grains.vx[g] + s.grains.vy[g] * s.grains.vy[g]);
-      s.grains.blocked[g] |= 3 | kNoMutualContacts;
+      s.grains.blocked[g] |= kBlockedTranslation | kNoMutualContacts;
       ++n;
     } else {
-      s.grains.blocked[g] &= static_cast<std::uint8_t>(~(3u | kNoMutualContacts));
+      s.grains.blocked[g] &= static_cast<std::uint8_t>(~(kBlockedTranslation | kNoMutualContacts));
     }
   }
   // Contacts inside the layer leave the simulation (scene.hpp, kNoMutualContacts): both grains move
@@ -97,7 +97,7 @@ int select_layer(Scene& s, CircularSpecimen& sp, bool book_energy) {
   for_each_pair_in_order(s.pairs, [&](const ElementPair& p) {
     if (!p.touching) return;
     const int ga = s.elements.grain[p.a], gc = s.elements.grain[p.b];
-    if (!(gb[ga] & gb[gc] & kNoMutualContacts)) return;
+    if (!mutually_excluded(gb[ga], gb[gc])) return;
     if (s.stiffness.kn > 0.0) released += 0.5 * p.normal_force * p.normal_force / s.stiffness.kn;
     if (s.stiffness.ks > 0.0) released += 0.5 * p.shear_force * p.shear_force / s.stiffness.ks;
   });

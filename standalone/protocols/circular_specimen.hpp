@@ -52,7 +52,7 @@ struct CircularSpecimen {
     return M_PI * r * r * since_selection().det();
   }
   bool in_measurement(const Scene& s, std::size_t g) const { return norm(reference(s, g)) < measure_radius(); }
-  bool in_layer(const Scene& s, std::size_t g) const { return (s.grains.blocked[g] & kNoMutualContacts) != 0; }
+  bool in_layer(const Scene& s, std::size_t g) const { return no_mutual_contacts(s.grains.blocked[g]); }
 
   void save(StateWriter& w) const;
   void load(StateReader& r);

@@ -40,7 +40,7 @@ std::string overlap_reason(const Scene& s) {
   if (ga >= 0) {
     auto prescribed = [&](int g) {
       const std::uint8_t b = s.grains.blocked[static_cast<std::size_t>(g)];
-      return (b & 3u) == 3u || (b & kNoMutualContacts) != 0;
+      return (b & kBlockedTranslation) == kBlockedTranslation || no_mutual_contacts(b);
     };
     if (prescribed(ga) && prescribed(gb))
       return "physical crush: grains " + std::to_string(ga) + " and " + std::to_string(gb) +

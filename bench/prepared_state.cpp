@@ -148,7 +148,8 @@ std::filesystem::path prepared_state(const BenchCase& c, const std::filesystem::
   j["cpu_s"] = process_cpu_seconds() - cpu0;
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& e : s.engines)
-    if (std::string(e->type()) == "biaxial_protocol") j["protocol"] = nlohmann::ordered_json::parse(e->summary_json());
+    if (const auto* protocol = dynamic_cast<const Protocol*>(e.get()); protocol && std::string(e->type()) == "biaxial_protocol")
+      j["protocol"] = nlohmann::ordered_json::parse(protocol->summary_json());
   write_file_atomic(dir / "prepared.json", j.dump(2) + "\n");
   log("bench: prepared in " + std::to_string(s.step) + " steps (" + num(j["cpu_s"].get<double>()) +
       " s CPU): p " + num(ob.p) + " Pa, solid fraction " + num(ob.solid_fraction) + ", coordination " +

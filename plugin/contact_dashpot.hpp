@@ -56,7 +56,6 @@ class ContactDashpot final : public Engine {
   static std::vector<ParamSpec> param_specs();
   const char* type() const override { return "contact_dashpot"; }
   void step(Scene& scene) override;
-  ContactDashpot* as_fusable_dashpot() override { return this; }
 
   // Fusion into a spring law's pass (linear_spring listed directly before this engine, nothing in
   // between that could move the grains): the law evaluates dashpot_pair on the frame it has just

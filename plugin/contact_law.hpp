@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/contact_kinematics.hpp"
+#include "core/contact_model.hpp"
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "core/scene.hpp"
@@ -32,7 +33,7 @@
 namespace clump2d {
 
 template <ContactKernel Kernel>
-class ContactLaw final : public Engine, public RollingHost {
+class ContactLaw final : public Engine, public ContactModel, public RollingHost {
  public:
   explicit ContactLaw(ParamValues p) : Engine(std::move(p)), kernel_(params_) {}
   static std::vector<ParamSpec> param_specs() { return Kernel::param_specs(); }
@@ -43,10 +44,7 @@ class ContactLaw final : public Engine, public RollingHost {
     return kernel_.slip_limit(kernel_.prepare(scene, friction_override_), normal_force, wall);
   }
 
-  bool override_friction(double mu) override {
-    friction_override_ = mu;
-    return true;
-  }
+  void override_friction(double mu) override { friction_override_ = mu; }
   // The friction in force survives a checkpoint with the law, whatever order the engines' setup and
   // load come in (the protocol that set it sets it again at its setup, to the same value).
   void save_state(StateWriter& w) const override { w.f64(friction_override_); }
@@ -68,7 +66,7 @@ class ContactLaw final : public Engine, public RollingHost {
     if constexpr (Kernel::kFusesDashpot)
       for (std::size_t i = 0; i + 1 < scene.engines.size(); ++i)
         if (scene.engines[i].get() == this) {
-          ContactDashpot* next = scene.engines[i + 1]->as_fusable_dashpot();
+          auto* next = dynamic_cast<ContactDashpot*>(scene.engines[i + 1].get());
           if (next && next->fusable()) fused_ = next;
         }
     if (fused_) fused_->set_fused(true);

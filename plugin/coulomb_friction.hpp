@@ -3,7 +3,7 @@
 // the friction parameters (mu, wall_mu, cohesion), their defaults and their help texts.
 //
 // Which coefficient is in force (docs/scene-format.md, "Friction"):
-//   element pairs          mu, or the coefficient a protocol stage sets (Engine::override_friction,
+//   element pairs          mu, or the coefficient a protocol stage sets (ContactModel::override_friction,
 //                          e.g. biaxial_protocol compact_mu = 0 for a frictionless compaction);
 //   element-wall contacts  wall_mu, always: a stage's override does not reach the walls.
 //   wall_mu absent         the law's own mu (not the stage's).

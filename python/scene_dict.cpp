@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "module_arrays.hpp"
 
 namespace clump2d::py_module {
@@ -146,8 +147,8 @@ py::dict scene_dict(const LoadedScene& ls) {
 py::dict engine_summaries(const Scene& s) {
   py::dict out;
   py::object loads = py::module_::import("json").attr("loads");
-  for (const auto& e : s.engines) {
-    const std::string j = e->summary_json();
+  for (const Protocol* protocol : protocols_of(s)) {
+    const std::string j = protocol->summary_json();
     if (j.empty()) continue;
     const py::dict d = loads(j);
     for (auto item : d) out[item.first] = item.second;

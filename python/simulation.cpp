@@ -10,6 +10,7 @@
 #include "core/cell_collapse_error.hpp"
 #include "core/engine.hpp"
 #include "protocols/observables.hpp"
+#include "protocols/protocol.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"
 #include "module_arrays.hpp"
@@ -340,8 +341,8 @@ py::dict Simulation::summary() {
   d["stop_reason"] = failure_.empty() ? s.stop_reason : std::string("numerical failure");
   py::list invalid;
   if (!failure_.empty()) invalid.append(failure_);
-  for (const auto& e : s.engines)
-    for (const std::string& r : e->invalid_reasons()) invalid.append(r);
+  for (const Protocol* protocol : protocols_of(s))
+    for (const std::string& r : protocol->invalid_reasons()) invalid.append(r);
   // The ledger's verdict, as summary.json's (run/energy_ledger_check.hpp): a dissipation beyond
   // what was put in (user work included) is no result, in Python either.
   for (const std::string& r : energy_ledger_reasons(s)) invalid.append(r);

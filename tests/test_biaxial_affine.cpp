@@ -144,7 +144,7 @@ TEST(BiaxialAffine, WallBoxShrinksAtTheImposedRate) {
   EXPECT_EQ(s.grains.x[0], 0.2);
 }
 
-// Per-stage friction: <stage>_mu is handed to the laws through Engine::override_friction while that
+// Per-stage friction: <stage>_mu is handed to the laws through ContactModel::override_friction while that
 // stage runs, and the law's own mu (0.5 here) in a stage that gives none; read back as the law's
 // slip limit for a unit normal force. Stage boundaries here: compact ends after compact_steps = 5;
 // equilibrate, with no contacts at all, ends at its first check.
@@ -157,8 +157,8 @@ TEST(BiaxialAffine, FrictionPerStage) {
       "<friction>", ".");
   Scene& s = ls.scene;
   setup_engines(s);
-  const Engine& law = *s.engines[1];
-  ASSERT_STREQ(law.type(), "linear_spring");
+  ASSERT_STREQ(s.engines[1]->type(), "linear_spring");
+  const auto& law = dynamic_cast<const ContactModel&>(*s.engines[1]);
   auto mu = [&]() { return law.slip_limit(s, 1.0, false); };
   advance(s, 3);
   EXPECT_EQ(current_stage(s).name, "compact");

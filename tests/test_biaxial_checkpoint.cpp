@@ -88,7 +88,7 @@ TEST(BiaxialCheckpoint, ResumeAtTheStepAStageEndsKeepsTheNextStagesFriction) {
   setup_engines(a.scene);
   while (protocol_of(a.scene).stage_end_tag() != "0_compact" && a.scene.step < 200000) advance(a.scene, 1);
   ASSERT_EQ(protocol_of(a.scene).stage_end_tag(), "0_compact");
-  ASSERT_EQ(a.scene.engines[1]->slip_limit(a.scene, 1.0, false), 0.5) << "the next step's friction";
+  ASSERT_EQ(dynamic_cast<const ContactModel&>(*a.scene.engines[1]).slip_limit(a.scene, 1.0, false), 0.5) << "the next step's friction";
   const fs::path state = fs::path(CLUMP2D_BINARY_DIR) / "test_biaxial_checkpoint_stage_end.state";
   save_state_file(a.scene, state);
 
@@ -100,7 +100,7 @@ TEST(BiaxialCheckpoint, ResumeAtTheStepAStageEndsKeepsTheNextStagesFriction) {
   load_state_file(c.scene, state, StateUse::resume);
   for (Scene* s : {&b.scene, &c.scene}) {
     s->pairs_valid = true;
-    EXPECT_EQ(s->engines[1]->slip_limit(*s, 1.0, false), 0.5);
+    EXPECT_EQ(dynamic_cast<const ContactModel&>(*s->engines[1]).slip_limit(*s, 1.0, false), 0.5);
   }
 
   advance(a.scene, 2000);

@@ -11,7 +11,9 @@
 #include <cmath>
 #include <string>
 
+#include "core/contact_model.hpp"
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "run/runner.hpp"
 #include "run/scene_reader.hpp"
 
@@ -50,7 +52,7 @@ Observed compact(const std::string& law, long long max_steps) {
   LoadedScene ls = read_scene_text(wall_box(law), "<wall friction " + law + ">", ".");
   Scene& s = ls.scene;
   setup_engines(s);
-  const Engine& contact_law = *s.engines[1];
+  const auto& contact_law = dynamic_cast<const ContactModel&>(*s.engines[1]);
   Observed o;
   for (long long i = 0; i < max_steps; ++i) {
     advance(s, 1);

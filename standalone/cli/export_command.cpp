@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "core/input_error.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"

@@ -194,25 +194,3 @@ double Scene::kinetic_energy() const {
 }
 
 }  // namespace clump2d
-
-namespace clump2d {
-
-Engine::Stage current_stage(const Scene& scene) {
-  Engine::Stage stage;
-  for (const auto& e : scene.engines)
-    if (e->current_stage(stage)) return stage;
-  return {"run", 0};
-}
-
-Vec2 strain_reference(const Scene& scene) {
-  Vec2 size;
-  for (const auto& e : scene.engines)
-    if (e->strain_reference(size)) return size;
-  return scene.initial_domain;
-}
-
-void override_friction(Scene& scene, double mu) {
-  for (auto& e : scene.engines) e->override_friction(mu);
-}
-
-}  // namespace clump2d

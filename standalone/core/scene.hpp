@@ -325,7 +325,7 @@ struct Scene {
 
   // The domain's width and height (m) at the start of this run (set by the runner, like
   // Cell::h_initial): where the strain columns count from unless a protocol moves that origin
-  // (Engine::strain_reference; strain_reference(scene) in engine.hpp).
+  // (Protocol::strain_reference; strain_reference(scene) in protocols/protocol.hpp).
   Vec2 initial_domain{0.0, 0.0};
 
   bool stop_requested = false;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/contact_model.hpp"
 #include "core/input_error.hpp"
 #include "protocols/observables.hpp"
 #include "core/scene.hpp"
@@ -61,11 +62,12 @@ void BiaxialProtocol::setup(Scene& scene) {
   report_inertial_number(scene);
   if (fresh) enter(scene, start_stage_, "");
   // In force from the first step (or the first step after a resume): the laws run before this
-  // engine sets it again.
-  clump2d::override_friction(scene, stages_[friction_stage()]->mu);
+  // engine sets it again. The laws are looked up here, once; each step sets their friction.
+  laws_ = contact_models(scene);
+  override_friction(laws_, stages_[friction_stage()]->mu);
 }
 
-bool BiaxialProtocol::current_stage(Engine::Stage& out) const {
+bool BiaxialProtocol::current_stage(Protocol::Stage& out) const {
   if (seq_.stage < 0) return false;
   out = {kStageNames[seq_.stage], seq_.stage};
   return true;
@@ -112,7 +114,7 @@ void BiaxialProtocol::step(Scene& scene) {
   stage.check(seq_, scene, r);
   // The laws of the next step run before this engine: they use the friction of the stage that
   // step belongs to.
-  clump2d::override_friction(scene, stages_[friction_stage()]->mu);
+  override_friction(laws_, stages_[friction_stage()]->mu);
 
   // Strain rates of this step for this stage (its last step if it ended).
   if (stage.servo_controlled() && (seq_.stage_steps % stiffness_interval_ == 0 || !(seq_.servos.stiffness.x > 0.0)))

@@ -6,7 +6,7 @@
 //   3 shear        a shear path (shear_paths.hpp): monotonic (shear_stage.hpp), constant volume, cyclic.
 // The boundary (biaxial_boundary.hpp) applies the stages' strain rates and reads the stress: the
 // periodic cell, the wall box, or the circular specimen's driven layer. Friction may differ per stage
-// (<stage>_mu overrides every law's mu through Engine::override_friction). List it after the contact
+// (<stage>_mu overrides every law's mu through ContactModel::override_friction). List it after the contact
 // law and before damping and the integrator: it reads this step's contact forces and sets the
 // motion of this step.
 // YADE: PeriTriaxController / TriaxialStressController + a Python stage script;
@@ -17,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "core/contact_model.hpp"
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "protocols/biaxial_stage.hpp"
 #include "protocols/circular_specimen.hpp"
 #include "protocols/shear_stage.hpp"
@@ -30,7 +32,7 @@ class ConsolidateStage;
 // The circular specimen's default shear-stage rate limit of the lateral servo, in units of shear_rate.
 constexpr double kCircularRateLimitOverAxialRate = 4.0;
 
-class BiaxialProtocol final : public Engine {
+class BiaxialProtocol final : public Engine, public Protocol {
  public:
   enum Stage { Compact = kCompact, Equilibrate = kEquilibrate, Consolidate = kConsolidate, Shear = kShear };
   static constexpr const char* const* kStageNames = kBiaxialStageNames;
@@ -49,7 +51,7 @@ class BiaxialProtocol final : public Engine {
   std::string stage_end_tag() const override { return seq_.stage_end_tag; }
   StageProgress stage_progress() const override { return seq_.progress(); }
   bool has_shear_results() const override { return true; }
-  bool current_stage(Engine::Stage& out) const override;
+  bool current_stage(Protocol::Stage& out) const override;
   bool strain_reference(Vec2& size) const override;
 
   // For tests and the summary.
@@ -83,6 +85,7 @@ class BiaxialProtocol final : public Engine {
 
   // Derived at setup (not state).
   double mean_diameter_ = 0.0, bulk_density_ = 0.0, inertial_number_ = 0.0;
+  std::vector<ContactModel*> laws_;  // the listed contact laws, whose friction a stage sets
 };
 
 }  // namespace clump2d

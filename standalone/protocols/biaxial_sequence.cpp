@@ -49,8 +49,8 @@ void BiaxialSequence::note_progress(const char* measure, double value, double ta
   progress_log_ = log;
 }
 
-Engine::StageProgress BiaxialSequence::progress() const {
-  Engine::StageProgress p;
+Protocol::StageProgress BiaxialSequence::progress() const {
+  Protocol::StageProgress p;
   p.staged = true;
   for (int k = stage - 1; k >= 0; --k)
     if (records[k].end_step >= 0) {

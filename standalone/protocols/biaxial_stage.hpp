@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "protocols/biaxial_boundary.hpp"
 
 namespace clump2d {
@@ -69,7 +70,7 @@ struct BiaxialSequence {
   // The progress display's reading of this step: `value` of the stage's measure against `target`,
   // from `start` (NaN: from the stage's first reading); `log` for the unbalanced ratio's decades.
   void note_progress(const char* measure, double value, double target, double start, bool log = false);
-  Engine::StageProgress progress() const;
+  Protocol::StageProgress progress() const;
   bool ending() const { return pending_stage >= 0; }
 
  private:

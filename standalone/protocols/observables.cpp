@@ -62,7 +62,7 @@ Observation observe(const Scene& s, std::vector<long long>& scratch) {
   }
   // An engine that defines the specimen (circular) overrides the domain and the stresses.
   for (const auto& e : s.engines)
-    if (e->refine_observation(s, o)) {
+    if (const auto* p = dynamic_cast<const Protocol*>(e.get()); p && p->refine_observation(s, o)) {
       has_domain = o.width > 0.0 && o.height > 0.0;
       break;
     }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "protocols/protocol.hpp"
 
 namespace clump2d {
 

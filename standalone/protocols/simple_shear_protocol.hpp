@@ -22,11 +22,12 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "protocols/stress_servo.hpp"
 
 namespace clump2d {
 
-class SimpleShearProtocol final : public Engine {
+class SimpleShearProtocol final : public Engine, public Protocol {
  public:
   explicit SimpleShearProtocol(ParamValues p);
   static std::vector<ParamSpec> param_specs();

@@ -3,17 +3,17 @@
 #include <cmath>
 #include <limits>
 
-#include "core/engine.hpp"
+#include "core/contact_model.hpp"
 
 namespace clump2d {
 
 ContactNetwork contact_network(const Scene& s) {
   const auto& el = s.elements;
   // The first contact law's friction limit (a scene lists one law; none listed: no limit).
-  const Engine* law = nullptr;
-  for (const auto& e : s.engines)
-    if (!std::isnan(e->slip_limit(s, 1.0, false))) {
-      law = e.get();
+  const ContactModel* law = nullptr;
+  for (const ContactModel* m : contact_models(s))
+    if (!std::isnan(m->slip_limit(s, 1.0, false))) {
+      law = m;
       break;
     }
   ContactNetwork c;

@@ -15,20 +15,21 @@ Progress::Progress(const Scene& s, long long first, int mode, long long interval
   start_ = stage_start_ = last_ = std::chrono::steady_clock::now();
   explicit_interval_ = interval_ > 0;
   if (interval_ <= 0) interval_ = std::max<long long>(1, total_ / 10);
-  for (const auto& e : s.engines)
-    if (e->stage_progress().staged) protocol_ = e.get();
-  stage_ = current_stage(s).name;
+  protocols_ = protocols_of(s);
+  for (const Protocol* p : protocols_)
+    if (p->stage_progress().staged) protocol_ = p;
+  stage_ = current_stage(protocols_).name;
 }
 
 void Progress::update() {
   if (quiet_) return;
   const Scene& s = scene_;
   const auto now = std::chrono::steady_clock::now();
-  if (current_stage(s).name != stage_) stage_changed(now);
+  if (current_stage(protocols_).name != stage_) stage_changed(now);
   const long long done = s.step - first_;
   const bool last = done >= total_ || s.stop_requested;
   if (bar_ && std::chrono::duration<double>(now - last_).count() < 0.2 && !last) return;
-  Engine::StageProgress p;
+  Protocol::StageProgress p;
   if (!bar_) {
     // Plain lines: every `interval` steps when one is set; else at every tenth of the stage's
     // progress (looked at every 100 steps), or of the step cap without a protocol's measure.
@@ -86,7 +87,7 @@ void Progress::finish() {
 void Progress::stage_changed(std::chrono::steady_clock::time_point now) {
   std::string why;
   if (protocol_) why = protocol_->stage_progress().last_end;
-  const std::string next(current_stage(scene_).name);
+  const std::string next(current_stage(protocols_).name);
   std::fprintf(stderr, "%sclump2d: stage %s ended%s%s; stage %s begins at step %lld\n", bar_ ? "\n" : "",
                stage_.c_str(), why.empty() ? "" : ": ", why.c_str(), next.c_str(), static_cast<long long>(scene_.step));
   stage_ = next;

@@ -4,9 +4,10 @@
 #include <chrono>
 #include <limits>
 #include <string>
+#include <vector>
 
-#include "core/engine.hpp"
 #include "core/scene.hpp"
+#include "protocols/protocol.hpp"
 
 namespace clump2d {
 
@@ -27,7 +28,8 @@ class Progress {
   void stage_changed(std::chrono::steady_clock::time_point now);
 
   const Scene& scene_;
-  const Engine* protocol_ = nullptr;
+  std::vector<const Protocol*> protocols_;  // the listed protocols, found once (stage names)
+  const Protocol* protocol_ = nullptr;      // the one that runs stages (their progress), if any
   long long first_, total_;
   bool bar_;
   long long interval_;

@@ -18,6 +18,7 @@
 #include "core/engine.hpp"
 #include "core/input_error.hpp"
 #include "protocols/observables.hpp"
+#include "protocols/protocol.hpp"
 #include "core/parallel.hpp"
 #include "core/spatial_order.hpp"
 #include "core/state_io.hpp"
@@ -241,8 +242,8 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
                  {"local_damping_dissipation", e.local_damping_dissipation},
                  {"dashpot_dissipation", e.dashpot_dissipation}};
   if (shear) write_shear_metrics(*shear, j);
-  for (const auto& eng : s.engines) {
-    const std::string extra = eng->summary_json();
+  for (const Protocol* protocol : protocols_of(s)) {
+    const std::string extra = protocol->summary_json();
     if (extra.empty()) continue;
     const auto parsed = nlohmann::ordered_json::parse(extra);
     for (auto it = parsed.begin(); it != parsed.end(); ++it) j[it.key()] = it.value();
@@ -349,6 +350,7 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     if (!opt.resume && frames.enabled()) frames.write(s, moved.displacements(s));
 
     const StepGuard guard(s);
+    const std::vector<const Protocol*> protocols = protocols_of(s);  // their stage ends, each step
     std::string blow_up;
     std::vector<std::string> snapshotted;
     while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
@@ -367,8 +369,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
         break;
       }
       if (moved.due(s)) moved.sample(s);
-      for (const auto& e : s.engines)
-        if (const std::string tag = e->stage_end_tag(); !tag.empty()) {
+      for (const Protocol* protocol : protocols)
+        if (const std::string tag = protocol->stage_end_tag(); !tag.empty()) {
           moved.mark(s);  // the next stage's strain reference may be set on this state
           if (!set.snapshots) continue;
           moved.sample(s);
@@ -406,8 +408,8 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
 
     std::vector<std::string> invalid;
     if (!blow_up.empty()) invalid.push_back(blow_up);
-    for (const auto& e : s.engines)
-      for (const std::string& r : e->invalid_reasons()) invalid.push_back(r);
+    for (const Protocol* protocol : protocols)
+      for (const std::string& r : protocol->invalid_reasons()) invalid.push_back(r);
     if (blow_up.empty())
       for (const std::string& r : energy_ledger_reasons(s)) invalid.push_back(r);
     // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
@@ -415,14 +417,14 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     // summary agrees with the series beside it. A run that failed numerically has none.
     std::optional<ShearMetrics> shear;
     if (blow_up.empty() &&
-        std::any_of(s.engines.begin(), s.engines.end(), [](const auto& eng) { return eng->has_shear_results(); }))
+        std::any_of(protocols.begin(), protocols.end(), [](const Protocol* p) { return p->has_shear_results(); }))
       shear = shear_metrics(run.rows);
     if (shear)
       if (std::string why = peak_spike_reason(*shear); !why.empty()) invalid.push_back(std::move(why));
     if (blow_up.empty()) {
       moved.sample(s);
       if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval
-      const Engine::Stage stage = current_stage(s);
+      const Protocol::Stage stage = current_stage(protocols);
       const std::string tag = std::to_string(stage.index) + "_" + std::string(stage.name);
       if (set.snapshots && std::find(snapshotted.begin(), snapshotted.end(), tag) == snapshotted.end())
         write_snapshot(s, moved, run.dir, tag);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/engine.hpp"
+#include "protocols/protocol.hpp"
 #include "core/scene.hpp"
 #include "core/vtp_file.hpp"
 

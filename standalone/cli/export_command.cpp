@@ -10,6 +10,7 @@
 
 #include "core/engine.hpp"
 #include "core/grain_fields.hpp"
+#include "protocols/protocol.hpp"
 #include "core/input_error.hpp"
 #include "core/output_target.hpp"
 #include "core/state_io.hpp"

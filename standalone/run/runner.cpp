@@ -87,59 +87,6 @@ std::string json_reasons(const std::vector<std::string>& reasons) {
   return out;
 }
 
-}  // namespace
-
-void setup_engines(Scene& scene, bool start_ledger) {
-  try {
-    scene.ensure_history_layout();  // every engine's history offset before any setup builds pairs
-  } catch (const std::invalid_argument& ex) {
-    throw InputError(scene.scene_file, "engine", ex.what());
-  }
-  for (auto& e : scene.engines) {
-    try {
-      e->setup(scene);
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception& ex) {
-      // Errors found at setup are input errors too (exit 2), named by the engine.
-      throw InputError(scene.scene_file, std::string("engine.") + e->type(), ex.what());
-    }
-  }
-  if (!(scene.dt > 0.0) || !std::isfinite(scene.dt))
-    throw InputError(scene.scene_file, "scene.dt", "timestep is not positive after setup (give dt or list critical_timestep)");
-  if (start_ledger) scene.energy.initial = scene.kinetic_energy() + scene.elastic_energy;
-  double w, h;
-  if (scene.initial_domain.x <= 0.0 && domain_size(scene, w, h)) scene.initial_domain = {w, h};
-}
-
-void step_once(Scene& scene) {
-  scene.reset_forces();
-  for (auto& e : scene.engines) e->step(scene);
-  ++scene.step;
-  scene.time += scene.dt;
-}
-
-void advance(Scene& scene, long long steps) {
-  for (long long i = 0; i < steps && !scene.stop_requested; ++i) step_once(scene);
-}
-
-std::string advance_checked(Scene& scene, long long steps) {
-  const StepGuard guard(scene);
-  for (long long i = 0; i < steps && !scene.stop_requested; ++i) {
-    try {
-      step_once(scene);
-    } catch (const CellCollapseError& e) {
-      return "numerical failure at step " + std::to_string(scene.step + 1) + ": " + e.what() +
-             " (the cell was compressed below the collider's limit: a crushed packing)";
-    }
-    if (std::string why = guard.check(scene); !why.empty())
-      return "numerical blow-up at step " + std::to_string(scene.step) + ": " + why;
-  }
-  return "";
-}
-
-namespace {
-
 // Everything of one run that is not the scene: its output directory, rows, clock origin.
 struct RunState {
   fs::path dir, partial, checkpoint;
@@ -206,14 +153,12 @@ StateLoadReport prepare_run(LoadedScene& loaded, const RunOptions& opt, RunState
   return report;
 }
 
-// Results, in the output directory, after the loop: series.csv, summary.json and timing.json.
-// Anything that fails to write takes the others with it (nothing may look complete).
-void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, const std::vector<std::string>& invalid,
-                   const std::optional<ShearMetrics>& shear, const std::string& blow_up, double wall, double cpu,
-                   long long stepped, nlohmann::ordered_json& j) {
-  Scene& s = loaded.scene;
+// summary.json's record of the run (into j): the scene, the end state, the validity verdict, the
+// energy ledger, the shear results and the protocols' own keys.
+void summary_record(const LoadedScene& loaded, const std::vector<std::string>& invalid,
+                    const std::optional<ShearMetrics>& shear, bool failed, nlohmann::ordered_json& j) {
+  const Scene& s = loaded.scene;
   const SceneSettings& set = loaded.settings;
-  const bool failed = !blow_up.empty();
   j["scene"] = set.name;
   j["scene_file"] = s.scene_file;
   j["case_sha256"] = s.scene_hash;
@@ -248,6 +193,35 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
     const auto parsed = nlohmann::ordered_json::parse(extra);
     for (auto it = parsed.begin(); it != parsed.end(); ++it) j[it.key()] = it.value();
   }
+}
+
+// timing.json: the whole run's cost (a resumed run adds what its earlier processes spent up to the
+// checkpoint it continues; the steps an interrupted process made after its last checkpoint are not
+// counted) and this process's.
+std::string timing_record(const Scene& s, const RunOptions& opt, const RunState& run, double wall, double cpu,
+                          long long stepped) {
+  nlohmann::ordered_json t;
+  t["wall_time_s"] = run.earlier.wall_s + wall;
+  t["cpu_time_s"] = run.earlier.cpu_s + cpu;  // all threads
+  t["processes"] = run.earlier.processes + 1;
+  t["wall_time_s_this_process"] = wall;
+  t["cpu_time_s_this_process"] = cpu;
+  t["threads"] = step_threads();
+  t["resumed"] = opt.resume;
+  t["steps_this_process"] = stepped;
+  t["ns_per_element_step_wall"] =
+      stepped > 0 && s.elements.size() > 0 ? 1e9 * wall / (static_cast<double>(stepped) * static_cast<double>(s.elements.size())) : 0.0;
+  return t.dump(2) + "\n";
+}
+
+// Results, in the output directory, after the loop: series.csv, summary.json and timing.json.
+// Anything that fails to write takes the others with it (nothing may look complete).
+void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, const std::vector<std::string>& invalid,
+                   const std::optional<ShearMetrics>& shear, const std::string& blow_up, double wall, double cpu,
+                   long long stepped, nlohmann::ordered_json& j) {
+  const Scene& s = loaded.scene;
+  const bool failed = !blow_up.empty();
+  summary_record(loaded, invalid, shear, failed, j);
   const fs::path series = run.dir / (failed ? "series.failed.csv" : "series.csv");
   try {
     fs::rename(run.partial, series);
@@ -264,20 +238,7 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
       write_file_atomic(run.dir / "failure.json", f.dump(2) + "\n");
     } else {
       write_file_atomic(run.dir / "series.columns.json", series_units_json());
-      nlohmann::ordered_json t;
-      // The whole run: a resumed run adds what its earlier processes spent up to the checkpoint it
-      // continues (the steps an interrupted process made after its last checkpoint are not counted).
-      t["wall_time_s"] = run.earlier.wall_s + wall;
-      t["cpu_time_s"] = run.earlier.cpu_s + cpu;  // all threads
-      t["processes"] = run.earlier.processes + 1;
-      t["wall_time_s_this_process"] = wall;
-      t["cpu_time_s_this_process"] = cpu;
-      t["threads"] = step_threads();
-      t["resumed"] = opt.resume;
-      t["steps_this_process"] = stepped;
-      t["ns_per_element_step_wall"] =
-          stepped > 0 && s.elements.size() > 0 ? 1e9 * wall / (static_cast<double>(stepped) * static_cast<double>(s.elements.size())) : 0.0;
-      write_file_atomic(run.dir / "timing.json", t.dump(2) + "\n");
+      write_file_atomic(run.dir / "timing.json", timing_record(s, opt, run, wall, cpu, stepped));
       // Test hook (tests/test_cli_output_integrity.cpp): the last write fails, as on a full disk.
       if (std::getenv("CLUMP2D_TEST_FAIL_SUMMARY_WRITE")) throw OutputError("cannot write summary.json (test hook)");
       write_file_atomic(run.dir / "summary.json", j.dump(2) + "\n");  // last: its presence means complete
@@ -296,6 +257,150 @@ void write_results(LoadedScene& loaded, const RunOptions& opt, RunState& run, co
   remove_temporary_files(run.dir);
 }
 
+// What the step loop of one run carries from step to step (run_scene's locals, by reference).
+struct StepLoop {
+  Scene& s;
+  const SceneSettings& set;
+  RunState& run;
+  SeriesFile& series;
+  SeriesRecorder& recorder;
+  GrainDisplacement& moved;
+  Progress& progress;
+  const InterruptHook& hook;
+  const std::vector<const Protocol*>& protocols;
+  std::clock_t cpu0;
+  std::chrono::steady_clock::time_point t0;
+  std::vector<std::string> snapshotted;  // stage-end snapshots written
+  std::string blow_up;                   // a numerical failure's reason ("" = none)
+};
+
+// The run's cost so far, this process included (for the checkpoint and timing.json).
+RunCost spent_so_far(const StepLoop& l) {
+  RunCost c = l.run.earlier;
+  c.cpu_s += static_cast<double>(std::clock() - l.cpu0) / CLOCKS_PER_SEC;
+  c.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - l.t0).count();
+  c.processes += 1;
+  return c;
+}
+
+// The outputs of one step after it was made: stage-end snapshots, VTK frames, series rows,
+// checkpoints and progress.
+void after_step(StepLoop& l) {
+  Scene& s = l.s;
+  if (l.moved.due(s)) l.moved.sample(s);
+  for (const Protocol* protocol : l.protocols)
+    if (const std::string tag = protocol->stage_end_tag(); !tag.empty()) {
+      l.moved.mark(s);  // the next stage's strain reference may be set on this state
+      if (!l.set.snapshots) continue;
+      l.moved.sample(s);
+      write_snapshot(s, l.moved, l.run.dir, tag);
+      l.snapshotted.push_back(tag);
+    }
+  if (l.run.frames.due(s.step)) {
+    l.moved.sample(s);
+    l.run.frames.write(s, l.moved.displacements(s));
+  }
+  if (s.step % l.set.output_interval == 0 || s.stop_requested) l.recorder.record(s);
+  if (l.set.checkpoint_interval > 0 && s.step % l.set.checkpoint_interval == 0) {
+    l.series.flush();
+    write_checkpoint(s, l.run.checkpoint, l.run.run_start, spent_so_far(l), l.run.rows, l.moved, l.hook);
+  }
+  l.progress.update();
+}
+
+// Steps to the end of the run, a numerical failure (l.blow_up) or a signal; returns the result of
+// an interrupted run (its checkpoint written), nothing otherwise.
+std::optional<RunResult> run_steps(StepLoop& l) {
+  Scene& s = l.s;
+  const StepGuard guard(s);
+  while (s.step - l.run.run_start < s.max_steps && !s.stop_requested) {
+    try {
+      step_once(s);
+    } catch (const CellCollapseError& e) {
+      l.blow_up = "numerical failure at step " + std::to_string(s.step + 1) + ": " + e.what() +
+                  " (the cell was compressed below the collider's limit: a crushed packing)";
+      l.recorder.record(s);
+      return std::nullopt;
+    }
+    l.recorder.complete_first_row(s);
+    if (const std::string why = guard.check(s); !why.empty()) {
+      l.blow_up = "numerical blow-up at step " + std::to_string(s.step) + ": " + why;
+      l.recorder.record(s);
+      return std::nullopt;
+    }
+    after_step(l);
+    if (l.hook.at("kill", s.step)) std::raise(SIGKILL);
+    if (l.hook.at("term", s.step)) std::raise(SIGTERM);
+    if (l.hook.at("int", s.step)) std::raise(SIGINT);
+    if (const int sig = g_signal.load(); sig != 0) {
+      l.series.flush();
+      write_checkpoint(s, l.run.checkpoint, l.run.run_start, spent_so_far(l), l.run.rows, l.moved, l.hook);
+      l.progress.finish();
+      RunResult result;
+      result.exit_code = sig == SIGTERM ? kExitTerminate : kExitInterrupt;
+      result.message = std::string(sig == SIGTERM ? "terminated" : "interrupted") + " at step " + std::to_string(s.step) +
+                       "; checkpoint written to " + l.run.checkpoint.string() + " (continue with --resume)";
+      return result;
+    }
+  }
+  return std::nullopt;
+}
+
+// Why the finished run is not a valid result: a numerical failure, the protocols' criteria, the
+// energy ledger, a spike peak. The shear results (run/result_schema.cpp) are a biaxial test's, from
+// the full-precision rows so that the summary agrees with the series; a failed run has none.
+std::vector<std::string> invalid_reasons(const StepLoop& l, std::optional<ShearMetrics>& shear) {
+  std::vector<std::string> invalid;
+  if (!l.blow_up.empty()) invalid.push_back(l.blow_up);
+  for (const Protocol* protocol : l.protocols)
+    for (const std::string& r : protocol->invalid_reasons()) invalid.push_back(r);
+  if (l.blow_up.empty())
+    for (const std::string& r : energy_ledger_reasons(l.s)) invalid.push_back(r);
+  if (l.blow_up.empty() &&
+      std::any_of(l.protocols.begin(), l.protocols.end(), [](const Protocol* p) { return p->has_shear_results(); }))
+    shear = shear_metrics(l.run.rows);
+  if (shear)
+    if (std::string why = peak_spike_reason(*shear); !why.empty()) invalid.push_back(std::move(why));
+  return invalid;
+}
+
+// The last step's frame and its stage's snapshot, if not written on the interval or at a stage end.
+void write_last_outputs(StepLoop& l) {
+  Scene& s = l.s;
+  l.moved.sample(s);
+  if (l.run.frames.enabled()) l.run.frames.write(s, l.moved.displacements(s));
+  const Protocol::Stage stage = current_stage(l.protocols);
+  const std::string tag = std::to_string(stage.index) + "_" + std::string(stage.name);
+  if (l.set.snapshots && std::find(l.snapshotted.begin(), l.snapshotted.end(), tag) == l.snapshotted.end())
+    write_snapshot(s, l.moved, l.run.dir, tag);
+}
+
+RunResult finished_result(const StepLoop& l, const nlohmann::ordered_json& j, const std::vector<std::string>& invalid,
+                          double wall) {
+  RunResult result;
+  if (!l.blow_up.empty()) {
+    result.exit_code = kExitBlowUp;
+    result.message = l.blow_up + "; no results written (failure.json says what happened, the rows are in series.failed.csv)";
+    return result;
+  }
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << l.set.name << ": " << l.s.step << " steps, " << l.s.grains.size() << " grains, " << l.s.elements.size()
+      << " elements, wall " << wall << " s";
+  if (j.contains("phi_max_deg")) {
+    msg << "; phi_max " << j["phi_max_deg"].get<double>() << " deg";
+    if (!j["dilation_at_18"].is_null()) msg << ", dilation at 18% " << 100 * j["dilation_at_18"].get<double>() << " %";
+  }
+  msg << "; outputs in " << l.run.dir.string();
+  if (!invalid.empty()) {
+    result.exit_code = kExitInvalid;
+    result.message = "INVALID RESULT (summary.json \"valid\": false): " + json_reasons(invalid) + "\n  (" + msg.str() + ")";
+    return result;
+  }
+  result.message = msg.str();
+  return result;
+}
+
 }  // namespace
 
 RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
@@ -305,7 +410,6 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
   run.dir = opt.out_dir;
   run.partial = run.dir / ".series.csv.partial";
   run.checkpoint = run.dir / "checkpoint.state";
-  RunResult result;
   // A file-size limit must fail the write (and be reported), not kill the process.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
@@ -320,140 +424,42 @@ RunResult run_scene(LoadedScene& loaded, const RunOptions& opt) {
     const InterruptHook hook;
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();
-    // The run's cost so far, this process included (for the checkpoint and timing.json).
-    auto spent = [&]() {
-      RunCost c = run.earlier;
-      c.cpu_s += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-      c.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      c.processes += 1;
-      return c;
-    };
     const long long first_step = s.step;
     Progress progress(s, run.run_start, opt.progress, set.progress_interval, opt.quiet);
     SeriesFile series;
     series.open(run.partial, series_header() + "\n" + run.kept_series);
     SeriesRecorder recorder(series, run.rows);
-    auto record = [&]() { recorder.record(s); };
     // A loaded state has no forces until a step computes them (series_recorder.hpp).
     if (opt.from_state) recorder.hold_first_row(s);
-    else if (!opt.resume) record();
+    else if (!opt.resume) recorder.record(s);
     // The VTK output's grain displacements (sampled on fixed steps, so a resumed run's match an
     // uninterrupted run's) and its time series.
     GrainDisplacement moved;
-    VtkSeries& frames = run.frames;
     if (opt.resume && !run.displacement_section.empty()) {
       StateReader r(run.displacement_section, run.checkpoint.string());
       moved.load(r, s);
     } else {
       moved.reset(s);
     }
-    if (!opt.resume && frames.enabled()) frames.write(s, moved.displacements(s));
+    if (!opt.resume && run.frames.enabled()) run.frames.write(s, moved.displacements(s));
 
-    const StepGuard guard(s);
     const std::vector<const Protocol*> protocols = protocols_of(s);  // their stage ends, each step
-    std::string blow_up;
-    std::vector<std::string> snapshotted;
-    while (s.step - run.run_start < s.max_steps && !s.stop_requested) {
-      try {
-        step_once(s);
-      } catch (const CellCollapseError& e) {
-        blow_up = "numerical failure at step " + std::to_string(s.step + 1) + ": " + e.what() +
-                  " (the cell was compressed below the collider's limit: a crushed packing)";
-        record();
-        break;
-      }
-      recorder.complete_first_row(s);
-      if (const std::string why = guard.check(s); !why.empty()) {
-        blow_up = "numerical blow-up at step " + std::to_string(s.step) + ": " + why;
-        record();
-        break;
-      }
-      if (moved.due(s)) moved.sample(s);
-      for (const Protocol* protocol : protocols)
-        if (const std::string tag = protocol->stage_end_tag(); !tag.empty()) {
-          moved.mark(s);  // the next stage's strain reference may be set on this state
-          if (!set.snapshots) continue;
-          moved.sample(s);
-          write_snapshot(s, moved, run.dir, tag);
-          snapshotted.push_back(tag);
-        }
-      if (frames.due(s.step)) {
-        moved.sample(s);
-        frames.write(s, moved.displacements(s));
-      }
-      if (s.step % set.output_interval == 0 || s.stop_requested) record();
-      if (set.checkpoint_interval > 0 && s.step % set.checkpoint_interval == 0) {
-        series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, spent(), run.rows, moved, hook);
-      }
-      progress.update();
-      if (hook.at("kill", s.step)) std::raise(SIGKILL);
-      if (hook.at("term", s.step)) std::raise(SIGTERM);
-      if (hook.at("int", s.step)) std::raise(SIGINT);
-      if (const int sig = g_signal.load(); sig != 0) {
-        series.flush();
-        write_checkpoint(s, run.checkpoint, run.run_start, spent(), run.rows, moved, hook);
-        progress.finish();
-        result.exit_code = sig == SIGTERM ? kExitTerminate : kExitInterrupt;
-        result.message = std::string(sig == SIGTERM ? "terminated" : "interrupted") + " at step " + std::to_string(s.step) +
-                         "; checkpoint written to " + run.checkpoint.string() + " (continue with --resume)";
-        return result;
-      }
-    }
+    StepLoop loop{s, set, run, series, recorder, moved, progress, hook, protocols, cpu0, t0, {}, {}};
+    if (std::optional<RunResult> interrupted = run_steps(loop)) return *interrupted;
     recorder.release_first_row();  // no step was made
     progress.finish();
     series.close();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
 
-    std::vector<std::string> invalid;
-    if (!blow_up.empty()) invalid.push_back(blow_up);
-    for (const Protocol* protocol : protocols)
-      for (const std::string& r : protocol->invalid_reasons()) invalid.push_back(r);
-    if (blow_up.empty())
-      for (const std::string& r : energy_ledger_reasons(s)) invalid.push_back(r);
-    // The shear results (peak, dilation at 18 %, residual; run/result_schema.cpp) are a biaxial
-    // test's, computed when its protocol asks for them, from the full-precision rows so that the
-    // summary agrees with the series beside it. A run that failed numerically has none.
     std::optional<ShearMetrics> shear;
-    if (blow_up.empty() &&
-        std::any_of(protocols.begin(), protocols.end(), [](const Protocol* p) { return p->has_shear_results(); }))
-      shear = shear_metrics(run.rows);
-    if (shear)
-      if (std::string why = peak_spike_reason(*shear); !why.empty()) invalid.push_back(std::move(why));
-    if (blow_up.empty()) {
-      moved.sample(s);
-      if (frames.enabled()) frames.write(s, moved.displacements(s));  // the last step, if not on the interval
-      const Protocol::Stage stage = current_stage(protocols);
-      const std::string tag = std::to_string(stage.index) + "_" + std::string(stage.name);
-      if (set.snapshots && std::find(snapshotted.begin(), snapshotted.end(), tag) == snapshotted.end())
-        write_snapshot(s, moved, run.dir, tag);
-    }
+    const std::vector<std::string> invalid = invalid_reasons(loop, shear);
+    if (loop.blow_up.empty()) write_last_outputs(loop);
     nlohmann::ordered_json j;
-    write_results(loaded, opt, run, invalid, shear, blow_up, wall, cpu, s.step - first_step, j);
-
-    if (!blow_up.empty()) {
-      result.exit_code = kExitBlowUp;
-      result.message = blow_up + "; no results written (failure.json says what happened, the rows are in series.failed.csv)";
-      return result;
-    }
-    std::ostringstream msg;
-    msg.precision(4);
-    msg << set.name << ": " << s.step << " steps, " << s.grains.size() << " grains, " << s.elements.size()
-        << " elements, wall " << wall << " s";
-    if (j.contains("phi_max_deg")) {
-      msg << "; phi_max " << j["phi_max_deg"].get<double>() << " deg";
-      if (!j["dilation_at_18"].is_null()) msg << ", dilation at 18% " << 100 * j["dilation_at_18"].get<double>() << " %";
-    }
-    msg << "; outputs in " << run.dir.string();
-    if (!invalid.empty()) {
-      result.exit_code = kExitInvalid;
-      result.message = "INVALID RESULT (summary.json \"valid\": false): " + json_reasons(invalid) + "\n  (" + msg.str() + ")";
-      return result;
-    }
-    result.message = msg.str();
-    return result;
+    write_results(loaded, opt, run, invalid, shear, loop.blow_up, wall, cpu, s.step - first_step, j);
+    return finished_result(loop, j, invalid, wall);
   } catch (const OutputError& e) {
+    RunResult result;
     result.exit_code = kExitOutput;
     result.message = std::string("output failed: ") + e.what() + "; nothing in " + run.dir.string() +
                      " is a result (a checkpoint, if any, lets --resume continue once the disk has room)";

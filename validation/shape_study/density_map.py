@@ -142,58 +142,37 @@ def write_csv(path, table):
         w.writerows(table)
 
 
-def plot_map(level_rows, path, title):
+LABELS = {"phi_max_deg": r"$\phi_{max}$ (°)", "dilation_18_pct": "dilation at 18 % (%)",
+          "solid_fraction": "solid fraction at shear start", "kappa": r"stiffness level $\kappa = k_n / \sigma_3$"}
+
+
+def plot_levels(level_rows, path, title, x_key, columns, log_x=False):
+    """One panel per column against x_key, one curve per series with its s.e. bars (both axes where
+    the abscissa has one), and the paper's 1 MPa values as horizontal lines on phi_max and dilation."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    se = lambda r, key: r[key + "_se"] if math.isfinite(r.get(key + "_se", float("nan"))) else 0.0
+    fig, ax = plt.subplots(1, len(columns), figsize=(5 * len(columns), 4))
     for series in study.SERIES:
-        lv = sorted((r for r in level_rows if r["series"] == series), key=lambda r: r["solid_fraction"])
+        lv = sorted((r for r in level_rows if r["series"] == series), key=lambda r: r[x_key])
         if not lv:
             continue
         colour, marker, line = STYLE[series]
-        x = [r["solid_fraction"] for r in lv]
-        xerr = [r["solid_fraction_se"] if math.isfinite(r["solid_fraction_se"]) else 0.0 for r in lv]
-        for panel, column in ((ax[0], "phi_max_deg"), (ax[1], "dilation_18_pct")):
-            yerr = [r[column + "_se"] if math.isfinite(r[column + "_se"]) else 0.0 for r in lv]
-            panel.errorbar(x, [r[column] for r in lv], xerr=xerr, yerr=yerr, marker=marker, ls=line,
-                           color=colour, label=series, capsize=2)
-        if series in PAPER:
-            ax[0].axhline(PAPER[series][0], color=colour, lw=0.8, ls=":", label=f"paper {series} (1 MPa)")
-            ax[1].axhline(PAPER[series][1], color=colour, lw=0.8, ls=":")
-    ax[0].set_ylabel(r"$\phi_{max}$ (°)")
-    ax[1].set_ylabel("dilation at 18 % (%)")
-    for x in ax:
-        x.set_xlabel("solid fraction at shear start")
-        x.grid(True, alpha=0.3)
-    ax[0].legend(fontsize=7)
-    fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=150)
-    plt.close(fig)
-
-
-def plot_kappa(level_rows, path, title):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
-    for series in study.SERIES:
-        lv = sorted((r for r in level_rows if r["series"] == series), key=lambda r: r["kappa"])
-        if not lv:
-            continue
-        colour, marker, line = STYLE[series]
-        for panel, column in zip(ax, ("phi_max_deg", "dilation_18_pct", "solid_fraction")):
-            yerr = [r[column + "_se"] if math.isfinite(r[column + "_se"]) else 0.0 for r in lv]
-            panel.errorbar([r["kappa"] for r in lv], [r[column] for r in lv], yerr=yerr, marker=marker,
+        x = [r[x_key] for r in lv]
+        xerr = [se(r, x_key) for r in lv]
+        for panel, column in zip(ax, columns):
+            panel.errorbar(x, [r[column] for r in lv], xerr=xerr, yerr=[se(r, column) for r in lv], marker=marker,
                            ls=line, color=colour, label=series, capsize=2)
-        if series in PAPER:
-            ax[0].axhline(PAPER[series][0], color=colour, lw=0.8, ls=":", label=f"paper {series} (1 MPa)")
-            ax[1].axhline(PAPER[series][1], color=colour, lw=0.8, ls=":")
-    for panel, label in zip(ax, (r"$\phi_{max}$ (°)", "dilation at 18 % (%)", "solid fraction at shear start")):
-        panel.set_xscale("log")
-        panel.set_xlabel(r"stiffness level $\kappa = k_n / \sigma_3$")
-        panel.set_ylabel(label)
+            if series in PAPER and column in ("phi_max_deg", "dilation_18_pct"):
+                paper = PAPER[series][0 if column == "phi_max_deg" else 1]
+                panel.axhline(paper, color=colour, lw=0.8, ls=":",
+                              label=f"paper {series} (1 MPa)" if column == "phi_max_deg" else None)
+    for panel, column in zip(ax, columns):
+        if log_x:
+            panel.set_xscale("log")
+        panel.set_xlabel(LABELS[x_key])
+        panel.set_ylabel(LABELS[column])
         panel.grid(True, alpha=0.3)
     ax[0].legend(fontsize=7)
     fig.suptitle(title, fontsize=9)
@@ -222,8 +201,9 @@ def main():
     write_csv(out.with_suffix(".csv"), table)
     write_csv(out.parent / f"{out.name}_levels.csv", level_rows)
     write_csv(out.parent / f"{out.name}_paper.csv", paper)
-    plot_map(level_rows, out.with_suffix(".png"),
-             f"strength-density map, 400 grains, corners clumps, seeds {a.seeds} ({len(table)} valid runs)")
+    plot_levels(level_rows, out.with_suffix(".png"),
+                f"strength-density map, 400 grains, corners clumps, seeds {a.seeds} ({len(table)} valid runs)",
+                "solid_fraction", ("phi_max_deg", "dilation_18_pct"))
     print(f"density_map: {len(table)} valid runs -> {out.with_suffix('.png')}, {out.with_suffix('.csv')}")
     for series, (e_min, e_max) in limits.items():
         print(f"density_map: {series}: e_min {e_min:.4f} (sf {1 / (1 + e_min):.3f}), e_max {e_max:.4f} (sf {1 / (1 + e_max):.3f})")
@@ -234,8 +214,9 @@ def main():
         invalid += [i for i in kinvalid if i not in invalid]
         klevels = levels(ktable, limits)
         write_csv(out.parent / f"{out.name}_kappa.csv", klevels)
-        plot_kappa(klevels, out.parent / f"{out.name}_kappa.png",
-                   f"stiffness level, 400 grains, corners clumps, campaign preparation, seeds {a.seeds}")
+        plot_levels(klevels, out.parent / f"{out.name}_kappa.png",
+                    f"stiffness level, 400 grains, corners clumps, campaign preparation, seeds {a.seeds}",
+                    "kappa", ("phi_max_deg", "dilation_18_pct", "solid_fraction"), log_x=True)
         print(f"density_map: kappa axis, {len(ktable)} valid runs -> {out.name}_kappa.png")
     for i in invalid:
         print("density_map: invalid, not plotted:", *i)
